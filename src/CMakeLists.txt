@@ -1,0 +1,18 @@
+# One static library per build (binsynth_core) holding every layer; the executable is a thin CLI.
+file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS
+  core/*.cpp config/*.cpp assets/*.cpp scene/*.cpp render/*.cpp image/*.cpp
+  physics/*.cpp dataset/*.cpp codebook/*.cpp jobs/*.cpp)
+
+add_library(binsynth_core STATIC ${CORE_SOURCES})
+target_include_directories(binsynth_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${BULLET_INCLUDE_DIR})
+target_compile_definitions(binsynth_core PUBLIC
+  BINSYNTH_SHARE_DIR="${BINSYNTH_SHARE_DIR}"
+  BINSYNTH_VERSION="${PROJECT_VERSION}")
+target_link_libraries(binsynth_core PUBLIC
+  embree TBB::tbb assimp::assimp TinyGLTF::TinyGLTF binsynth_oiio yaml-cpp
+  Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt Threads::Threads
+  ${BULLET_LIBRARIES})
+
+file(GLOB CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
+add_executable(binsynth ${CLI_SOURCES})
+target_link_libraries(binsynth PRIVATE binsynth_core CLI11::CLI11)

@@ -1,0 +1,87 @@
+#include "assets/assimp_loader.h"
+
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <assimp/Importer.hpp>
+
+#include "core/error.h"
+
+namespace binsynth {
+namespace fs = std::filesystem;
+
+static Material convertMaterial(const aiMaterial* m, const fs::path& dir, int index) {
+  Material out;
+  aiString name;
+  out.name = (m->Get(AI_MATKEY_NAME, name) == AI_SUCCESS && name.length) ? name.C_Str() : "material" + std::to_string(index);
+  aiColor4D c;
+  if (m->Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS || m->Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS)
+    out.baseColor = Vec3f(c.r, c.g, c.b);
+  float f;
+  if (m->Get(AI_MATKEY_ROUGHNESS_FACTOR, f) == AI_SUCCESS) out.roughness = f;
+  if (m->Get(AI_MATKEY_METALLIC_FACTOR, f) == AI_SUCCESS) out.metallic = f;
+  aiString tex;
+  if (m->GetTexture(aiTextureType_BASE_COLOR, 0, &tex) == AI_SUCCESS || m->GetTexture(aiTextureType_DIFFUSE, 0, &tex) == AI_SUCCESS)
+    if (tex.length && tex.C_Str()[0] != '*') out.baseColorTexture = (dir / tex.C_Str()).lexically_normal().string();
+  if (m->GetTexture(aiTextureType_NORMALS, 0, &tex) == AI_SUCCESS && tex.length && tex.C_Str()[0] != '*')
+    out.normalTexture = (dir / tex.C_Str()).lexically_normal().string();
+  return out;
+}
+
+static void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent, Model& model) {
+  const aiMatrix4x4 xf = parent * node->mTransformation;
+  aiMatrix3x3 nxf(xf);
+  nxf.Inverse().Transpose();
+  for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+    const aiMesh* am = scene->mMeshes[node->mMeshes[k]];
+    if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;  // points/lines carry no surface
+    Model::Part part;
+    part.materialSlot = static_cast<int>(am->mMaterialIndex);
+    TriangleMesh& mesh = part.mesh;
+    mesh.positions.reserve(am->mNumVertices);
+    for (unsigned i = 0; i < am->mNumVertices; ++i) {
+      const aiVector3D p = xf * am->mVertices[i];
+      mesh.positions.emplace_back(p.x, p.y, p.z);
+    }
+    if (am->HasNormals()) {
+      for (unsigned i = 0; i < am->mNumVertices; ++i) {
+        aiVector3D n = nxf * am->mNormals[i];
+        const float len = n.Length();
+        mesh.normals.emplace_back(len > 0 ? Vec3f(n.x / len, n.y / len, n.z / len) : Vec3f(0, 0, 0));
+      }
+    }
+    if (am->HasTextureCoords(0))
+      for (unsigned i = 0; i < am->mNumVertices; ++i) mesh.uvs.emplace_back(am->mTextureCoords[0][i].x, am->mTextureCoords[0][i].y);
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      const aiFace& face = am->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // lines/points mixed into a triangle mesh
+      mesh.triangles.push_back({face.mIndices[0], face.mIndices[1], face.mIndices[2]});
+    }
+    model.parts.push_back(std::move(part));
+  }
+  for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], xf, model);
+}
+
+Model loadWithAssimp(const fs::path& file) {
+  Assimp::Importer importer;
+  // No FindDegenerates/FindInvalidData: we detect and report those problems ourselves.
+  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_ValidateDataStructure |
+                         aiProcess_SortByPType;
+  const aiScene* scene = importer.ReadFile(file.string(), flags);
+  if (!scene || !scene->mRootNode)
+    throw InputError(file.string() + ": cannot read mesh: " + importer.GetErrorString());
+  Model model;
+  model.source = file.string();
+  for (unsigned i = 0; i < scene->mNumMaterials; ++i)
+    model.materials.push_back(convertMaterial(scene->mMaterials[i], file.parent_path(), static_cast<int>(i)));
+  collect(scene, scene->mRootNode, aiMatrix4x4(), model);
+  // Assimp always adds a default material; a slot is meaningful only if the file defined one.
+  if (scene->mNumMaterials == 1 && model.materials[0].name == AI_DEFAULT_MATERIAL_NAME) {
+    model.materials.clear();
+    for (auto& p : model.parts) p.materialSlot = -1;
+  }
+  return model;
+}
+
+}  // namespace binsynth

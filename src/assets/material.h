@@ -1,0 +1,22 @@
+#pragma once
+// Principled material parameters (a subset of Disney/glTF metallic-roughness). Colours are linear.
+#include <string>
+
+#include "core/math.h"
+
+namespace binsynth {
+
+struct Material {
+  std::string name;
+  Vec3f baseColor{0.5f, 0.5f, 0.5f};
+  float roughness = 0.5f;  // perceptual roughness; GGX alpha = roughness^2
+  float metallic = 0.0f;
+  float ior = 1.5f;        // dielectric specular via Fresnel; 1.5 = glTF's 4% at normal incidence
+  float specular = 1.0f;   // scales the dielectric specular lobe (0 = pure Lambert)
+  float anisotropy = 0.0f; // reserved for brushed metals; 0 = isotropic
+  std::string baseColorTexture;  // absolute path or empty
+  std::string normalTexture;     // absolute path or empty
+  float normalScale = 1.0f;
+};
+
+}  // namespace binsynth

@@ -1,0 +1,65 @@
+#include "assets/primitives.h"
+
+namespace binsynth {
+
+TriangleMesh makeBox(const Vec3d& size, const Vec3d& center) {
+  TriangleMesh m;
+  const Vec3d h = 0.5 * size;
+  // Each face: normal axis, sign; corners ordered counter-clockwise seen from outside.
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int sign = -1; sign <= 1; sign += 2) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      const uint32_t base = static_cast<uint32_t>(m.positions.size());
+      const double du[4] = {-1, 1, 1, -1}, dv[4] = {-1, -1, 1, 1};
+      for (int k = 0; k < 4; ++k) {
+        Vec3d p;
+        p[axis] = sign * h[axis];
+        p[u] = du[k] * h[u];
+        p[v] = dv[k] * h[v];
+        m.positions.push_back((p + center).cast<float>());
+        Vec3f n = Vec3f::Zero();
+        n[axis] = static_cast<float>(sign);
+        m.normals.push_back(n);
+      }
+      if (sign > 0) {
+        m.triangles.push_back({base, base + 1, base + 2});
+        m.triangles.push_back({base, base + 2, base + 3});
+      } else {
+        m.triangles.push_back({base, base + 2, base + 1});
+        m.triangles.push_back({base, base + 3, base + 2});
+      }
+    }
+  }
+  return m;
+}
+
+TriangleMesh makePlane(double sizeX, double sizeY) {
+  TriangleMesh m;
+  const float hx = static_cast<float>(sizeX / 2), hy = static_cast<float>(sizeY / 2);
+  m.positions = {{-hx, -hy, 0}, {hx, -hy, 0}, {hx, hy, 0}, {-hx, hy, 0}};
+  m.normals.assign(4, Vec3f(0, 0, 1));
+  m.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return m;
+}
+
+void appendMesh(TriangleMesh& dst, const TriangleMesh& src) {
+  const uint32_t base = static_cast<uint32_t>(dst.positions.size());
+  dst.positions.insert(dst.positions.end(), src.positions.begin(), src.positions.end());
+  dst.normals.insert(dst.normals.end(), src.normals.begin(), src.normals.end());
+  for (const auto& t : src.triangles) dst.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+}
+
+TriangleMesh makeBin(const Vec3d& inner, double wall) {
+  TriangleMesh m;
+  const double ox = inner.x() + 2 * wall, oy = inner.y() + 2 * wall;
+  appendMesh(m, makeBox({ox, oy, wall}, {0, 0, -wall / 2}));  // floor
+  const double hz = inner.z() / 2;
+  appendMesh(m, makeBox({wall, oy, inner.z()}, {-(inner.x() + wall) / 2, 0, hz}));
+  appendMesh(m, makeBox({wall, oy, inner.z()}, {(inner.x() + wall) / 2, 0, hz}));
+  appendMesh(m, makeBox({inner.x(), wall, inner.z()}, {0, -(inner.y() + wall) / 2, hz}));
+  appendMesh(m, makeBox({inner.x(), wall, inner.z()}, {0, (inner.y() + wall) / 2, hz}));
+  return m;
+}
+
+}  // namespace binsynth

@@ -1,0 +1,23 @@
+#pragma once
+// Each subcommand registers its options on the CLI11 app and returns the function that runs it.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace binsynth {
+
+struct GlobalOptions {
+  int threads = 0;  // 0 = all cores
+  uint64_t seed = 0;
+  bool seedGiven = false;
+};
+
+struct Command {
+  CLI::App* app = nullptr;       // the subcommand
+  std::function<int()> run;      // runs it after parsing; returns the exit code
+};
+
+Command addRenderCommand(CLI::App& app, const GlobalOptions& global);
+Command addDiffCommand(CLI::App& app, const GlobalOptions& global);
+
+}  // namespace binsynth

@@ -1,0 +1,55 @@
+// binsynth: synthetic bin-picking datasets for 6D pose estimation.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <tbb/global_control.h>
+
+#include <iostream>
+#include <vector>
+#include <memory>
+#include <thread>
+
+#include "cli/commands.h"
+#include "core/error.h"
+
+int main(int argc, char** argv) {
+  using namespace binsynth;
+  CLI::App app{"binsynth: synthetic bin-picking datasets for 6D object pose estimation"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("binsynth ") + BINSYNTH_VERSION);
+  GlobalOptions global;
+  std::string logLevel = "info";
+  app.add_option("--threads", global.threads, "Worker threads (0 = all cores); results are identical for any value")
+      ->check(CLI::Range(0, 1024));
+  app.add_option("--seed", global.seed, "Job seed (overrides the config's seed)");
+  app.add_option("--log-level", logLevel, "trace, debug, info, warn, error, off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+
+  const std::vector<Command> commands = {addRenderCommand(app, global), addDiffCommand(app, global)};
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  global.seedGiven = app.count("--seed") > 0;
+
+  auto logger = spdlog::stderr_color_mt("binsynth");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("[%H:%M:%S] %^%l%$ %v");
+  spdlog::set_level(spdlog::level::from_str(logLevel));
+
+  const int threads = global.threads > 0 ? global.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  tbb::global_control limitThreads(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
+
+  try {
+    for (const Command& c : commands)
+      if (c.app->parsed()) return c.run();
+  } catch (const InputError& e) {
+    std::cerr << "binsynth: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "binsynth: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,74 @@
+#include "config/camera_config.h"
+
+#include <cmath>
+
+#include "config/pose_config.h"
+
+namespace binsynth {
+
+void checkIntrinsics(const PinholeIntrinsics& k, const YamlNode& where) {
+  if (k.width <= 0 || k.height <= 0)
+    where.fail("image size must be positive, got " + std::to_string(k.width) + "x" + std::to_string(k.height));
+  if (k.width > 32768 || k.height > 32768) where.fail("image size over 32768 pixels per side");
+  if (!(k.fx > 0) || !(k.fy > 0)) where.fail("focal lengths fx and fy must be > 0");
+}
+
+PinholeIntrinsics parseIntrinsics(const YamlNode& cam) {
+  PinholeIntrinsics k;
+  const auto res = cam["resolution"];
+  const auto wh = res.asDoubles(2);
+  if (wh[0] != std::floor(wh[0]) || wh[1] != std::floor(wh[1])) res.fail("resolution must be whole pixels");
+  k.width = static_cast<int>(wh[0]);
+  k.height = static_cast<int>(wh[1]);
+  if (k.width <= 0 || k.height <= 0) res.fail("image size must be positive, got " + std::to_string(k.width) + "x" + std::to_string(k.height));
+  const bool hasK = cam.has("intrinsics"), hasFov = cam.has("fov_deg");
+  if (hasK == hasFov) cam.fail("give exactly one of 'intrinsics' {fx, fy, cx, cy} or 'fov_deg'");
+  if (hasK) {
+    const auto in = cam["intrinsics"];
+    in.allowOnly({"fx", "fy", "cx", "cy"});
+    k.fx = in["fx"].asDouble();
+    k.fy = in["fy"].asDouble();
+    k.cx = in["cx"].asDouble();
+    k.cy = in["cy"].asDouble();
+    if (!(k.fx > 0)) in["fx"].fail("must be > 0 (focal length in pixels)");
+    if (!(k.fy > 0)) in["fy"].fail("must be > 0 (focal length in pixels)");
+  } else {
+    const auto fovNode = cam["fov_deg"];
+    const double fov = fovNode.asDouble();
+    if (!(fov > 0 && fov < 179)) fovNode.fail("must be in (0, 179) degrees");
+    // OpenCV convention: pixel centres at integers, so the image spans [-0.5, W-0.5].
+    k.fx = k.fy = 0.5 * k.width / std::tan(0.5 * fov * 3.14159265358979323846 / 180.0);
+    k.cx = 0.5 * (k.width - 1);
+    k.cy = 0.5 * (k.height - 1);
+  }
+  checkIntrinsics(k, res);
+  return k;
+}
+
+Rigid3d parseWorldFromCam(const YamlNode& pose) {
+  pose.allowOnly({"look_at", "cam_R_w2c", "cam_t_w2c"});
+  if (auto la = pose.optional("look_at")) {
+    if (pose.has("cam_R_w2c") || pose.has("cam_t_w2c")) pose.fail("give either look_at or cam_R_w2c/cam_t_w2c");
+    la->allowOnly({"eye", "target", "up"});
+    const Vec3d eye = parseVec3((*la)["eye"]);
+    const Vec3d target = parseVec3((*la)["target"]);
+    const Vec3d up = la->has("up") ? parseVec3((*la)["up"]) : Vec3d(0, 0, 1);
+    if ((target - eye).norm() < 1e-9) la->fail("eye and target are the same point");
+    if ((target - eye).normalized().cross(up.normalized()).norm() < 1e-6) la->fail("'up' is parallel to the viewing direction; pick another up vector");
+    return worldFromCamLookAt(eye, target, up);
+  }
+  Rigid3d camFromWorld = Rigid3d::Identity();
+  camFromWorld.linear() = parseRotationMatrix(pose["cam_R_w2c"]);
+  camFromWorld.translation() = parseVec3(pose["cam_t_w2c"]);
+  return camFromWorld.inverse(Eigen::Isometry);
+}
+
+PinholeCamera parseCamera(const YamlNode& cam) {
+  cam.allowOnly({"resolution", "intrinsics", "fov_deg", "pose"});
+  PinholeCamera c;
+  c.intrinsics = parseIntrinsics(cam);
+  c.worldFromCam = parseWorldFromCam(cam["pose"]);
+  return c;
+}
+
+}  // namespace binsynth

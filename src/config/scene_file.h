@@ -1,0 +1,35 @@
+#pragma once
+// A scene YAML file -> Scene (camera, objects with their meshes loaded once each, materials,
+// lights). The format is documented in docs/scene-format.md.
+#include <filesystem>
+
+#include "config/material_library.h"
+#include "scene/scene.h"
+
+namespace binsynth {
+
+struct SceneFileOptions {
+  std::vector<std::filesystem::path> materialDirs;  // searched after the scene's own materials:
+};
+
+Scene loadSceneFile(const std::filesystem::path& file, const SceneFileOptions& options);
+
+// Loads the objects of an `objects:` list into `scene` (shared by the scene, drop and
+// codebook configs). Meshes are cached by (path, units, repair) so copies are instanced.
+class ObjectLoader {
+ public:
+  ObjectLoader(Scene& scene, const MaterialLibrary& library);
+  void defineMaterials(const YamlNode& materials);  // an inline `materials:` map
+  int materialIndex(const std::string& name, const YamlNode& where);
+  // Returns the model index for a mesh/primitive description (`mesh`+`units`+`repair` or `primitive`).
+  int loadModel(const YamlNode& objectNode);
+  void addObject(const YamlNode& objectNode);
+
+ private:
+  Scene& scene_;
+  const MaterialLibrary& library_;
+  std::map<std::string, int> materialByName_;
+  std::map<std::string, int> modelByKey_;
+};
+
+}  // namespace binsynth

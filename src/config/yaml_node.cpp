@@ -1,0 +1,142 @@
+#include "config/yaml_node.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace binsynth {
+
+YamlNode::YamlNode(YAML::Node node, std::shared_ptr<const std::string> file, std::string path)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {
+  const YAML::Mark m = node_.Mark();
+  if (m.line >= 0) {
+    line_ = m.line + 1;
+    col_ = m.column + 1;
+  }
+}
+
+static YamlNode parseOrThrow(const std::string& text, const std::string& name) {
+  auto file = std::make_shared<const std::string>(name);
+  try {
+    YAML::Node root = YAML::Load(text);
+    if (!root.IsDefined() || root.IsNull()) throw InputError(name + ": the file is empty; expected a YAML mapping");
+    return YamlNode(root, file, "");
+  } catch (const YAML::ParserException& e) {
+    throw InputError(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                     ": YAML syntax error: " + e.msg);
+  }
+}
+
+YamlNode YamlNode::loadFile(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": cannot open the file (does it exist and is it readable?)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseOrThrow(ss.str(), file.string());
+}
+
+YamlNode YamlNode::loadString(const std::string& text, const std::string& name) { return parseOrThrow(text, name); }
+
+std::string YamlNode::where() const {
+  std::string s = *file_;
+  if (line_ > 0) s += ":" + std::to_string(line_) + ":" + std::to_string(col_);
+  if (!path_.empty()) s += ": " + path_;
+  return s;
+}
+
+void YamlNode::fail(const std::string& message) const { throw InputError(where() + ": " + message); }
+
+static std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+
+bool YamlNode::has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined(); }
+
+YamlNode YamlNode::operator[](const std::string& key) const {
+  expectMap();
+  YAML::Node child = node_[key];
+  if (!child.IsDefined()) fail("missing required key '" + key + "'");
+  return YamlNode(child, file_, join(path_, key));
+}
+
+std::optional<YamlNode> YamlNode::optional(const std::string& key) const {
+  if (!has(key)) return std::nullopt;
+  return (*this)[key];
+}
+
+YamlNode YamlNode::at(size_t i) const {
+  expectSequence();
+  return YamlNode(node_[i], file_, path_ + "[" + std::to_string(i) + "]");
+}
+
+std::vector<std::string> YamlNode::keys() const {
+  expectMap();
+  std::vector<std::string> out;
+  for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  return out;
+}
+
+void YamlNode::allowOnly(const std::vector<std::string>& allowed, const std::string& context) const {
+  expectMap();
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    bool ok = false;
+    for (const auto& a : allowed) ok = ok || key == a;
+    if (!ok) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      YamlNode keyNode(kv.first, file_, join(path_, key));
+      keyNode.fail("unknown key '" + key + "'" + context + " (allowed here: " + list + ")");
+    }
+  }
+}
+
+void YamlNode::expectMap() const {
+  if (!node_.IsMap()) fail("expected a mapping (key: value pairs)");
+}
+void YamlNode::expectSequence() const {
+  if (!node_.IsSequence()) fail("expected a list");
+}
+
+double YamlNode::asDouble() const {
+  if (!node_.IsScalar()) fail("expected a number");
+  double v;
+  if (!YAML::convert<double>::decode(node_, v)) fail("expected a number, got '" + node_.Scalar() + "'");
+  if (!std::isfinite(v)) fail("expected a finite number, got '" + node_.Scalar() + "'");
+  return v;
+}
+
+int64_t YamlNode::asInt() const {
+  if (!node_.IsScalar()) fail("expected an integer");
+  int64_t v;
+  if (!YAML::convert<int64_t>::decode(node_, v)) fail("expected an integer, got '" + node_.Scalar() + "'");
+  return v;
+}
+
+bool YamlNode::asBool() const {
+  if (!node_.IsScalar()) fail("expected true or false");
+  bool v;
+  if (!YAML::convert<bool>::decode(node_, v)) fail("expected true or false, got '" + node_.Scalar() + "'");
+  return v;
+}
+
+std::string YamlNode::asString() const {
+  if (!node_.IsScalar()) fail("expected a string");
+  return node_.Scalar();
+}
+
+std::vector<double> YamlNode::asDoubles(size_t expectedCount) const {
+  if (!node_.IsSequence()) fail(expectedCount ? "expected a list of " + std::to_string(expectedCount) + " numbers" : "expected a list of numbers");
+  if (expectedCount && node_.size() != expectedCount)
+    fail("expected " + std::to_string(expectedCount) + " numbers, got " + std::to_string(node_.size()));
+  std::vector<double> out;
+  for (size_t i = 0; i < node_.size(); ++i) out.push_back(at(i).asDouble());
+  return out;
+}
+
+double YamlNode::getDouble(const std::string& key, double fallback) const { return has(key) ? (*this)[key].asDouble() : fallback; }
+int64_t YamlNode::getInt(const std::string& key, int64_t fallback) const { return has(key) ? (*this)[key].asInt() : fallback; }
+bool YamlNode::getBool(const std::string& key, bool fallback) const { return has(key) ? (*this)[key].asBool() : fallback; }
+std::string YamlNode::getString(const std::string& key, const std::string& fallback) const {
+  return has(key) ? (*this)[key].asString() : fallback;
+}
+
+}  // namespace binsynth

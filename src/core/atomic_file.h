@@ -1,0 +1,22 @@
+#pragma once
+// Writes that are either complete or absent: data goes to a hidden temporary name in the same
+// folder and is renamed over the final name only once fully written and flushed.
+#include <filesystem>
+#include <functional>
+#include <string>
+
+namespace binsynth {
+
+// Hidden sibling used while `finalPath` is being written (".name.partial").
+std::filesystem::path partialPathFor(const std::filesystem::path& finalPath);
+
+// Calls write(tmpPath); on success renames tmpPath to finalPath, on any exception removes it.
+void writeAtomically(const std::filesystem::path& finalPath,
+                     const std::function<void(const std::filesystem::path& tmpPath)>& write);
+
+void writeTextFileAtomically(const std::filesystem::path& finalPath, const std::string& text);
+
+// Creates the folder (and parents) or throws an error naming it.
+void ensureDirectory(const std::filesystem::path& dir);
+
+}  // namespace binsynth

@@ -1,0 +1,53 @@
+#include "dataset/encode.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "image/image_io.h"
+
+namespace binsynth {
+
+ImageU16 encodeDepth16(const GroundTruth& gt, double depthScale) {
+  ImageU16 img(gt.width, gt.height, 1, 0);
+  for (size_t p = 0; p < gt.depth.size(); ++p) {
+    const double v = std::round(gt.depth[p] / depthScale);
+    img.pixels[p] = static_cast<uint16_t>(std::clamp(v, 0.0, 65535.0));
+  }
+  return img;
+}
+
+ImageF depthImage(const GroundTruth& gt) {
+  ImageF img(gt.width, gt.height, 1);
+  img.pixels.assign(gt.depth.begin(), gt.depth.end());
+  return img;
+}
+
+ImageF normalImage(const GroundTruth& gt) {
+  ImageF img(gt.width, gt.height, 3, 0.0f);
+  for (size_t p = 0; p < gt.normal.size(); ++p)
+    for (int c = 0; c < 3; ++c) img.pixels[3 * p + c] = gt.normal[p][c];
+  return img;
+}
+
+ImageU8 normalPreview(const GroundTruth& gt) {
+  ImageU8 img(gt.width, gt.height, 3, 0);
+  for (size_t p = 0; p < gt.normal.size(); ++p) {
+    if (gt.instance[p] < 0) continue;
+    for (int c = 0; c < 3; ++c) img.pixels[3 * p + c] = static_cast<uint8_t>(std::lround(127.5f * (gt.normal[p][c] + 1.0f)));
+  }
+  return img;
+}
+
+ImageU16 instanceIdImage(const GroundTruth& gt) {
+  ImageU16 img(gt.width, gt.height, 1, 0);
+  for (size_t p = 0; p < gt.instance.size(); ++p) img.pixels[p] = static_cast<uint16_t>(gt.instance[p] + 1);
+  return img;
+}
+
+ImageU8 toSrgb8(const ImageF& linear) {
+  ImageU8 img(linear.width, linear.height, linear.channels);
+  for (size_t i = 0; i < linear.pixels.size(); ++i) img.pixels[i] = linearToSrgb8(linear.pixels[i]);
+  return img;
+}
+
+}  // namespace binsynth

@@ -1,0 +1,18 @@
+#pragma once
+// Ground-truth buffers -> image buffers in the file conventions binsynth writes.
+#include "image/image.h"
+#include "render/ground_truth.h"
+
+namespace binsynth {
+
+// 16-bit depth: value = round(z_mm / depthScale), clamped to 65535, 0 = no surface.
+ImageU16 encodeDepth16(const GroundTruth& gt, double depthScale);
+ImageF depthImage(const GroundTruth& gt);        // float z in mm, 1 channel
+ImageF normalImage(const GroundTruth& gt);       // camera-space unit normals, 3 channels
+ImageU8 normalPreview(const GroundTruth& gt);    // (n + 1) / 2 as 8-bit RGB, black background
+// Visible instance index + 1 per pixel (0 = background), 16-bit.
+ImageU16 instanceIdImage(const GroundTruth& gt);
+// Linear RGB float -> sRGB 8-bit.
+ImageU8 toSrgb8(const ImageF& linear);
+
+}  // namespace binsynth

@@ -1,0 +1,81 @@
+#include "dataset/render_output.h"
+
+#include <fmt/format.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/atomic_file.h"
+#include "dataset/encode.h"
+#include "dataset/gt_info.h"
+#include "image/image_io.h"
+
+namespace binsynth {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+static json rowMajor(const Mat3d& m) {
+  json a = json::array();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) a.push_back(m(r, c));
+  return a;
+}
+static json vec(const Vec3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+void writeRenderOutput(const fs::path& dir, const Scene& scene, const GroundTruth& gt, const ImageF& rgbLinear, double depthScale,
+                       bool withAmodal) {
+  ensureDirectory(dir);
+  // A re-run into the same folder first retracts the completion marker.
+  std::error_code ec;
+  fs::remove(dir / "gt.json", ec);
+  writePng(dir / "rgb.png", toSrgb8(rgbLinear));
+  writeExr(dir / "depth.exr", depthImage(gt));
+  writePng16(dir / "depth.png", encodeDepth16(gt, depthScale));
+  writeExr(dir / "normals.exr", normalImage(gt));
+  writePng(dir / "normals.png", normalPreview(gt));
+  writePng16(dir / "instances.png", instanceIdImage(gt));
+
+  const PinholeIntrinsics& k = scene.camera.intrinsics;
+  const Rigid3d camFromWorld = scene.camera.camFromWorld();
+  json j;
+  j["width"] = k.width;
+  j["height"] = k.height;
+  j["cam_K"] = rowMajor(k.K());
+  j["cam_R_w2c"] = rowMajor(camFromWorld.linear());
+  j["cam_t_w2c"] = vec(camFromWorld.translation());
+  j["depth_scale"] = depthScale;
+  j["depth_unit"] = "mm";
+  j["visible_mask_mode"] = "exact";
+  j["instances"] = json::array();
+  if (withAmodal) {
+    ensureDirectory(dir / "mask");
+    ensureDirectory(dir / "mask_visib");
+  }
+  for (size_t i = 0; i < scene.instances.size(); ++i) {
+    const Instance& inst = scene.instances[i];
+    const Rigid3d camFromModel = camFromWorld * inst.worldFromModel;
+    json e;
+    e["index"] = i;
+    e["id_in_instances_png"] = i + 1;
+    e["name"] = inst.name;
+    e["obj_id"] = inst.objId;
+    e["annotated"] = inst.annotated;
+    e["cam_R_m2c"] = rowMajor(camFromModel.linear());
+    e["cam_t_m2c"] = vec(camFromModel.translation());
+    if (withAmodal && inst.annotated) {
+      const InstanceGtInfo info = computeGtInfo(gt, static_cast<int>(i));
+      e["bbox_obj"] = info.bboxObj.array();
+      e["bbox_visib"] = info.bboxVisib.array();
+      e["px_count_all"] = info.pxCountAll;
+      e["px_count_valid"] = info.pxCountValid;
+      e["px_count_visib"] = info.pxCountVisib;
+      e["visib_fract"] = info.visibFract;
+      const std::string name = fmt::format("{:06d}.png", i);
+      writePng(dir / "mask" / name, amodalMaskImage(gt, static_cast<int>(i)));
+      writePng(dir / "mask_visib" / name, visibleMaskImage(gt, static_cast<int>(i)));
+    }
+    j["instances"].push_back(e);
+  }
+  writeTextFileAtomically(dir / "gt.json", j.dump(2) + "\n");
+}
+
+}  // namespace binsynth

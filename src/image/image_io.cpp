@@ -1,0 +1,67 @@
+#include "image/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace binsynth {
+namespace fs = std::filesystem;
+using namespace OIIO;
+
+template <class T>
+static void writeWith(const fs::path& file, const char* format, const Image<T>& img, TypeDesc type,
+                      const std::vector<std::pair<std::string, int>>& intAttrs, const char* compression) {
+  if (img.width <= 0 || img.height <= 0) throw std::runtime_error("refusing to write an empty image to " + file.string());
+  writeAtomically(file, [&](const fs::path& tmp) {
+    auto out = ImageOutput::create(format);
+    if (!out) throw std::runtime_error(std::string("OpenImageIO has no ") + format + " writer: " + OIIO::geterror());
+    ImageSpec spec(img.width, img.height, img.channels, type);
+    for (const auto& [k, v] : intAttrs) spec.attribute(k, v);
+    if (compression) spec.attribute("compression", compression);
+    // No software/date metadata: the same pixels must give the same bytes.
+    if (!out->open(tmp.string(), spec)) throw std::runtime_error("cannot write " + file.string() + ": " + out->geterror());
+    if (!out->write_image(type, img.pixels.data())) throw std::runtime_error("writing " + file.string() + " failed (disk full?): " + out->geterror());
+    if (!out->close()) throw std::runtime_error("closing " + file.string() + " failed (disk full?): " + out->geterror());
+  });
+}
+
+void writePng(const fs::path& file, const ImageU8& image) { writeWith(file, "png", image, TypeDesc::UINT8, {{"png:compressionLevel", 6}}, nullptr); }
+void writePng16(const fs::path& file, const ImageU16& image) { writeWith(file, "png", image, TypeDesc::UINT16, {{"png:compressionLevel", 6}}, nullptr); }
+void writeJpeg(const fs::path& file, const ImageU8& image, int quality) {
+  writeWith(file, "jpeg", image, TypeDesc::UINT8, {{"CompressionQuality", quality}}, nullptr);
+}
+void writeExr(const fs::path& file, const ImageF& image) { writeWith(file, "openexr", image, TypeDesc::FLOAT, {}, "zip"); }
+
+template <class T>
+static Image<T> readAs(const fs::path& file, TypeDesc type, bool exactType = false) {
+  auto in = ImageInput::open(file.string());
+  if (!in) throw InputError(file.string() + ": cannot read image: " + OIIO::geterror());
+  const ImageSpec& spec = in->spec();
+  if (exactType && spec.format != type)
+    throw InputError(file.string() + ": expected a " + std::string(type.c_str()) + " image, the file holds " + spec.format.c_str());
+  Image<T> img(spec.width, spec.height, spec.nchannels);
+  if (!in->read_image(0, 0, 0, spec.nchannels, type, img.pixels.data()))
+    throw InputError(file.string() + ": cannot decode image: " + in->geterror());
+  in->close();
+  return img;
+}
+
+ImageF readImageFloat(const fs::path& file) { return readAs<float>(file, TypeDesc::FLOAT); }
+ImageU8 readImageU8(const fs::path& file) { return readAs<uint8_t>(file, TypeDesc::UINT8, true); }
+ImageU16 readImageU16(const fs::path& file) { return readAs<uint16_t>(file, TypeDesc::UINT16, true); }
+
+uint8_t linearToSrgb8(float v) {
+  if (!(v > 0.0f)) return 0;
+  if (v >= 1.0f) return 255;
+  const float s = v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+  return static_cast<uint8_t>(std::lround(s * 255.0f));
+}
+
+float srgbToLinear(float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); }
+
+}  // namespace binsynth

@@ -1,0 +1,26 @@
+#pragma once
+// Image files through OpenImageIO. Every write is atomic (hidden temporary name, then rename),
+// so an interrupted run never leaves a truncated image under its final name.
+#include <filesystem>
+
+#include "image/image.h"
+
+namespace binsynth {
+
+void writePng(const std::filesystem::path& file, const ImageU8& image);
+void writePng16(const std::filesystem::path& file, const ImageU16& image);
+void writeJpeg(const std::filesystem::path& file, const ImageU8& image, int quality = 95);
+void writeExr(const std::filesystem::path& file, const ImageF& image);  // float32, zip compression
+
+// Reads any format OpenImageIO knows as float; 8/16-bit values are scaled to [0, 1].
+ImageF readImageFloat(const std::filesystem::path& file);
+// Reads raw integer values of an 8-bit (readImageU8) or 16-bit (readImageU16) file; a file of
+// another bit depth is an InputError (no silent rescaling).
+ImageU8 readImageU8(const std::filesystem::path& file);
+ImageU16 readImageU16(const std::filesystem::path& file);
+
+// Linear -> sRGB 8-bit (with clamping), and the inverse.
+uint8_t linearToSrgb8(float v);
+float srgbToLinear(float v);
+
+}  // namespace binsynth

@@ -1,0 +1,75 @@
+#pragma once
+// The Embree view of a Scene: one bottom-level BVH per model (built once, however many copies),
+// one instance per scene instance. Geometry ids: in a model's BVH, geomID = part index; in the
+// top level, instID[0] = scene instance index.
+#include <embree3/rtcore.h>
+
+#include <memory>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace binsynth {
+
+class EmbreeDevice {
+ public:
+  EmbreeDevice();
+  ~EmbreeDevice();
+  EmbreeDevice(const EmbreeDevice&) = delete;
+  EmbreeDevice& operator=(const EmbreeDevice&) = delete;
+  RTCDevice get() const { return device_; }
+  // Throws if Embree reported an error since the last call.
+  void check(const char* what) const;
+
+ private:
+  RTCDevice device_ = nullptr;
+};
+
+struct EmbreeBuildStats {
+  double bottomSeconds = 0;  // all model BVHs
+  double topSeconds = 0;     // instance level
+  size_t triangles = 0;      // unique triangles (instanced once)
+};
+
+class EmbreeScene {
+ public:
+  EmbreeScene(const EmbreeDevice& device, const Scene& scene);
+  ~EmbreeScene();
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  RTCScene top() const { return top_; }
+  RTCScene model(int modelIndex) const { return models_.at(modelIndex); }
+  const Scene& scene() const { return scene_; }
+  const EmbreeBuildStats& stats() const { return stats_; }
+
+ private:
+  const Scene& scene_;
+  std::vector<RTCScene> models_;
+  RTCScene top_ = nullptr;
+  EmbreeBuildStats stats_;
+};
+
+// Flush-to-zero / denormals-are-zero for the calling thread (Embree wants it in every tracer).
+void setTracingFloatMode();
+
+// Fills an Embree ray (mask, flags and ids initialised as Embree requires).
+inline void initRayHit(RTCRayHit& rh, const float org[3], const float dir[3], float tnear, float tfar) {
+  rh.ray.org_x = org[0];
+  rh.ray.org_y = org[1];
+  rh.ray.org_z = org[2];
+  rh.ray.dir_x = dir[0];
+  rh.ray.dir_y = dir[1];
+  rh.ray.dir_z = dir[2];
+  rh.ray.tnear = tnear;
+  rh.ray.tfar = tfar;
+  rh.ray.time = 0;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+}
+
+}  // namespace binsynth

@@ -1,0 +1,244 @@
+#include "render/ground_truth.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace binsynth {
+
+namespace {
+
+constexpr int kTile = 16;  // 16x16 pixels = 16 packets of 4x4 rays per task
+
+struct CameraRays {
+  Mat3d worldFromCamRot;
+  float org[3];
+  const PinholeIntrinsics* k;
+  void dir(double u, double v, float out[3]) const {
+    const Vec3d d = worldFromCamRot * k->camRayThrough(u, v);
+    out[0] = static_cast<float>(d.x());
+    out[1] = static_cast<float>(d.y());
+    out[2] = static_cast<float>(d.z());
+  }
+};
+
+struct alignas(64) Valid16 {
+  int v[16];
+};
+
+}  // namespace
+
+void tracePrimary(const EmbreeScene& es, GroundTruth& gt) {
+  const Scene& scene = es.scene();
+  const PinholeIntrinsics& k = scene.camera.intrinsics;
+  const int W = k.width, H = k.height;
+  gt.width = W;
+  gt.height = H;
+  const size_t n = static_cast<size_t>(W) * H;
+  gt.depth.assign(n, 0.0f);
+  gt.instance.assign(n, -1);
+  gt.part.assign(n, -1);
+  gt.normal.assign(n, Vec3f::Zero());
+
+  CameraRays cam;
+  cam.worldFromCamRot = scene.camera.worldFromCam.linear();
+  const Vec3d o = scene.camera.worldFromCam.translation();
+  for (int i = 0; i < 3; ++i) cam.org[i] = static_cast<float>(o[i]);
+  cam.k = &k;
+
+  // camFromModel rotations, to bring interpolated model normals into the camera frame.
+  const Rigid3d camFromWorld = scene.camera.camFromWorld();
+  std::vector<Eigen::Matrix3f> camFromModelRot(scene.instances.size());
+  for (size_t i = 0; i < scene.instances.size(); ++i)
+    camFromModelRot[i] = (camFromWorld.linear() * scene.instances[i].worldFromModel.linear()).cast<float>();
+
+  const int tilesX = (W + kTile - 1) / kTile, tilesY = (H + kTile - 1) / kTile;
+  tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& range) {
+    setTracingFloatMode();
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(64) RTCRayHit16 rh;
+    Valid16 valid;
+    for (int tile = range.begin(); tile != range.end(); ++tile) {
+      const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
+      for (int by = ty0; by < std::min(ty0 + kTile, H); by += 4) {
+        for (int bx = tx0; bx < std::min(tx0 + kTile, W); bx += 4) {
+          for (int j = 0; j < 16; ++j) {
+            const int x = bx + (j & 3), y = by + (j >> 2);
+            valid.v[j] = (x < W && y < H) ? -1 : 0;
+            float d[3];
+            cam.dir(x, y, d);
+            rh.ray.org_x[j] = cam.org[0];
+            rh.ray.org_y[j] = cam.org[1];
+            rh.ray.org_z[j] = cam.org[2];
+            rh.ray.dir_x[j] = d[0];
+            rh.ray.dir_y[j] = d[1];
+            rh.ray.dir_z[j] = d[2];
+            rh.ray.tnear[j] = 0.0f;
+            rh.ray.tfar[j] = std::numeric_limits<float>::infinity();
+            rh.ray.time[j] = 0.0f;
+            rh.ray.mask[j] = 0xFFFFFFFFu;
+            rh.ray.id[j] = 0;
+            rh.ray.flags[j] = 0;
+            rh.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.primID[j] = RTC_INVALID_GEOMETRY_ID;
+            rh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+          }
+          rtcIntersect16(valid.v, es.top(), &ctx, &rh);
+          for (int j = 0; j < 16; ++j) {
+            if (!valid.v[j] || rh.hit.geomID[j] == RTC_INVALID_GEOMETRY_ID) continue;
+            const int x = bx + (j & 3), y = by + (j >> 2);
+            const size_t p = gt.index(x, y);
+            const unsigned inst = rh.hit.instID[0][j];
+            const unsigned partIdx = rh.hit.geomID[j];
+            const Instance& instance = scene.instances[inst];
+            const TriangleMesh& mesh = scene.models[instance.modelIndex]->parts[partIdx].mesh;
+            const auto& tri = mesh.triangles[rh.hit.primID[j]];
+            const float u = rh.hit.u[j], v = rh.hit.v[j];
+            Vec3f nModel = (1.0f - u - v) * mesh.normals[tri[0]] + u * mesh.normals[tri[1]] + v * mesh.normals[tri[2]];
+            if (!(nModel.squaredNorm() > 1e-20f)) nModel = Vec3f(rh.hit.Ng_x[j], rh.hit.Ng_y[j], rh.hit.Ng_z[j]);
+            Vec3f nCam = (camFromModelRot[inst] * nModel).normalized();
+            const Vec3f dirCam = k.camRayThrough(x, y).cast<float>();
+            if (nCam.dot(dirCam) > 0) nCam = -nCam;
+            gt.depth[p] = rh.ray.tfar[j];  // direction has z = 1 in the camera frame: t is z
+            gt.instance[p] = static_cast<int32_t>(inst);
+            gt.part[p] = static_cast<int16_t>(partIdx);
+            gt.normal[p] = nCam;
+          }
+        }
+      }
+    }
+  });
+}
+
+bool projectedRect(const Aabb3d& box, const Rigid3d& camFromModel, const PinholeIntrinsics& k, int& x0, int& y0, int& x1, int& y1) {
+  const int W = k.width, H = k.height;
+  double umin = std::numeric_limits<double>::infinity(), umax = -umin, vmin = umin, vmax = -umin;
+  bool behind = false, allBehind = true;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3d p = camFromModel * box.corner(c);
+    if (p.z() <= 1e-6) {
+      behind = true;
+      continue;
+    }
+    allBehind = false;
+    const Vec2d uv = k.project(p);
+    umin = std::min(umin, uv.x());
+    umax = std::max(umax, uv.x());
+    vmin = std::min(vmin, uv.y());
+    vmax = std::max(vmax, uv.y());
+  }
+  if (allBehind) return false;
+  if (behind) {  // the projection is unbounded: use the whole canvas
+    x0 = -W, y0 = -H, x1 = 2 * W - 1, y1 = 2 * H - 1;
+    return true;
+  }
+  auto clampTo = [](double v, int lo, int hi) { return static_cast<int>(std::clamp(v, double(lo), double(hi))); };
+  x0 = clampTo(std::floor(umin) - 1, -W, 2 * W - 1);
+  x1 = clampTo(std::ceil(umax) + 1, -W, 2 * W - 1);
+  y0 = clampTo(std::floor(vmin) - 1, -H, 2 * H - 1);
+  y1 = clampTo(std::ceil(vmax) + 1, -H, 2 * H - 1);
+  return x0 <= x1 && y0 <= y1;
+}
+
+static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, AmodalMask& mask) {
+  const Scene& scene = es.scene();
+  const Instance& inst = scene.instances[instIndex];
+  const PinholeIntrinsics& k = scene.camera.intrinsics;
+  const Rigid3d camFromModel = scene.camera.camFromWorld() * inst.worldFromModel;
+  int x0, y0, x1, y1;
+  mask = AmodalMask{};
+  if (!projectedRect(scene.models[inst.modelIndex]->bounds(), camFromModel, k, x0, y0, x1, y1)) return;
+  mask.x0 = x0;
+  mask.y0 = y0;
+  mask.w = x1 - x0 + 1;
+  mask.h = y1 - y0 + 1;
+  mask.covered.assign(static_cast<size_t>(mask.w) * mask.h, 0);
+  // Rays in the model's own frame against its own BVH: nothing else can occlude.
+  const Rigid3d modelFromCam = camFromModel.inverse(Eigen::Isometry);
+  const Mat3d rot = modelFromCam.linear();
+  const Vec3d o = modelFromCam.translation();
+  const float org[3] = {float(o.x()), float(o.y()), float(o.z())};
+  RTCScene blas = es.model(inst.modelIndex);
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) RTCRay16 ray;
+  Valid16 valid;
+  for (int by = 0; by < mask.h; by += 4) {
+    for (int bx = 0; bx < mask.w; bx += 4) {
+      for (int j = 0; j < 16; ++j) {
+        const int lx = bx + (j & 3), ly = by + (j >> 2);
+        valid.v[j] = (lx < mask.w && ly < mask.h) ? -1 : 0;
+        const Vec3d d = rot * k.camRayThrough(x0 + lx, y0 + ly);
+        ray.org_x[j] = org[0];
+        ray.org_y[j] = org[1];
+        ray.org_z[j] = org[2];
+        ray.dir_x[j] = float(d.x());
+        ray.dir_y[j] = float(d.y());
+        ray.dir_z[j] = float(d.z());
+        ray.tnear[j] = 0.0f;
+        ray.tfar[j] = std::numeric_limits<float>::infinity();
+        ray.time[j] = 0.0f;
+        ray.mask[j] = 0xFFFFFFFFu;
+        ray.id[j] = 0;
+        ray.flags[j] = 0;
+      }
+      rtcOccluded16(valid.v, blas, &ctx, &ray);
+      for (int j = 0; j < 16; ++j) {
+        if (!valid.v[j] || ray.tfar[j] != -std::numeric_limits<float>::infinity()) continue;
+        const int lx = bx + (j & 3), ly = by + (j >> 2);
+        mask.covered[static_cast<size_t>(ly) * mask.w + lx] = 1;
+      }
+    }
+  }
+}
+
+void traceAmodal(const EmbreeScene& es, const GroundTruthOptions& options, GroundTruth& gt) {
+  const Scene& scene = es.scene();
+  const int n = static_cast<int>(scene.instances.size());
+  gt.amodal.assign(n, AmodalMask{});
+  if (!options.amodal) return;
+  tbb::parallel_for(0, n, [&](int i) {
+    if (!scene.instances[i].annotated) return;
+    setTracingFloatMode();
+    traceInstanceAmodal(es, i, gt.amodal[i]);
+  });
+  // Visible pixels are covered by definition; forcing it keeps amodal >= visible exact even
+  // where the two passes' float rounding disagrees on a silhouette edge.
+  for (int y = 0; y < gt.height; ++y)
+    for (int x = 0; x < gt.width; ++x) {
+      const int id = gt.instance[gt.index(x, y)];
+      if (id < 0) continue;
+      AmodalMask& m = gt.amodal[id];
+      if (m.w == 0) continue;
+      const int lx = x - m.x0, ly = y - m.y0;
+      if (lx >= 0 && ly >= 0 && lx < m.w && ly < m.h) m.covered[static_cast<size_t>(ly) * m.w + lx] = 1;
+    }
+  int64_t rays = 0;
+  for (AmodalMask& m : gt.amodal) {
+    rays += static_cast<int64_t>(m.w) * m.h;
+    m.pxCountAll = m.pxCountInImage = 0;
+    for (int ly = 0; ly < m.h; ++ly)
+      for (int lx = 0; lx < m.w; ++lx) {
+        if (!m.covered[static_cast<size_t>(ly) * m.w + lx]) continue;
+        ++m.pxCountAll;
+        const int x = m.x0 + lx, y = m.y0 + ly;
+        if (x >= 0 && y >= 0 && x < gt.width && y < gt.height) ++m.pxCountInImage;
+      }
+  }
+  gt.amodalRays = rays;
+}
+
+GroundTruth renderGroundTruth(const EmbreeScene& es, const GroundTruthOptions& options) {
+  GroundTruth gt;
+  tracePrimary(es, gt);
+  traceAmodal(es, options, gt);
+  return gt;
+}
+
+}  // namespace binsynth

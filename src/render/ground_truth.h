@@ -1,0 +1,58 @@
+#pragma once
+// Exact ground truth from one ray per pixel centre (no anti-aliasing):
+//  - depth: z along the optical axis in mm (0 where the ray hits nothing);
+//  - visible instance id: the first surface the pixel-centre ray hits (-1 = none);
+//  - camera-space unit normals (facing the camera);
+//  - amodal (full) silhouette of every annotated instance as if nothing occluded it, on the
+//    3x canvas of the BOP toolkit (pixels x in [-W, 2W), y in [-H, 2H)), so that truncated
+//    instances get their off-image pixel counts.
+#include <cstdint>
+#include <vector>
+
+#include "render/embree_scene.h"
+
+namespace binsynth {
+
+// Amodal silhouette of one instance inside a rectangle of the 3x canvas. Pixel (x, y) is in
+// image coordinates; the rectangle may extend past the image on every side.
+struct AmodalMask {
+  int x0 = 0, y0 = 0, w = 0, h = 0;
+  std::vector<uint8_t> covered;  // w * h, row-major, 0/1
+  int64_t pxCountAll = 0;        // covered pixels on the whole 3x canvas
+  int64_t pxCountInImage = 0;    // covered pixels inside the image
+  bool at(int x, int y) const {
+    const int lx = x - x0, ly = y - y0;
+    return lx >= 0 && ly >= 0 && lx < w && ly < h && covered[static_cast<size_t>(ly) * w + lx];
+  }
+};
+
+struct GroundTruth {
+  int width = 0, height = 0;
+  std::vector<float> depth;        // mm
+  std::vector<int32_t> instance;   // visible instance index or -1
+  std::vector<int16_t> part;       // model part hit (material lookup), -1 = none
+  std::vector<Vec3f> normal;       // camera space, zero where nothing was hit
+  std::vector<AmodalMask> amodal;  // per scene instance; empty mask for non-annotated ones
+  int64_t amodalRays = 0;          // rays the amodal pass traced (for the benchmark)
+  size_t index(int x, int y) const { return static_cast<size_t>(y) * width + x; }
+};
+
+struct GroundTruthOptions {
+  bool amodal = true;  // amodal masks of the instances marked `annotated`
+};
+
+// The primary pass alone (depth, visible ids, parts, normals): 4x4 ray packets, tiles in parallel.
+void tracePrimary(const EmbreeScene& es, GroundTruth& gt);
+// Amodal masks of the annotated instances: each instance's own BVH, traced only inside the
+// bounding rectangle of its projected box (clipped to the 3x canvas). The visible pixels of an
+// instance are always part of its amodal mask.
+void traceAmodal(const EmbreeScene& es, const GroundTruthOptions& options, GroundTruth& gt);
+
+GroundTruth renderGroundTruth(const EmbreeScene& es, const GroundTruthOptions& options = {});
+
+// Screen rectangle (image pixel coordinates, inclusive) bounding the projection of the model's
+// box under camFromModel, clipped to the 3x canvas; the whole canvas when part of the box is
+// behind the camera. Returns false when the box is entirely behind the camera.
+bool projectedRect(const Aabb3d& modelBox, const Rigid3d& camFromModel, const PinholeIntrinsics& k, int& x0, int& y0, int& x1, int& y1);
+
+}  // namespace binsynth

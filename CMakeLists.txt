@@ -21,7 +21,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off)
 find_package(embree 3.13 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(assimp REQUIRED)
-find_package(TinyGLTF REQUIRED)
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)  # header-only use, see assets/gltf_loader.cpp
 # Debian 12's OpenImageIOConfig.cmake names files of packages it does not depend on (opencv
 # headers, iconvert, Imath's Python module); locate the library directly instead.
 find_path(OIIO_INCLUDE_DIR OpenImageIO/imageio.h REQUIRED)

@@ -9,7 +9,7 @@ target_compile_definitions(binsynth_core PUBLIC
   BINSYNTH_SHARE_DIR="${BINSYNTH_SHARE_DIR}"
   BINSYNTH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(binsynth_core PUBLIC
-  embree TBB::tbb assimp::assimp TinyGLTF::TinyGLTF binsynth_oiio yaml-cpp
+  embree TBB::tbb assimp::assimp binsynth_oiio yaml-cpp
   Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt Threads::Threads
   ${BULLET_LIBRARIES})
 

@@ -35,7 +35,6 @@ static void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4&
   nxf.Inverse().Transpose();
   for (unsigned k = 0; k < node->mNumMeshes; ++k) {
     const aiMesh* am = scene->mMeshes[node->mMeshes[k]];
-    if (!(am->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;  // points/lines carry no surface
     Model::Part part;
     part.materialSlot = static_cast<int>(am->mMaterialIndex);
     TriangleMesh& mesh = part.mesh;
@@ -55,8 +54,8 @@ static void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4&
       for (unsigned i = 0; i < am->mNumVertices; ++i) mesh.uvs.emplace_back(am->mTextureCoords[0][i].x, am->mTextureCoords[0][i].y);
     for (unsigned f = 0; f < am->mNumFaces; ++f) {
       const aiFace& face = am->mFaces[f];
-      if (face.mNumIndices != 3) continue;  // lines/points mixed into a triangle mesh
-      mesh.triangles.push_back({face.mIndices[0], face.mIndices[1], face.mIndices[2]});
+      // Fan triangulation of polygons (CAD exports have convex faces); lines/points are skipped.
+      for (unsigned k = 2; k < face.mNumIndices; ++k) mesh.triangles.push_back({face.mIndices[0], face.mIndices[k - 1], face.mIndices[k]});
     }
     model.parts.push_back(std::move(part));
   }
@@ -65,9 +64,11 @@ static void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4&
 
 Model loadWithAssimp(const fs::path& file) {
   Assimp::Importer importer;
-  // No FindDegenerates/FindInvalidData: we detect and report those problems ourselves.
-  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_ValidateDataStructure |
-                         aiProcess_SortByPType;
+  // Only validation: FindDegenerates/FindInvalidData/JoinIdenticalVertices would hide broken
+  // input (JoinIdenticalVertices silently drops NaN vertices), and we report those problems
+  // ourselves. No Triangulate/SortByPType either: in Debian 12's assimp 5.2.5 they abort on
+  // PLYs with faces of the wrong size (ai_assert, bus error); we fan-triangulate instead.
+  const unsigned flags = aiProcess_ValidateDataStructure;
   const aiScene* scene = importer.ReadFile(file.string(), flags);
   if (!scene || !scene->mRootNode)
     throw InputError(file.string() + ": cannot read mesh: " + importer.GetErrorString());

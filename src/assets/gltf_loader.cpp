@@ -1,5 +1,12 @@
 #include "assets/gltf_loader.h"
 
+// tinygltf is header-only; Debian's prebuilt libtinygltf.so was compiled with options that
+// do not match its installed header (its FS callbacks come up unset and Model objects are
+// freed with a different layout), so the implementation is compiled here, from that header.
+// Images are not decoded by tinygltf (OpenImageIO reads them), hence no stb.
+#define TINYGLTF_IMPLEMENTATION
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
 #include <tiny_gltf.h>
 
 #include <cstring>

@@ -209,8 +209,9 @@ void traceAmodal(const EmbreeScene& es, const GroundTruthOptions& options, Groun
     traceInstanceAmodal(es, i, gt.amodal[i]);
   });
   // Visible pixels are covered by definition; forcing it keeps amodal >= visible exact even
-  // where the two passes' float rounding disagrees on a silhouette edge.
-  for (int y = 0; y < gt.height; ++y)
+  // where the two passes' float rounding disagrees on a silhouette edge (tests check that
+  // this never changes a pixel in practice).
+  for (int y = 0; y < gt.height && options.unionVisible; ++y)
     for (int x = 0; x < gt.width; ++x) {
       const int id = gt.instance[gt.index(x, y)];
       if (id < 0) continue;

@@ -38,7 +38,8 @@ struct GroundTruth {
 };
 
 struct GroundTruthOptions {
-  bool amodal = true;  // amodal masks of the instances marked `annotated`
+  bool amodal = true;        // amodal masks of the instances marked `annotated`
+  bool unionVisible = true;  // add each instance's visible pixels to its amodal mask (see traceAmodal)
 };
 
 // The primary pass alone (depth, visible ids, parts, normals): 4x4 ray packets, tiles in parallel.

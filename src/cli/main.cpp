@@ -28,8 +28,15 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::Success& e) {  // --version
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "binsynth: error: " << e.what() << " (see binsynth --help)\n";
+    return 2;
   }
   global.seedGiven = app.count("--seed") > 0;
 

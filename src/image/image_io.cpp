@@ -23,7 +23,9 @@ static void writeWith(const fs::path& file, const char* format, const Image<T>& 
     ImageSpec spec(img.width, img.height, img.channels, type);
     for (const auto& [k, v] : intAttrs) spec.attribute(k, v);
     if (compression) spec.attribute("compression", compression);
-    // No software/date metadata: the same pixels must give the same bytes.
+    // The same pixels must give the same bytes: OpenImageIO's EXR writer stamps the current
+    // time (capDate) unless DateTime is set, so it is set to a fixed, obviously synthetic value.
+    if (std::string(format) == "openexr") spec.attribute("DateTime", "1970:01:01 00:00:00");
     if (!out->open(tmp.string(), spec)) throw std::runtime_error("cannot write " + file.string() + ": " + out->geterror());
     if (!out->write_image(type, img.pixels.data())) throw std::runtime_error("writing " + file.string() + " failed (disk full?): " + out->geterror());
     if (!out->close()) throw std::runtime_error("closing " + file.string() + " failed (disk full?): " + out->geterror());

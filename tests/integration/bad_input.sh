@@ -1,0 +1,48 @@
+# Bad input: one clear error naming file/field, non-zero exit, nothing written.
+source "$(dirname "$0")/common.sh"
+cam='camera:
+  resolution: [32, 24]
+  intrinsics: {fx: 30, fy: 30, cx: 15.5, cy: 11.5}
+  pose: {look_at: {eye: [0, 0, 100], target: [0, 0, 0], up: [0, 1, 0]}}'
+box='  - {primitive: {type: box, size: [10, 10, 10]}}'
+check() {  # name, yaml, message fragment
+  printf '%s\n' "$2" > "$T/$1.yaml"
+  expect_error 2 "$3" -- "$BINSYNTH" render "$T/$1.yaml" --out "$T/out_$1"
+  [ ! -e "$T/out_$1" ] || fail "$1: output folder created although the input was rejected"
+}
+check malformed "$cam
+objects: [ {primitive: {type: box}" "malformed.yaml:"
+check unknown_key "$cam
+objects:
+$box
+extra: 1" "unknown key 'extra'"
+check missing_mesh "$cam
+objects:
+  - {mesh: nowhere.ply}" "nowhere.ply: mesh file not found"
+check unknown_material "$cam
+objects:
+  - {primitive: {type: box, size: [10, 10, 10]}, material: velvet}" "unknown material 'velvet'"
+check zero_size "camera:
+  resolution: [0, 24]
+  intrinsics: {fx: 30, fy: 30, cx: 15.5, cy: 11.5}
+  pose: {look_at: {eye: [0, 0, 100], target: [0, 0, 0], up: [0, 1, 0]}}
+objects:
+$box" "image size must be positive"
+check bad_fx "camera:
+  resolution: [32, 24]
+  intrinsics: {fx: -30, fy: 30, cx: 15.5, cy: 11.5}
+  pose: {look_at: {eye: [0, 0, 100], target: [0, 0, 0], up: [0, 1, 0]}}
+objects:
+$box" "bad_fx.yaml:3:20: camera.intrinsics.fx: must be > 0"
+printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 1 1\n2 2 2\n3 0 1 2\n' > "$T/flat.ply"
+check degenerate "$cam
+objects:
+  - {mesh: flat.ply}" "degenerate triangles"
+# A missing scene file and an unknown option are CLI errors too.
+expect_error 2 "nope.yaml" -- "$BINSYNTH" render "$T/nope.yaml" --out "$T/o"
+expect_error 2 "frobnicate" -- "$BINSYNTH" render "$T/unknown_key.yaml" --out "$T/o" --frobnicate
+expect_error 2 "threads" -- "$BINSYNTH" --threads -3 render "$T/unknown_key.yaml" --out "$T/o"
+[ ! -e "$T/o" ] || fail "output folder created by a rejected command"
+$BINSYNTH --help | grep -q render || fail "--help does not list render"
+$BINSYNTH render --help | grep -q -- "--out" || fail "render --help does not list --out"
+echo "bad input: ok"

@@ -1,1 +1,2 @@
-
+add_executable(bench_ground_truth bench_ground_truth.cpp)
+target_link_libraries(bench_ground_truth PRIVATE binsynth_core)

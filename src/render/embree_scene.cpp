@@ -66,6 +66,7 @@ EmbreeScene::EmbreeScene(const EmbreeDevice& device, const Scene& scene) : scene
   auto t0 = std::chrono::steady_clock::now();
   for (const auto& model : scene.models) {
     models_.push_back(buildModel(dev, *model));
+    bounds_.push_back(model->bounds());
     stats_.triangles += model->triangleCount();
   }
   stats_.bottomSeconds = secondsSince(t0);

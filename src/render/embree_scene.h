@@ -40,12 +40,14 @@ class EmbreeScene {
 
   RTCScene top() const { return top_; }
   RTCScene model(int modelIndex) const { return models_.at(modelIndex); }
+  const Aabb3d& modelBounds(int modelIndex) const { return bounds_.at(modelIndex); }  // computed once
   const Scene& scene() const { return scene_; }
   const EmbreeBuildStats& stats() const { return stats_; }
 
  private:
   const Scene& scene_;
   std::vector<RTCScene> models_;
+  std::vector<Aabb3d> bounds_;
   RTCScene top_ = nullptr;
   EmbreeBuildStats stats_;
 };

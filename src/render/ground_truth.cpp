@@ -145,19 +145,85 @@ bool projectedRect(const Aabb3d& box, const Rigid3d& camFromModel, const Pinhole
   return x0 <= x1 && y0 <= y1;
 }
 
-static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, AmodalMask& mask) {
+namespace {
+
+// Convex polygon (the hull of the projected box corners) in pixel coordinates.
+using Polygon2 = std::vector<Vec2d>;
+
+Polygon2 convexHull(std::vector<Vec2d> pts) {
+  std::sort(pts.begin(), pts.end(), [](const Vec2d& a, const Vec2d& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  auto cross = [](const Vec2d& o, const Vec2d& a, const Vec2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  Polygon2 h(2 * pts.size());
+  size_t k = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k > 1 ? k - 1 : k);
+  return h;
+}
+
+// x-extent of the polygon inside the horizontal band ya <= y <= yb (Sutherland-Hodgman clip).
+bool bandSpan(const Polygon2& poly, double ya, double yb, double& xmin, double& xmax) {
+  auto clip = [](const Polygon2& in, double y, bool keepAbove) {
+    Polygon2 out;
+    for (size_t i = 0; i < in.size(); ++i) {
+      const Vec2d& a = in[i];
+      const Vec2d& b = in[(i + 1) % in.size()];
+      const bool ina = keepAbove ? a.y() >= y : a.y() <= y, inb = keepAbove ? b.y() >= y : b.y() <= y;
+      if (ina) out.push_back(a);
+      if (ina != inb) {
+        const double t = (y - a.y()) / (b.y() - a.y());
+        out.emplace_back(a.x() + t * (b.x() - a.x()), y);
+      }
+    }
+    return out;
+  };
+  const Polygon2 band = clip(clip(poly, ya, true), yb, false);
+  if (band.empty()) return false;
+  xmin = std::numeric_limits<double>::infinity();
+  xmax = -xmin;
+  for (const Vec2d& p : band) xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x());
+  return true;
+}
+
+}  // namespace
+
+// `visibleIds` (the primary pass's instance map) lets pixels where the instance is visible
+// skip their ray: they are covered by definition. Null traces every pixel.
+static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, const GroundTruth* visibleIds, AmodalMask& mask) {
   const Scene& scene = es.scene();
   const Instance& inst = scene.instances[instIndex];
   const PinholeIntrinsics& k = scene.camera.intrinsics;
   const Rigid3d camFromModel = scene.camera.camFromWorld() * inst.worldFromModel;
+  const Aabb3d& box = es.modelBounds(inst.modelIndex);
   int x0, y0, x1, y1;
   mask = AmodalMask{};
-  if (!projectedRect(scene.models[inst.modelIndex]->bounds(), camFromModel, k, x0, y0, x1, y1)) return;
+  if (!projectedRect(box, camFromModel, k, x0, y0, x1, y1)) return;
   mask.x0 = x0;
   mask.y0 = y0;
   mask.w = x1 - x0 + 1;
   mask.h = y1 - y0 + 1;
   mask.covered.assign(static_cast<size_t>(mask.w) * mask.h, 0);
+  // When the whole box is in front of the camera its silhouette lies inside the convex hull of
+  // the projected corners: only 4x4 blocks overlapping that hull (plus a pixel) are traced.
+  Polygon2 hull;
+  bool useHull = true;
+  {
+    std::vector<Vec2d> pts;
+    for (int c = 0; c < 8; ++c) {
+      const Vec3d p = camFromModel * box.corner(c);
+      if (p.z() <= 1e-6) useHull = false;
+      else pts.push_back(k.project(p));
+    }
+    if (useHull) hull = convexHull(pts);
+  }
   // Rays in the model's own frame against its own BVH: nothing else can occlude.
   const Rigid3d modelFromCam = camFromModel.inverse(Eigen::Isometry);
   const Mat3d rot = modelFromCam.linear();
@@ -169,11 +235,29 @@ static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, AmodalMask
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   alignas(64) RTCRay16 ray;
   Valid16 valid;
+  int64_t traced = 0;
   for (int by = 0; by < mask.h; by += 4) {
-    for (int bx = 0; bx < mask.w; bx += 4) {
+    int bxStart = 0, bxEnd = mask.w;
+    if (useHull) {
+      double xmin, xmax;
+      const double ya = y0 + by - 1.0, yb = y0 + by + 4.0;  // the band's rows, a pixel of margin
+      if (!bandSpan(hull, ya, yb, xmin, xmax)) continue;
+      bxStart = std::max(0, (static_cast<int>(std::floor(xmin - 1.0)) - x0) / 4 * 4);
+      bxEnd = std::min(mask.w, static_cast<int>(std::ceil(xmax + 1.0)) - x0 + 1);
+    }
+    for (int bx = bxStart; bx < bxEnd; bx += 4) {
+      int active = 0;
       for (int j = 0; j < 16; ++j) {
         const int lx = bx + (j & 3), ly = by + (j >> 2);
         valid.v[j] = (lx < mask.w && ly < mask.h) ? -1 : 0;
+        if (valid.v[j] && visibleIds) {
+          const int x = x0 + lx, y = y0 + ly;
+          if (x >= 0 && y >= 0 && x < visibleIds->width && y < visibleIds->height && visibleIds->instance[visibleIds->index(x, y)] == instIndex) {
+            mask.covered[static_cast<size_t>(ly) * mask.w + lx] = 1;
+            valid.v[j] = 0;
+          }
+        }
+        active += valid.v[j] != 0;
         const Vec3d d = rot * k.camRayThrough(x0 + lx, y0 + ly);
         ray.org_x[j] = org[0];
         ray.org_y[j] = org[1];
@@ -188,6 +272,8 @@ static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, AmodalMask
         ray.id[j] = 0;
         ray.flags[j] = 0;
       }
+      if (active == 0) continue;
+      traced += active;
       rtcOccluded16(valid.v, blas, &ctx, &ray);
       for (int j = 0; j < 16; ++j) {
         if (!valid.v[j] || ray.tfar[j] != -std::numeric_limits<float>::infinity()) continue;
@@ -196,6 +282,7 @@ static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, AmodalMask
       }
     }
   }
+  mask.raysTraced = traced;
 }
 
 void traceAmodal(const EmbreeScene& es, const GroundTruthOptions& options, GroundTruth& gt) {
@@ -206,23 +293,11 @@ void traceAmodal(const EmbreeScene& es, const GroundTruthOptions& options, Groun
   tbb::parallel_for(0, n, [&](int i) {
     if (!scene.instances[i].annotated) return;
     setTracingFloatMode();
-    traceInstanceAmodal(es, i, gt.amodal[i]);
+    traceInstanceAmodal(es, i, options.unionVisible ? &gt : nullptr, gt.amodal[i]);
   });
-  // Visible pixels are covered by definition; forcing it keeps amodal >= visible exact even
-  // where the two passes' float rounding disagrees on a silhouette edge (tests check that
-  // this never changes a pixel in practice).
-  for (int y = 0; y < gt.height && options.unionVisible; ++y)
-    for (int x = 0; x < gt.width; ++x) {
-      const int id = gt.instance[gt.index(x, y)];
-      if (id < 0) continue;
-      AmodalMask& m = gt.amodal[id];
-      if (m.w == 0) continue;
-      const int lx = x - m.x0, ly = y - m.y0;
-      if (lx >= 0 && ly >= 0 && lx < m.w && ly < m.h) m.covered[static_cast<size_t>(ly) * m.w + lx] = 1;
-    }
   int64_t rays = 0;
   for (AmodalMask& m : gt.amodal) {
-    rays += static_cast<int64_t>(m.w) * m.h;
+    rays += m.raysTraced;
     m.pxCountAll = m.pxCountInImage = 0;
     for (int ly = 0; ly < m.h; ++ly)
       for (int lx = 0; lx < m.w; ++lx) {

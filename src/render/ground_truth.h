@@ -20,6 +20,7 @@ struct AmodalMask {
   std::vector<uint8_t> covered;  // w * h, row-major, 0/1
   int64_t pxCountAll = 0;        // covered pixels on the whole 3x canvas
   int64_t pxCountInImage = 0;    // covered pixels inside the image
+  int64_t raysTraced = 0;        // rays the amodal pass cast for it
   bool at(int x, int y) const {
     const int lx = x - x0, ly = y - y0;
     return lx >= 0 && ly >= 0 && lx < w && ly < h && covered[static_cast<size_t>(ly) * w + lx];
@@ -39,14 +40,16 @@ struct GroundTruth {
 
 struct GroundTruthOptions {
   bool amodal = true;        // amodal masks of the instances marked `annotated`
-  bool unionVisible = true;  // add each instance's visible pixels to its amodal mask (see traceAmodal)
+  // Take each instance's visible pixels as covered instead of tracing them again: faster, and
+  // amodal >= visible holds exactly even where two passes' float rounding could disagree on a
+  // silhouette edge. Off traces every pixel (tests use it to check the two passes agree).
+  bool unionVisible = true;
 };
 
 // The primary pass alone (depth, visible ids, parts, normals): 4x4 ray packets, tiles in parallel.
 void tracePrimary(const EmbreeScene& es, GroundTruth& gt);
 // Amodal masks of the annotated instances: each instance's own BVH, traced only inside the
-// bounding rectangle of its projected box (clipped to the 3x canvas). The visible pixels of an
-// instance are always part of its amodal mask.
+// convex hull of its projected box (clipped to the 3x canvas). Needs tracePrimary first.
 void traceAmodal(const EmbreeScene& es, const GroundTruthOptions& options, GroundTruth& gt);
 
 GroundTruth renderGroundTruth(const EmbreeScene& es, const GroundTruthOptions& options = {});

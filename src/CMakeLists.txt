@@ -11,7 +11,7 @@ target_compile_definitions(binsynth_core PUBLIC
 target_link_libraries(binsynth_core PUBLIC
   embree TBB::tbb assimp::assimp binsynth_oiio yaml-cpp
   Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt Threads::Threads
-  ${BULLET_LIBRARIES})
+  ${BULLET_LIBRARIES} ${BULLET_HACD})
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(binsynth ${CLI_SOURCES})

@@ -1,0 +1,159 @@
+#include "config/physics_config.h"
+
+#include <filesystem>
+
+#include "assets/model_loader.h"
+#include "config/pose_config.h"
+
+namespace binsynth {
+namespace fs = std::filesystem;
+
+static double positive(const YamlNode& n) {
+  const double v = n.asDouble();
+  if (!(v > 0)) n.fail("must be > 0");
+  return v;
+}
+static double nonNegative(const YamlNode& n) {
+  const double v = n.asDouble();
+  if (v < 0) n.fail("must be >= 0");
+  return v;
+}
+
+static std::shared_ptr<const Model> loadMeshKey(const YamlNode& node, const YamlNode& meshNode, const char* unitsKey) {
+  const fs::path path = (fs::path(node.file()).parent_path() / meshNode.asString()).lexically_normal();
+  ModelLoadOptions opts;
+  opts.units = defaultUnitFor(path);
+  if (auto u = node.optional(unitsKey)) {
+    try {
+      opts.units = parseLengthUnit(u->asString());
+    } catch (const std::invalid_argument& e) {
+      u->fail(e.what());
+    }
+  }
+  opts.dropDegenerate = node.getBool("repair", false);
+  try {
+    return std::make_shared<const Model>(loadModel(path, opts));
+  } catch (const InputError& e) {
+    meshNode.fail(e.what());
+  }
+}
+
+PartConfig parsePartConfig(const YamlNode& node) {
+  node.allowOnly({"mesh", "units", "repair", "collision", "collision_mesh", "friction", "restitution", "density", "material", "obj_id"},
+                 " for a part");
+  PartConfig p;
+  p.model = loadMeshKey(node, node["mesh"], "units");
+  if (auto c = node.optional("collision")) {
+    const std::string m = c->asString();
+    if (m == "auto") p.collision = CollisionMethod::Auto;
+    else if (m == "hull") p.collision = CollisionMethod::Hull;
+    else if (m == "decompose") p.collision = CollisionMethod::Decompose;
+    else c->fail("unknown collision method '" + m + "' (auto, hull, decompose)");
+  }
+  if (auto cm = node.optional("collision_mesh")) p.collisionMesh = loadMeshKey(node, *cm, "units");
+  if (auto v = node.optional("friction")) p.friction = nonNegative(*v);
+  if (auto v = node.optional("restitution")) {
+    p.restitution = nonNegative(*v);
+    if (p.restitution > 1) v->fail("restitution must be in [0, 1]");
+  }
+  if (auto v = node.optional("density")) p.density = positive(*v);
+  p.material = node.getString("material", p.material);
+  if (auto v = node.optional("obj_id")) {
+    p.objId = static_cast<int>(v->asInt());
+    if (p.objId < 1) v->fail("obj_id must be >= 1");
+  }
+  return p;
+}
+
+BinSpec parseBinSpec(const YamlNode& node, std::string* material) {
+  node.allowOnly({"inner_size", "wall", "friction", "restitution", "material"}, " for a bin");
+  BinSpec b;
+  const YamlNode sz = node["inner_size"];
+  const Vec3d s = parseVec3(sz);
+  if (!(s.minCoeff() > 0)) sz.fail("bin sizes must be > 0 (mm)");
+  b.innerSize = s;
+  if (auto v = node.optional("wall")) b.wall = positive(*v);
+  if (auto v = node.optional("friction")) b.friction = nonNegative(*v);
+  if (auto v = node.optional("restitution")) b.restitution = nonNegative(*v);
+  if (material) *material = node.getString("material", "blue_bin");
+  return b;
+}
+
+void parseDropSettings(const YamlNode* drop, const YamlNode* simulation, DropSpec& spec) {
+  if (drop) {
+    drop->allowOnly({"gap_mm", "wave_size"}, " for drop");
+    if (auto v = drop->optional("gap_mm")) spec.dropGap = nonNegative(*v);
+    if (auto v = drop->optional("wave_size")) {
+      spec.waveSize = static_cast<int>(v->asInt());
+      if (spec.waveSize < 0) v->fail("wave_size must be >= 0 (0 = one layer)");
+    }
+  }
+  if (simulation) {
+    const YamlNode& s = *simulation;
+    s.allowOnly({"time_step", "solver_iterations", "max_time", "wave_max_time", "margin_mm", "settle_speed_mm_s", "settle_angular_rad_s",
+                 "settle_hold_s", "linear_damping", "angular_damping", "max_speed_mm_s", "freeze"},
+                " for simulation");
+    SimulationParams& p = spec.sim;
+    if (auto v = s.optional("time_step")) {
+      p.timeStep = positive(*v);
+      if (p.timeStep > 1.0 / 60) v->fail("time_step above 1/60 s lets 2-4 cm parts tunnel; use 1/240 (default) to 1/60");
+    }
+    if (auto v = s.optional("solver_iterations")) {
+      p.solverIterations = static_cast<int>(v->asInt());
+      if (p.solverIterations < 1 || p.solverIterations > 1000) v->fail("solver_iterations must be in [1, 1000]");
+    }
+    if (auto v = s.optional("max_time")) p.maxTime = positive(*v);
+    if (auto v = s.optional("wave_max_time")) p.waveMaxTime = positive(*v);
+    if (auto v = s.optional("margin_mm")) {
+      p.margin = nonNegative(*v);
+      if (p.margin > 0.5) v->fail("collision margin above 0.5 mm leaves visible gaps between parts");
+    }
+    if (auto v = s.optional("settle_speed_mm_s")) p.settleSpeed = positive(*v);
+    if (auto v = s.optional("settle_angular_rad_s")) p.settleAngularSpeed = positive(*v);
+    if (auto v = s.optional("settle_hold_s")) p.settleHold = nonNegative(*v);
+    if (auto v = s.optional("linear_damping")) p.linearDamping = nonNegative(*v);
+    if (auto v = s.optional("angular_damping")) p.angularDamping = nonNegative(*v);
+    if (auto v = s.optional("max_speed_mm_s")) p.maxSpeed = positive(*v);
+    if (auto v = s.optional("freeze")) {
+      const std::string f = v->asString();
+      if (f == "none") p.freeze = FreezeMode::None;
+      else if (f == "buried") p.freeze = FreezeMode::Buried;
+      else if (f == "settled") p.freeze = FreezeMode::Settled;
+      else v->fail("unknown freeze mode '" + f + "' (none, buried, settled)");
+    }
+    if (p.linearDamping > 1 || p.angularDamping > 1) s.fail("damping values are fractions in [0, 1]");
+  }
+}
+
+DecompositionParams parseDecomposition(const YamlNode* node) {
+  DecompositionParams d;
+  if (!node) return d;
+  node->allowOnly({"concavity", "max_pieces", "max_vertices_per_hull"}, " for decomposition");
+  if (auto v = node->optional("concavity")) d.concavity = positive(*v);
+  if (auto v = node->optional("max_pieces")) {
+    d.maxPieces = static_cast<int>(v->asInt());
+    if (d.maxPieces < 1) v->fail("max_pieces must be >= 1");
+  }
+  if (auto v = node->optional("max_vertices_per_hull")) {
+    d.maxVerticesPerHull = static_cast<int>(v->asInt());
+    if (d.maxVerticesPerHull < 8) v->fail("max_vertices_per_hull must be >= 8");
+  }
+  return d;
+}
+
+std::pair<int, int> parseCountRange(const YamlNode& node) {
+  int lo, hi;
+  if (node.isSequence()) {
+    const auto v = node.asDoubles(2);
+    lo = static_cast<int>(v[0]);
+    hi = static_cast<int>(v[1]);
+    if (v[0] != lo || v[1] != hi) node.fail("counts must be whole numbers");
+  } else {
+    lo = hi = static_cast<int>(node.asInt());
+  }
+  if (lo < 1) node.fail("count must be >= 1");
+  if (lo > hi) node.fail("count range [min, max] has min > max");
+  return {lo, hi};
+}
+
+}  // namespace binsynth

@@ -1,0 +1,44 @@
+#include "jobs/pile_scene.h"
+
+#include "assets/primitives.h"
+
+namespace binsynth {
+
+Scene buildPileScene(const PartConfig& part, const BinSpec& bin, const std::vector<Rigid3d>& worldFromModel,
+                     const PileSceneMaterials& materials, const PinholeCamera& camera) {
+  Scene s;
+  s.camera = camera;
+  const int partMat = s.addMaterial(materials.part);
+  const int binMat = s.addMaterial(materials.bin);
+  const int floorMat = s.addMaterial(materials.floor);
+  auto primitive = [](TriangleMesh mesh, const char* name) {
+    Model m;
+    m.source = std::string("primitive:") + name;
+    m.parts.push_back({std::move(mesh), -1});
+    return std::make_shared<const Model>(std::move(m));
+  };
+  s.models.push_back(primitive(makeBin(bin.innerSize, bin.wall), "bin"));
+  s.models.push_back(primitive(makePlane(20 * bin.innerSize.x(), 20 * bin.innerSize.y()), "plane"));
+  s.models.push_back(part.model);
+  s.addInstance("bin", 0, Rigid3d::Identity(), binMat).annotated = false;
+  Rigid3d floorPose = Rigid3d::Identity();
+  floorPose.translation().z() = -bin.wall;
+  s.addInstance("floor", 1, floorPose, floorMat).annotated = false;
+  for (size_t i = 0; i < worldFromModel.size(); ++i) s.addInstance("part" + std::to_string(i), 2, worldFromModel[i], partMat, part.objId);
+  return s;
+}
+
+PinholeCamera overheadCamera(const BinSpec& bin, int width, int height, double heightMm) {
+  PinholeCamera c;
+  c.intrinsics.width = width;
+  c.intrinsics.height = height;
+  const double wall = 2 * bin.wall;
+  const double f = std::min(width * heightMm / (bin.innerSize.x() + wall), height * heightMm / (bin.innerSize.y() + wall));
+  c.intrinsics.fx = c.intrinsics.fy = f;
+  c.intrinsics.cx = (width - 1) / 2.0;
+  c.intrinsics.cy = (height - 1) / 2.0;
+  c.worldFromCam = worldFromCamLookAt(Vec3d(0, 0, heightMm), Vec3d::Zero(), Vec3d(0, 1, 0));
+  return c;
+}
+
+}  // namespace binsynth

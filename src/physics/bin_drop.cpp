@@ -1,0 +1,347 @@
+#include "physics/bin_drop.h"
+
+#include <Eigen/Eigenvalues>
+#include <btBulletDynamicsCommon.h>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <memory>
+#include <set>
+
+#include "core/error.h"
+#include "core/rng.h"
+#include "physics/bin_boxes.h"
+#include "physics/penetration.h"
+
+namespace binsynth {
+
+namespace {
+
+constexpr double kUnitPerMm = 0.1;  // Bullet units are cm
+constexpr double kGravity = 9810.0 * kUnitPerMm;
+
+btVector3 toBt(const Vec3d& v) { return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z())); }
+
+// The part's rigid-body frame: principal axes at the centre of mass (uniform density over the
+// convex pieces). bodyFromModel maps model (mm) coordinates into it.
+struct PartBody {
+  Rigid3d modelFromBody = Rigid3d::Identity();
+  double mass = 0;          // g
+  Vec3d inertia;            // g cm^2, principal
+  double radius = 0;        // mm, bounding sphere about the body origin
+  double minHalfExtent = 0; // mm
+};
+
+PartBody principalFrame(const CollisionGeometry& g, double density) {
+  double volume = 0;
+  Vec3d com = Vec3d::Zero();
+  Mat3d second = Mat3d::Zero();  // integral of x x^T dV, mm^5
+  for (const auto& piece : g.pieces) {
+    const HullMass m = hullMassProperties(piece.points);
+    volume += m.volume;
+    com += m.volume * m.centroid;
+    second += m.secondMoment;
+  }
+  PartBody pb;
+  com /= volume;
+  const Mat3d covariance = second - volume * com * com.transpose();
+  const Mat3d inertiaTensor = covariance.trace() * Mat3d::Identity() - covariance;  // mm^5 per unit density
+  Eigen::SelfAdjointEigenSolver<Mat3d> eig(inertiaTensor);
+  Mat3d axes = eig.eigenvectors();
+  if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
+  pb.modelFromBody.linear() = axes;
+  pb.modelFromBody.translation() = com;
+  const double densityPerMm3 = density * 1e-3;  // g/mm^3
+  pb.mass = densityPerMm3 * volume;
+  pb.inertia = eig.eigenvalues() * densityPerMm3 * kUnitPerMm * kUnitPerMm;  // g cm^2
+  const Rigid3d bodyFromModel = pb.modelFromBody.inverse(Eigen::Isometry);
+  Vec3d lo = Vec3d::Constant(1e300), hi = -lo;
+  for (const auto& piece : g.pieces)
+    for (const auto& p : piece.points) {
+      const Vec3d q = bodyFromModel * p;
+      pb.radius = std::max(pb.radius, q.norm());
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+  pb.minHalfExtent = 0.5 * (hi - lo).minCoeff();
+  return pb;
+}
+
+Rigid3d fromBt(const btTransform& t) {
+  Rigid3d x = Rigid3d::Identity();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) x.linear()(i, j) = t.getBasis()[i][j];
+  x.translation() = Vec3d(t.getOrigin().x(), t.getOrigin().y(), t.getOrigin().z()) / kUnitPerMm;
+  // Re-orthonormalise the float basis.
+  const Eigen::Quaterniond q(x.linear());
+  x.linear() = q.normalized().toRotationMatrix();
+  return x;
+}
+
+Eigen::Quaterniond randomRotation(Rng& rng) {
+  const double u1 = rng.uniform(), u2 = 2 * M_PI * rng.uniform(), u3 = 2 * M_PI * rng.uniform();
+  return Eigen::Quaterniond(std::sqrt(u1) * std::cos(u3), std::sqrt(1 - u1) * std::sin(u2), std::sqrt(1 - u1) * std::cos(u2),
+                            std::sqrt(u1) * std::sin(u3));
+}
+
+// Owns the Bullet world; destruction order matters to Bullet.
+struct World {
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+  std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btMotionState>> motions;
+  std::vector<std::unique_ptr<btRigidBody>> bodies;
+  ~World() {
+    for (auto& b : bodies) world.removeRigidBody(b.get());
+  }
+};
+
+}  // namespace
+
+int binCapacity(const PartPhysics& part, const BinSpec& bin) {
+  double v = 0;
+  for (const auto& p : part.geometry.pieces) v += p.volume;
+  return v > 0 ? static_cast<int>(0.35 * bin.innerSize.prod() / v) : 0;
+}
+
+DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec& spec) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const SimulationParams& sim = spec.sim;
+  if (part.geometry.pieces.empty()) throw InputError("the part has no collision geometry");
+  const PartBody pb = principalFrame(part.geometry, part.density);
+  const double cell = 2 * pb.radius + 1.0;  // spawn spacing: bounding spheres never overlap
+  const int nx = static_cast<int>(std::floor(bin.innerSize.x() / cell)), ny = static_cast<int>(std::floor(bin.innerSize.y() / cell));
+  if (nx < 1 || ny < 1)
+    throw InputError(fmt::format("the part (bounding sphere {:.1f} mm across) is larger than the bin's inner size {:.0f} x {:.0f} mm",
+                                 2 * pb.radius, bin.innerSize.x(), bin.innerSize.y()));
+  const int capacity = binCapacity(part, bin);
+  if (spec.count > capacity)
+    throw InputError(fmt::format("{} parts do not fit in a {:.0f} x {:.0f} x {:.0f} mm bin (about {} fit); lower the count or enlarge the bin",
+                                 spec.count, bin.innerSize.x(), bin.innerSize.y(), bin.innerSize.z(), capacity));
+
+  World w;
+  w.world.setGravity(btVector3(0, 0, btScalar(-kGravity)));
+  w.world.getSolverInfo().m_numIterations = sim.solverIterations;
+  const double margin = sim.margin * kUnitPerMm;
+
+  // Static bin: boxes keep their margin inside, so the walls are exact.
+  auto binShape = std::make_unique<btCompoundShape>();
+  for (const BoxPiece& b : binBoxes(bin)) {
+    auto box = std::make_unique<btBoxShape>(toBt(b.halfExtents * kUnitPerMm));
+    box->setMargin(btScalar(margin));
+    box->initializePolyhedralFeatures();
+    btTransform t;
+    t.setIdentity();
+    t.setOrigin(toBt(b.center * kUnitPerMm));
+    binShape->addChildShape(t, box.get());
+    w.shapes.push_back(std::move(box));
+  }
+  {
+    btRigidBody::btRigidBodyConstructionInfo ci(0, nullptr, binShape.get());
+    ci.m_friction = btScalar(bin.friction);
+    ci.m_restitution = btScalar(bin.restitution);
+    auto body = std::make_unique<btRigidBody>(ci);
+    w.world.addRigidBody(body.get());
+    w.bodies.push_back(std::move(body));
+    w.shapes.push_back(std::move(binShape));
+  }
+
+  // One shared part shape: convex pieces in the body (principal) frame, cm.
+  auto partShape = std::make_unique<btCompoundShape>();
+  const Rigid3d bodyFromModel = pb.modelFromBody.inverse(Eigen::Isometry);
+  for (const auto& piece : part.geometry.pieces) {
+    auto hull = std::make_unique<btConvexHullShape>();
+    for (const auto& p : piece.points) hull->addPoint(toBt((bodyFromModel * p) * kUnitPerMm), false);
+    hull->recalcLocalAabb();
+    hull->setMargin(btScalar(margin));
+    // Polyhedral contact clipping: a face resting on a face gets a full contact manifold in one
+    // step instead of one GJK point per step, which is what makes flat parts rock and never rest.
+    hull->initializePolyhedralFeatures();
+    btTransform t;
+    t.setIdentity();
+    partShape->addChildShape(t, hull.get());
+    w.shapes.push_back(std::move(hull));
+  }
+  btCompoundShape* sharedPart = partShape.get();
+  w.shapes.push_back(std::move(partShape));
+  const btVector3 inertia = toBt(pb.inertia);
+
+  Rng rng(spec.seed);
+  DropResult result;
+  std::vector<btRigidBody*> parts;
+  const int waveSize = spec.waveSize > 0 ? spec.waveSize : nx * ny;
+  const double dt = sim.timeStep;
+  const double maxSpeed = sim.maxSpeed * kUnitPerMm;
+  const double stillLin = sim.settleSpeed * kUnitPerMm;
+
+  auto pileTop = [&]() {
+    double top = 0;
+    for (btRigidBody* b : parts) {
+      btVector3 lo, hi;
+      b->getAabb(lo, hi);
+      top = std::max(top, double(hi.z()) / kUnitPerMm);
+    }
+    return top;
+  };
+  // Settled = over a whole window of settleHold seconds no part moved farther than
+  // settleSpeed * window nor turned more than settleAngularSpeed * window. Judging displacement
+  // over a window, not per-step velocities, ignores one-step contact spikes that move nothing.
+  std::vector<btTransform> windowStart;
+  auto snapshot = [&]() {
+    windowStart.resize(parts.size());
+    for (size_t i = 0; i < parts.size(); ++i) windowStart[i] = parts[i]->getWorldTransform();
+  };
+  auto stillSince = [&](size_t i, double window) {
+    const btTransform& a = windowStart[i];
+    const btTransform& b = parts[i]->getWorldTransform();
+    return (b.getOrigin() - a.getOrigin()).length() <= stillLin * window &&
+           a.getRotation().angleShortestPath(b.getRotation()) <= sim.settleAngularSpeed * window;
+  };
+  double windowT = 0;
+  // Steps until a still window, or the time limit; true if settled.
+  auto settle = [&](double limit) {
+    double t = 0;
+    windowT = 0;
+    snapshot();
+    while (t < limit && result.simulatedSeconds < sim.maxTime) {
+      w.world.stepSimulation(btScalar(dt), 1, btScalar(dt));
+      ++result.steps;
+      t += dt;
+      windowT += dt;
+      result.simulatedSeconds += dt;
+      for (btRigidBody* b : parts) {
+        const btVector3 v = b->getLinearVelocity();
+        if (v.length() > maxSpeed) b->setLinearVelocity(v * btScalar(maxSpeed / v.length()));
+      }
+      if (windowT >= sim.settleHold - 1e-9) {
+        bool still = true;
+        for (size_t i = 0; i < parts.size() && still; ++i) still = stillSince(i, windowT);
+        if (still) return true;
+        snapshot();
+        windowT = 0;
+      }
+    }
+    return false;
+  };
+
+  // Before a new wave, parts of the earlier waves that are buried, or (FreezeMode::Settled) at
+  // rest, become static: a buried part cannot move in a real pile either, and a settled one is
+  // held by friction against a 4 mm drop. This takes them out of the solver and its islands, so
+  // each wave costs what a wave costs, not what the whole pile costs. Parts in a deep contact
+  // stay dynamic until the solver has pushed them apart.
+  std::vector<bool> frozen;
+  auto freezeParts = [&]() {
+    if (sim.freeze == FreezeMode::None) return;
+    const double top = pileTop();
+    // A part still in a deep contact (the solver has not pushed it out yet) must stay dynamic:
+    // freezing it would freeze the overlap.
+    std::set<const btCollisionObject*> deepContact;
+    for (int m = 0; m < w.dispatcher.getNumManifolds(); ++m) {
+      const btPersistentManifold* man = w.dispatcher.getManifoldByIndexInternal(m);
+      for (int c = 0; c < man->getNumContacts(); ++c)
+        if (man->getContactPoint(c).getDistance() < -0.5 * margin) {
+          deepContact.insert(man->getBody0());
+          deepContact.insert(man->getBody1());
+        }
+    }
+    for (size_t i = 0; i < parts.size(); ++i) {
+      btRigidBody* b = parts[i];
+      if (frozen[i]) continue;
+      btVector3 lo, hi;
+      b->getAabb(lo, hi);
+      const bool buried = double(hi.z()) / kUnitPerMm <= top - 2 * pb.radius;
+      const bool still = result.settled || (windowT > 0 && stillSince(i, windowT));
+      if (!(buried || (sim.freeze == FreezeMode::Settled && still))) continue;
+      if (deepContact.count(b)) continue;
+      w.world.removeRigidBody(b);
+      b->setMassProps(0, btVector3(0, 0, 0));
+      b->setLinearVelocity(btVector3(0, 0, 0));
+      b->setAngularVelocity(btVector3(0, 0, 0));
+      b->setCollisionFlags(b->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+      w.world.addRigidBody(b);
+      frozen[i] = true;
+    }
+  };
+
+  int spawned = 0;
+  while (spawned < spec.count) {
+    if (result.waves > 0) freezeParts();
+    const int n = std::min(waveSize, spec.count - spawned);
+    // Grid cells in random order; as many layers as the wave needs.
+    std::vector<int> cells(nx * ny);
+    for (int i = 0; i < nx * ny; ++i) cells[i] = i;
+    for (int i = nx * ny - 1; i > 0; --i) std::swap(cells[i], cells[rng.uniformInt(0, i)]);
+    const double z0 = pileTop() + spec.dropGap + pb.radius;
+    const double slackX = (bin.innerSize.x() - nx * cell) / nx, slackY = (bin.innerSize.y() - ny * cell) / ny;
+    for (int k = 0; k < n; ++k) {
+      const int layer = k / (nx * ny), c = cells[k % (nx * ny)];
+      const int ix = c % nx, iy = c / nx;
+      const Vec3d pos(-bin.innerSize.x() / 2 + (ix + 0.5) * (cell + slackX) + rng.uniform(-0.5, 0.5) * slackX,
+                      -bin.innerSize.y() / 2 + (iy + 0.5) * (cell + slackY) + rng.uniform(-0.5, 0.5) * slackY, z0 + layer * cell);
+      const Eigen::Quaterniond q = randomRotation(rng);
+      btTransform start(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())), toBt(pos * kUnitPerMm));
+      auto motion = std::make_unique<btDefaultMotionState>(start);
+      btRigidBody::btRigidBodyConstructionInfo ci(btScalar(pb.mass), motion.get(), sharedPart, inertia);
+      ci.m_friction = btScalar(part.friction);
+      ci.m_rollingFriction = btScalar(0.0);
+      ci.m_restitution = btScalar(part.restitution);
+      ci.m_linearDamping = btScalar(sim.linearDamping);
+      ci.m_angularDamping = btScalar(sim.angularDamping);
+      ci.m_linearSleepingThreshold = btScalar(stillLin);
+      ci.m_angularSleepingThreshold = btScalar(sim.settleAngularSpeed);
+      auto body = std::make_unique<btRigidBody>(ci);
+      // CCD for thin parts: a sphere inside the part sweeps each step's motion.
+      body->setCcdMotionThreshold(btScalar(pb.minHalfExtent * kUnitPerMm));
+      body->setCcdSweptSphereRadius(btScalar(0.8 * pb.minHalfExtent * kUnitPerMm));
+      w.world.addRigidBody(body.get());
+      parts.push_back(body.get());
+      frozen.push_back(false);
+      w.motions.push_back(std::move(motion));
+      w.bodies.push_back(std::move(body));
+    }
+    spawned += n;
+    ++result.waves;
+    result.settled = settle(sim.waveMaxTime);
+    if (result.simulatedSeconds >= sim.maxTime) break;
+  }
+  if (!result.settled && result.simulatedSeconds < sim.maxTime) result.settled = settle(sim.maxTime - result.simulatedSeconds);
+
+  // Report and remove what did not end up as a resting part inside the bin.
+  const Rigid3d modelFromBodyInv = bodyFromModel;
+  for (int i = 0; i < static_cast<int>(parts.size()); ++i) {
+    btRigidBody* b = parts[i];
+    const btTransform t = b->getWorldTransform();
+    const Vec3d c = Vec3d(t.getOrigin().x(), t.getOrigin().y(), t.getOrigin().z()) / kUnitPerMm;
+    std::string reason;
+    if (!c.allFinite()) reason = "non-finite pose";
+    else if (c.z() < 0) reason = "below the floor";
+    else if (std::abs(c.x()) > bin.innerSize.x() / 2 || std::abs(c.y()) > bin.innerSize.y() / 2) reason = "outside the bin";
+    else if (!result.settled && windowT > 0 && !stillSince(i, windowT))  // judged over the last (partial) window
+      reason = "still moving";
+    if (!reason.empty()) {
+      result.removed.push_back({i, reason});
+      continue;
+    }
+    result.worldFromModel.push_back(fromBt(t) * modelFromBodyInv);
+    result.spawnIndex.push_back(i);
+  }
+  const PenetrationReport pen = measurePenetration(part.geometry, result.worldFromModel, bin);
+  result.maxPenetrationParts = pen.maxPartPart;
+  result.maxPenetrationBin = pen.maxPartBin;
+  if (pen.worstBinPart >= 0) {
+    const Vec3d c = result.worldFromModel[pen.worstBinPart].translation();
+    spdlog::debug("deepest part-bin overlap {:.3f} mm: part {} at ({:.1f}, {:.1f}, {:.1f}) against bin box {}, frozen {}", pen.maxPartBin,
+                  pen.worstBinPart, c.x(), c.y(), c.z(), pen.worstBinBox, int(frozen[result.spawnIndex[pen.worstBinPart]]));
+  }
+  result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return result;
+}
+
+}  // namespace binsynth

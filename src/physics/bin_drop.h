@@ -1,0 +1,80 @@
+#pragma once
+// Drops N copies of a part into a static bin with Bullet until they settle, in waves just
+// above the current pile. Knows nothing about rendering: it returns poses.
+//
+// Units: Bullet runs in centimetres (1 unit = 10 mm). In metres 2-4 cm parts sit in Bullet's
+// default tolerances (0.04 units margin, 0.8 units/s sleeping thresholds) and piles jitter; in
+// cm the solver's tolerances are proportionate. Gravity, margins (0.2 mm), CCD radii and settle
+// thresholds are converted from mm accordingly. See docs/physics.md for every choice.
+#include <string>
+#include <vector>
+
+#include "core/math.h"
+#include "physics/collision_geometry.h"
+
+namespace binsynth {
+
+struct BinSpec {
+  Vec3d innerSize{300, 200, 100};  // mm; floor top at z = 0, centred on the origin
+  double wall = 8;                 // mm
+  double friction = 0.6;
+  double restitution = 0.05;
+};
+
+struct PartPhysics {
+  CollisionGeometry geometry;
+  double friction = 0.5;
+  double restitution = 0.05;
+  double density = 1.05;  // g/cm^3 (ABS)
+};
+
+enum class FreezeMode { None, Buried, Settled };
+
+struct SimulationParams {
+  double timeStep = 1.0 / 240.0;   // s
+  int solverIterations = 20;
+  double maxTime = 20.0;           // s simulated, over all waves
+  double waveMaxTime = 1.0;        // s simulated per wave before the next wave is spawned anyway
+  double margin = 0.2;             // mm, collision margin (hulls are inflated by it)
+  double settleSpeed = 5.0;        // mm/s: "still" below this linear speed ...
+  double settleAngularSpeed = 0.2; // rad/s ... and this angular speed
+  double settleHold = 0.25;        // s: the window over which every part must stay still
+  double linearDamping = 0.6;      // fraction of velocity lost per second (Bullet damping)
+  double angularDamping = 0.8;
+  double maxSpeed = 1500.0;        // mm/s cap: no part can be ejected at tunnelling speed
+  FreezeMode freeze = FreezeMode::Settled;  // what becomes static before each new wave (see bin_drop.cpp)
+};
+
+struct DropSpec {
+  int count = 30;
+  int waveSize = 0;           // 0 = one layer of the spawn grid
+  double dropGap = 4.0;       // mm between the pile top (or floor) and the lowest spawned part
+  uint64_t seed = 1;          // stream for spawn positions and orientations
+  SimulationParams sim;
+};
+
+struct RemovedPart {
+  int spawnIndex = 0;
+  std::string reason;  // "outside the bin", "below the floor", "still moving", "non-finite pose"
+};
+
+struct DropResult {
+  std::vector<Rigid3d> worldFromModel;  // settled parts (mm), in spawn order of the kept parts
+  std::vector<int> spawnIndex;          // spawn index of each kept part
+  std::vector<RemovedPart> removed;
+  bool settled = false;                 // the last settle test passed before maxTime
+  int waves = 0;
+  int64_t steps = 0;
+  double simulatedSeconds = 0;
+  double wallSeconds = 0;
+  double maxPenetrationParts = 0;       // mm, measured independently (GJK/EPA), see penetration.h
+  double maxPenetrationBin = 0;         // mm
+};
+
+// Throws InputError for impossible requests (part larger than the bin, more parts than fit).
+DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec& spec);
+
+// Upper estimate of how many parts fit in the bin (random loose packing, 35% of the volume).
+int binCapacity(const PartPhysics& part, const BinSpec& bin);
+
+}  // namespace binsynth

@@ -1,0 +1,92 @@
+#include "physics/penetration.h"
+
+#include <BulletCollision/CollisionShapes/btBoxShape.h>
+#include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpa2.h>
+
+#include <memory>
+
+#include "physics/bin_boxes.h"
+
+namespace binsynth {
+
+static btTransform toBt(const Rigid3d& x) {
+  btMatrix3x3 r;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r[i][j] = static_cast<btScalar>(x.linear()(i, j));
+  return btTransform(r, btVector3(btScalar(x.translation().x()), btScalar(x.translation().y()), btScalar(x.translation().z())));
+}
+
+static double overlap(const btConvexShape* a, const btTransform& ta, const btConvexShape* b, const btTransform& tb) {
+  btGjkEpaSolver2::sResults res;
+  const btVector3 guess = tb.getOrigin() - ta.getOrigin();
+  if (!btGjkEpaSolver2::SignedDistance(a, ta, b, tb, guess, res)) return 0.0;  // EPA failed: treated as touching
+  return res.distance < 0 ? -double(res.distance) : 0.0;
+}
+
+PenetrationReport measurePenetration(const CollisionGeometry& geometry, const std::vector<Rigid3d>& worldFromModel, const BinSpec& bin) {
+  // Measurement shapes in mm with zero margin: the true hull surfaces.
+  std::vector<std::unique_ptr<btConvexHullShape>> hulls;
+  std::vector<Vec3d> centers;
+  std::vector<double> radii;
+  double partRadius = 0;
+  for (const auto& piece : geometry.pieces) {
+    auto h = std::make_unique<btConvexHullShape>();
+    Vec3d c = Vec3d::Zero();
+    for (const auto& p : piece.points) c += p;
+    c /= double(piece.points.size());
+    double r = 0;
+    for (const auto& p : piece.points) {
+      h->addPoint(btVector3(btScalar(p.x()), btScalar(p.y()), btScalar(p.z())), false);
+      r = std::max(r, (p - c).norm());
+      partRadius = std::max(partRadius, p.norm());
+    }
+    h->recalcLocalAabb();
+    h->setMargin(0);
+    hulls.push_back(std::move(h));
+    centers.push_back(c);
+    radii.push_back(r);
+  }
+  std::vector<std::unique_ptr<btBoxShape>> boxes;
+  std::vector<btTransform> boxTr;
+  for (const BoxPiece& b : binBoxes(bin)) {
+    auto s = std::make_unique<btBoxShape>(btVector3(btScalar(b.halfExtents.x()), btScalar(b.halfExtents.y()), btScalar(b.halfExtents.z())));
+    s->setMargin(0);
+    boxes.push_back(std::move(s));
+    boxTr.emplace_back(btMatrix3x3::getIdentity(), btVector3(btScalar(b.center.x()), btScalar(b.center.y()), btScalar(b.center.z())));
+  }
+  PenetrationReport rep;
+  const size_t n = worldFromModel.size();
+  std::vector<btTransform> tr(n);
+  for (size_t i = 0; i < n; ++i) tr[i] = toBt(worldFromModel[i]);
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = i + 1; j < n; ++j) {
+      if ((worldFromModel[i].translation() - worldFromModel[j].translation()).norm() > 2 * partRadius) continue;
+      for (size_t a = 0; a < hulls.size(); ++a)
+        for (size_t b = 0; b < hulls.size(); ++b) {
+          const Vec3d ca = worldFromModel[i] * centers[a], cb = worldFromModel[j] * centers[b];
+          if ((ca - cb).norm() > radii[a] + radii[b]) continue;
+          ++rep.pairsTested;
+          const double d = overlap(hulls[a].get(), tr[i], hulls[b].get(), tr[j]);
+          if (d > rep.maxPartPart) {
+            rep.maxPartPart = d;
+            rep.worstPartA = int(i);
+            rep.worstPartB = int(j);
+          }
+        }
+    }
+    for (size_t a = 0; a < hulls.size(); ++a)
+      for (size_t b = 0; b < boxes.size(); ++b) {
+        ++rep.pairsTested;
+        const double d = overlap(hulls[a].get(), tr[i], boxes[b].get(), boxTr[b]);
+        if (d > rep.maxPartBin) {
+          rep.maxPartBin = d;
+          rep.worstBinPart = int(i);
+          rep.worstBinBox = int(b);
+        }
+      }
+  }
+  return rep;
+}
+
+}  // namespace binsynth

@@ -1,2 +1,4 @@
 add_executable(bench_ground_truth bench_ground_truth.cpp)
 target_link_libraries(bench_ground_truth PRIVATE binsynth_core)
+add_executable(bench_physics bench_physics.cpp)
+target_link_libraries(bench_physics PRIVATE binsynth_core)

@@ -332,14 +332,30 @@ DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec
     result.worldFromModel.push_back(fromBt(t) * modelFromBodyInv);
     result.spawnIndex.push_back(i);
   }
-  const PenetrationReport pen = measurePenetration(part.geometry, result.worldFromModel, bin);
+  // Interpenetration beyond the limit (measured independently of the solver) is never written:
+  // the offending part (the later-spawned one of a pair) is removed and reported.
+  {
+    const PenetrationReport first = measurePenetration(part.geometry, result.worldFromModel, bin, sim.maxPenetration);
+    std::vector<bool> drop(result.worldFromModel.size(), false);
+    for (size_t i = 0; i < first.partBin.size(); ++i) drop[i] = first.partBin[i] > sim.maxPenetration;
+    for (const auto& [i, j, d] : first.overlaps)
+      if (!drop[i] && !drop[j]) drop[j] = true;
+    std::vector<Rigid3d> keptPoses;
+    std::vector<int> keptIndex;
+    for (size_t i = 0; i < drop.size(); ++i) {
+      if (drop[i]) {
+        result.removed.push_back({result.spawnIndex[i], fmt::format("interpenetrating (over {:.2f} mm)", sim.maxPenetration)});
+        continue;
+      }
+      keptPoses.push_back(result.worldFromModel[i]);
+      keptIndex.push_back(result.spawnIndex[i]);
+    }
+    result.worldFromModel.swap(keptPoses);
+    result.spawnIndex.swap(keptIndex);
+  }
+  const PenetrationReport pen = measurePenetration(part.geometry, result.worldFromModel, bin, sim.maxPenetration);
   result.maxPenetrationParts = pen.maxPartPart;
   result.maxPenetrationBin = pen.maxPartBin;
-  if (pen.worstBinPart >= 0) {
-    const Vec3d c = result.worldFromModel[pen.worstBinPart].translation();
-    spdlog::debug("deepest part-bin overlap {:.3f} mm: part {} at ({:.1f}, {:.1f}, {:.1f}) against bin box {}, frozen {}", pen.maxPartBin,
-                  pen.worstBinPart, c.x(), c.y(), c.z(), pen.worstBinBox, int(frozen[result.spawnIndex[pen.worstBinPart]]));
-  }
   result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;
 }

@@ -42,6 +42,7 @@ struct SimulationParams {
   double linearDamping = 0.6;      // fraction of velocity lost per second (Bullet damping)
   double angularDamping = 0.8;
   double maxSpeed = 1500.0;        // mm/s cap: no part can be ejected at tunnelling speed
+  double maxPenetration = 0.5;     // mm: parts overlapping more than this are removed and reported
   FreezeMode freeze = FreezeMode::Settled;  // what becomes static before each new wave (see bin_drop.cpp)
 };
 

@@ -24,7 +24,8 @@ static double overlap(const btConvexShape* a, const btTransform& ta, const btCon
   return res.distance < 0 ? -double(res.distance) : 0.0;
 }
 
-PenetrationReport measurePenetration(const CollisionGeometry& geometry, const std::vector<Rigid3d>& worldFromModel, const BinSpec& bin) {
+PenetrationReport measurePenetration(const CollisionGeometry& geometry, const std::vector<Rigid3d>& worldFromModel, const BinSpec& bin,
+                                     double reportAbove) {
   // Measurement shapes in mm with zero margin: the true hull surfaces.
   std::vector<std::unique_ptr<btConvexHullShape>> hulls;
   std::vector<Vec3d> centers;
@@ -57,6 +58,7 @@ PenetrationReport measurePenetration(const CollisionGeometry& geometry, const st
   }
   PenetrationReport rep;
   const size_t n = worldFromModel.size();
+  rep.partBin.assign(n, 0.0);
   std::vector<btTransform> tr(n);
   for (size_t i = 0; i < n; ++i) tr[i] = toBt(worldFromModel[i]);
   for (size_t i = 0; i < n; ++i) {
@@ -68,6 +70,7 @@ PenetrationReport measurePenetration(const CollisionGeometry& geometry, const st
           if ((ca - cb).norm() > radii[a] + radii[b]) continue;
           ++rep.pairsTested;
           const double d = overlap(hulls[a].get(), tr[i], hulls[b].get(), tr[j]);
+          if (d > reportAbove) rep.overlaps.emplace_back(int(i), int(j), d);
           if (d > rep.maxPartPart) {
             rep.maxPartPart = d;
             rep.worstPartA = int(i);
@@ -79,6 +82,7 @@ PenetrationReport measurePenetration(const CollisionGeometry& geometry, const st
       for (size_t b = 0; b < boxes.size(); ++b) {
         ++rep.pairsTested;
         const double d = overlap(hulls[a].get(), tr[i], boxes[b].get(), boxTr[b]);
+        rep.partBin[i] = std::max(rep.partBin[i], d);
         if (d > rep.maxPartBin) {
           rep.maxPartBin = d;
           rep.worstBinPart = int(i);

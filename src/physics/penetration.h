@@ -1,6 +1,7 @@
 #pragma once
 // Interpenetration measured from poses alone, independently of Bullet's solver state: signed
 // distances (GJK, then EPA for overlaps) between every pair of convex pieces with margin 0.
+#include <tuple>
 #include <vector>
 
 #include "physics/bin_drop.h"
@@ -13,8 +14,11 @@ struct PenetrationReport {
   int worstPartA = -1, worstPartB = -1;  // indices into worldFromModel of the deepest part-part overlap
   int worstBinPart = -1, worstBinBox = -1; // and of the deepest part-bin overlap (box 0 = floor, 1-4 = walls)
   int pairsTested = 0;
+  std::vector<double> partBin;                        // per part: deepest overlap with the bin, mm
+  std::vector<std::tuple<int, int, double>> overlaps; // part pairs (i < j) overlapping by more than `reportAbove`
 };
 
-PenetrationReport measurePenetration(const CollisionGeometry& geometry, const std::vector<Rigid3d>& worldFromModel, const BinSpec& bin);
+PenetrationReport measurePenetration(const CollisionGeometry& geometry, const std::vector<Rigid3d>& worldFromModel, const BinSpec& bin,
+                                     double reportAbove = 0.5);
 
 }  // namespace binsynth

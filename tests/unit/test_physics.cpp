@@ -1,0 +1,172 @@
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "assets/model_loader.h"
+#include "assets/primitives.h"
+#include "core/error.h"
+#include "physics/bin_drop.h"
+#include "physics/penetration.h"
+
+namespace binsynth {
+
+namespace {
+Model boxModel(const Vec3d& size) {
+  Model m;
+  m.source = "box";
+  m.parts.push_back({makeBox(size), -1});
+  return m;
+}
+
+const Model& channel() {
+  static const Model m = loadModel(std::filesystem::path(BINSYNTH_TEST_DATA) / "../scenes/models/channel.ply", {});
+  return m;
+}
+
+PartPhysics channelPhysics() {
+  PartPhysics p;
+  p.geometry = buildCollisionGeometry(channel(), CollisionMethod::Auto, {}, {});
+  return p;
+}
+
+void expectPlausible(const DropResult& r, const BinSpec& bin, int count) {
+  EXPECT_EQ(static_cast<int>(r.worldFromModel.size()), count) << "removed: " << r.removed.size();
+  EXPECT_TRUE(r.settled);
+  for (const Rigid3d& x : r.worldFromModel) {
+    ASSERT_TRUE(x.matrix().allFinite());
+    const Vec3d t = x.translation();
+    EXPECT_LE(std::abs(t.x()), bin.innerSize.x() / 2);
+    EXPECT_LE(std::abs(t.y()), bin.innerSize.y() / 2);
+    EXPECT_GE(t.z(), 0.0);
+    EXPECT_NEAR(x.linear().determinant(), 1.0, 1e-9);
+  }
+  EXPECT_LE(r.maxPenetrationParts, 0.5);
+  EXPECT_LE(r.maxPenetrationBin, 0.5);
+}
+}  // namespace
+
+TEST(Physics, NonConvexSamplePartIsDecomposed) {
+  const PartPhysics p = channelPhysics();
+  EXPECT_EQ(p.geometry.method, "decomposition");
+  EXPECT_GE(p.geometry.pieces.size(), 2u);
+  double v = 0;
+  for (const auto& piece : p.geometry.pieces) v += piece.volume;
+  // The pieces cover the part without the hull's filled-in notch.
+  EXPECT_LT(v, p.geometry.hullVolume * 0.99);
+  EXPECT_GT(v, p.geometry.meshVolume * 0.98);
+}
+
+TEST(Physics, CubeComesToRestFlatAtHalfItsSize) {
+  PartPhysics p;
+  p.geometry = buildCollisionGeometry(boxModel({20, 20, 20}), CollisionMethod::Auto, {}, {});
+  ASSERT_EQ(p.geometry.method, "hull");
+  BinSpec bin;
+  bin.innerSize = {100, 100, 60};
+  DropSpec spec;
+  spec.count = 1;
+  spec.dropGap = 15;
+  const DropResult r = dropParts(p, bin, spec);
+  ASSERT_EQ(r.worldFromModel.size(), 1u);
+  const Rigid3d& x = r.worldFromModel[0];
+  // Rests on the floor: centre at half the size plus at most the collision margin.
+  EXPECT_NEAR(x.translation().z(), 10.0 + spec.sim.margin / 2, spec.sim.margin / 2 + 0.05);
+  // Flat: one of its axes is vertical.
+  const double vertical = (x.linear().transpose() * Vec3d::UnitZ()).cwiseAbs().maxCoeff();
+  EXPECT_GT(vertical, std::cos(1.0 * M_PI / 180));
+  EXPECT_TRUE(r.settled);
+}
+
+TEST(Physics, ThirtyAndThreeHundredPartsSettleInsideWithoutPenetration) {
+  const PartPhysics p = channelPhysics();
+  BinSpec bin;
+  bin.innerSize = {400, 300, 120};
+  for (int count : {30, 300}) {
+    DropSpec spec;
+    spec.count = count;
+    spec.seed = 11;
+    const DropResult r = dropParts(p, bin, spec);
+    expectPlausible(r, bin, count);
+    // Re-measured here from the poses alone.
+    const PenetrationReport rep = measurePenetration(p.geometry, r.worldFromModel, bin);
+    EXPECT_LE(rep.maxPartPart, 0.5);
+    EXPECT_GT(rep.pairsTested, count);
+  }
+}
+
+TEST(Physics, SameSeedSamePosesDifferentSeedDifferentPile) {
+  const PartPhysics p = channelPhysics();
+  BinSpec bin;
+  bin.innerSize = {200, 150, 80};
+  DropSpec spec;
+  spec.count = 30;
+  spec.seed = 5;
+  const DropResult a = dropParts(p, bin, spec), b = dropParts(p, bin, spec);
+  ASSERT_EQ(a.worldFromModel.size(), b.worldFromModel.size());
+  for (size_t i = 0; i < a.worldFromModel.size(); ++i) EXPECT_EQ(a.worldFromModel[i].matrix(), b.worldFromModel[i].matrix()) << i;
+  spec.seed = 6;
+  const DropResult c = dropParts(p, bin, spec);
+  double diff = 0;
+  for (size_t i = 0; i < std::min(a.worldFromModel.size(), c.worldFromModel.size()); ++i)
+    diff += (a.worldFromModel[i].translation() - c.worldFromModel[i].translation()).norm();
+  EXPECT_GT(diff, 100.0);
+}
+
+TEST(Physics, ImpossibleRequestsAreClearErrors) {
+  const PartPhysics p = channelPhysics();
+  BinSpec tiny;
+  tiny.innerSize = {20, 20, 50};
+  DropSpec spec;
+  spec.count = 1;
+  try {
+    dropParts(p, tiny, spec);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("larger than the bin"), std::string::npos) << e.what();
+  }
+  BinSpec small;
+  small.innerSize = {100, 100, 30};
+  spec.count = 1000;
+  try {
+    dropParts(p, small, spec);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("do not fit"), std::string::npos) << e.what();
+  }
+  // An open surface has no volume: physics refuses it.
+  Model plane;
+  plane.source = "plane";
+  plane.parts.push_back({makePlane(10, 10), -1});
+  EXPECT_THROW(buildCollisionGeometry(plane, CollisionMethod::Auto, {}, {}), InputError);
+}
+
+TEST(Physics, TimeLimitEndsEvenAnUnsettledDrop) {
+  const PartPhysics p = channelPhysics();
+  BinSpec bin;
+  bin.innerSize = {200, 150, 80};
+  DropSpec spec;
+  spec.count = 20;
+  spec.sim.maxTime = 0.05;  // far too short to settle
+  const DropResult r = dropParts(p, bin, spec);
+  EXPECT_FALSE(r.settled);
+  EXPECT_LE(r.simulatedSeconds, 0.05 + spec.sim.timeStep);
+  // Parts still falling are reported, never silently kept.
+  EXPECT_EQ(r.worldFromModel.size() + r.removed.size(), 20u);
+  EXPECT_FALSE(r.removed.empty());
+  for (const auto& rm : r.removed) EXPECT_FALSE(rm.reason.empty());
+}
+
+TEST(Physics, DecompositionCacheIsUsedSecondTime) {
+  const auto dir = std::filesystem::temp_directory_path() / ("binsynth_cache_test_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  const CollisionGeometry a = buildCollisionGeometry(channel(), CollisionMethod::Decompose, {}, dir);
+  const CollisionGeometry b = buildCollisionGeometry(channel(), CollisionMethod::Decompose, {}, dir);
+  EXPECT_FALSE(a.fromCache);
+  EXPECT_TRUE(b.fromCache);
+  ASSERT_EQ(a.pieces.size(), b.pieces.size());
+  for (size_t i = 0; i < a.pieces.size(); ++i) EXPECT_EQ(a.pieces[i].points, b.pieces[i].points);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace binsynth

@@ -105,7 +105,7 @@ Command addDropCommand(CLI::App& app, const GlobalOptions& global) {
     j["removed"] = json::array();
     for (const auto& r : res.removed) j["removed"].push_back({{"spawn_index", r.spawnIndex}, {"reason", r.reason}});
     j["stats"] = {{"waves", res.waves}, {"steps", res.steps}, {"simulated_seconds", res.simulatedSeconds},
-                  {"wall_seconds", res.wallSeconds}, {"settled", res.settled},
+                  {"settled", res.settled},  // no wall time here: the file must be byte-identical run to run
                   {"max_penetration_part_part_mm", res.maxPenetrationParts}, {"max_penetration_part_bin_mm", res.maxPenetrationBin},
                   {"collision_method", phys.geometry.method}, {"collision_pieces", phys.geometry.pieces.size()}};
     if (!args->noRender) {

@@ -28,5 +28,5 @@ objects:
     obj_id: 2
     pose: {t: [40, -30, 4.5], euler_xyz_deg: [0, 0, 70]}
 lights:
-  - {type: rect, position: [0, 0, 600], target: [0, 0, 0], size: [300, 300], intensity: 20}
+  - {type: rect, position: [0, 0, 600], target: [0, 0, 0], size: [300, 300], intensity: 6}
   - {type: environment, color: [1, 1, 1], intensity: 0.3}

@@ -1,5 +1,7 @@
 #include "assets/primitives.h"
 
+#include <cmath>
+
 namespace binsynth {
 
 TriangleMesh makeBox(const Vec3d& size, const Vec3d& center) {
@@ -59,6 +61,28 @@ TriangleMesh makeBin(const Vec3d& inner, double wall) {
   appendMesh(m, makeBox({wall, oy, inner.z()}, {(inner.x() + wall) / 2, 0, hz}));
   appendMesh(m, makeBox({inner.x(), wall, inner.z()}, {0, -(inner.y() + wall) / 2, hz}));
   appendMesh(m, makeBox({inner.x(), wall, inner.z()}, {0, (inner.y() + wall) / 2, hz}));
+  return m;
+}
+
+TriangleMesh makeSphere(double radius, int rings, int segments) {
+  TriangleMesh m;
+  for (int r = 0; r <= rings; ++r) {
+    const double theta = M_PI * r / rings;
+    for (int s = 0; s <= segments; ++s) {
+      const double phi = 2 * M_PI * s / segments;
+      const Vec3d n(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+      m.positions.push_back((radius * n).cast<float>());
+      m.normals.push_back(n.cast<float>());
+      m.uvs.emplace_back(float(s) / segments, 1.0f - float(r) / rings);
+    }
+  }
+  const uint32_t row = static_cast<uint32_t>(segments + 1);
+  for (int r = 0; r < rings; ++r)
+    for (int s = 0; s < segments; ++s) {
+      const uint32_t a = r * row + s, b = a + row, c = b + 1, d = a + 1;
+      if (r > 0) m.triangles.push_back({a, b, d});             // no zero-area triangles at the poles
+      if (r < rings - 1) m.triangles.push_back({d, b, c});
+    }
   return m;
 }
 

@@ -12,5 +12,7 @@ TriangleMesh makePlane(double sizeX, double sizeY);
 TriangleMesh makeBin(const Vec3d& innerSize, double wall);
 
 void appendMesh(TriangleMesh& dst, const TriangleMesh& src);
+// UV sphere of the given radius, smooth normals; rings x segments quads.
+TriangleMesh makeSphere(double radius, int rings = 32, int segments = 64);
 
 }  // namespace binsynth

@@ -15,6 +15,10 @@
 #include "render/embree_scene.h"
 #include "render/ground_truth.h"
 #include "render/preview_shading.h"
+#include "core/rng.h"
+#include "render/light_set.h"
+#include "render/path_tracer.h"
+#include "render/texture.h"
 #include "dataset/render_output.h"
 
 namespace binsynth {
@@ -24,7 +28,10 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
   struct Args {
     std::string scene, out, materials;
     double depthScale = 0.1;
-    bool noAmodal = false;
+    bool noAmodal = false, preview = false;
+    int spp = 0;
+    double exposure = 0;
+    bool exposureGiven = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("render", "Render one scene file: RGB plus depth, masks, normals and gt.json");
@@ -33,26 +40,40 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--materials", args->materials, "Extra folder of material presets (searched before the shipped ones)");
   sub->add_option("--depth-scale", args->depthScale, "mm per unit of the 16-bit depth PNG")->check(CLI::PositiveNumber);
   sub->add_flag("--no-amodal", args->noAmodal, "Skip the amodal (full) masks");
+  sub->add_flag("--preview", args->preview, "Headlight preview shading instead of the path tracer");
+  sub->add_option("--spp", args->spp, "Samples per pixel (overrides the scene's render.spp)")->check(CLI::Range(1, 1 << 20));
+  sub->add_option("--exposure", args->exposure, "Exposure in stops (overrides render.exposure)");
 
+  sub->get_option("--exposure")->each([args](const std::string&) { args->exposureGiven = true; });
   auto run = [args, &global]() -> int {
     SceneFileOptions opts;
     if (!args->materials.empty()) opts.materialDirs.push_back(args->materials);
     opts.materialDirs.push_back(defaultMaterialsDir());
     // Everything that can fail on bad input happens before the first file is written.
-    const Scene scene = loadSceneFile(args->scene, opts);
+    PathTracerSettings pts;
+    const Scene scene = loadSceneFile(args->scene, opts, &pts);
+    if (args->spp > 0) pts.spp = args->spp;
+    if (args->exposureGiven) pts.exposure = args->exposure;
+    pts.seed = deriveSeed(global.seedGiven ? global.seed : 0, 0, "render");
+    const LightSet lights(scene.lights);
+    const TextureCache textures(scene);
     const auto t0 = std::chrono::steady_clock::now();
     EmbreeDevice device;
     EmbreeScene es(device, scene);
     GroundTruthOptions gto;
     gto.amodal = !args->noAmodal;
     const GroundTruth gt = renderGroundTruth(es, gto);
-    const ImageF rgb = shadePreview(scene, gt);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    spdlog::info("rendered {}x{}, {} instances, {} triangles in {:.3f} s", gt.width, gt.height, scene.instances.size(),
-                 es.stats().triangles, seconds);
+    const double gtSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    PathTracerStats stats;
+    const ImageF rgb = args->preview ? shadePreview(scene, gt) : renderPathTraced(es, lights, textures, pts, &stats);
+    if (args->preview)
+      spdlog::info("ground truth and preview {}x{}, {} instances, {} triangles in {:.3f} s", gt.width, gt.height, scene.instances.size(),
+                   es.stats().triangles, gtSeconds);
+    else
+      spdlog::info("ground truth in {:.3f} s; path traced {}x{} at {} spp in {:.3f} s ({:.2f} Mrays/s)", gtSeconds, gt.width, gt.height,
+                   pts.spp, stats.seconds, stats.rays / std::max(1e-9, stats.seconds) / 1e6);
     writeRenderOutput(args->out, scene, gt, rgb, args->depthScale, !args->noAmodal);
     spdlog::info("wrote {}", args->out);
-    (void)global;
     return 0;
   };
   return {sub, run};

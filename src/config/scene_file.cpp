@@ -5,6 +5,7 @@
 #include "config/camera_config.h"
 #include "config/light_config.h"
 #include "config/pose_config.h"
+#include "config/render_config.h"
 #include "core/error.h"
 
 namespace binsynth {
@@ -132,10 +133,10 @@ void ObjectLoader::addObject(const YamlNode& obj) {
   }
 }
 
-Scene loadSceneFile(const fs::path& file, const SceneFileOptions& options) {
+Scene loadSceneFile(const fs::path& file, const SceneFileOptions& options, PathTracerSettings* render) {
   const YamlNode root = YamlNode::loadFile(file);
   root.expectMap();
-  root.allowOnly({"camera", "materials", "objects", "lights"});
+  root.allowOnly({"camera", "materials", "objects", "lights", "render"});
   Scene scene;
   scene.camera = parseCamera(root["camera"]);
   std::vector<fs::path> dirs = {fs::path(file).parent_path() / "materials"};
@@ -149,7 +150,16 @@ Scene loadSceneFile(const fs::path& file, const SceneFileOptions& options) {
   for (size_t i = 0; i < objects.size(); ++i) loader.addObject(objects.at(i));
   if (auto lights = root.optional("lights")) {
     lights->expectSequence();
-    for (size_t i = 0; i < lights->size(); ++i) scene.lights.push_back(parseLight(lights->at(i)));
+    int environments = 0;
+    for (size_t i = 0; i < lights->size(); ++i) {
+      scene.lights.push_back(parseLight(lights->at(i)));
+      if (scene.lights.back().type == LightType::Environment && ++environments > 1)
+        lights->at(i).fail("only one environment light per scene");
+    }
+  }
+  if (auto r = root.optional("render")) {
+    const PathTracerSettings parsed = parseRenderSettings(*r);
+    if (render) *render = parsed;
   }
   return scene;
 }

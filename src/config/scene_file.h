@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "config/material_library.h"
+#include "render/path_tracer.h"
 #include "scene/scene.h"
 
 namespace binsynth {
@@ -12,7 +13,8 @@ struct SceneFileOptions {
   std::vector<std::filesystem::path> materialDirs;  // searched after the scene's own materials:
 };
 
-Scene loadSceneFile(const std::filesystem::path& file, const SceneFileOptions& options);
+// `render` (optional) receives the file's `render:` settings for the path tracer.
+Scene loadSceneFile(const std::filesystem::path& file, const SceneFileOptions& options, PathTracerSettings* render = nullptr);
 
 // Loads the objects of an `objects:` list into `scene` (shared by the scene, drop and
 // codebook configs). Meshes are cached by (path, units, repair) so copies are instanced.

@@ -28,6 +28,7 @@ void writeRenderOutput(const fs::path& dir, const Scene& scene, const GroundTrut
   std::error_code ec;
   fs::remove(dir / "gt.json", ec);
   writePng(dir / "rgb.png", toSrgb8(rgbLinear));
+  writeExr(dir / "rgb.exr", rgbLinear);
   writeExr(dir / "depth.exr", depthImage(gt));
   writePng16(dir / "depth.png", encodeDepth16(gt, depthScale));
   writeExr(dir / "normals.exr", normalImage(gt));

@@ -1,0 +1,34 @@
+#include "config/render_config.h"
+
+namespace binsynth {
+
+static int boundedInt(const YamlNode& n, int lo, int hi) {
+  const int64_t v = n.asInt();
+  if (v < lo || v > hi) n.fail("must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<int>(v);
+}
+
+PathTracerSettings parseRenderSettings(const YamlNode& node, PathTracerSettings s) {
+  node.allowOnly({"spp", "max_bounces", "diffuse_bounces", "glossy_bounces", "roulette_depth", "filter", "filter_width", "exposure"},
+                 " for render");
+  if (auto v = node.optional("spp")) s.spp = boundedInt(*v, 1, 1 << 20);
+  if (auto v = node.optional("max_bounces")) s.maxBounces = boundedInt(*v, 0, 1024);
+  if (auto v = node.optional("diffuse_bounces")) s.maxDiffuseBounces = boundedInt(*v, 0, 1024);
+  if (auto v = node.optional("glossy_bounces")) s.maxGlossyBounces = boundedInt(*v, 0, 1024);
+  if (auto v = node.optional("roulette_depth")) s.rouletteDepth = boundedInt(*v, 1, 1024);
+  if (auto v = node.optional("filter")) {
+    const std::string f = v->asString();
+    if (f == "box") s.filter = PixelFilter::Box;
+    else if (f == "gaussian") s.filter = PixelFilter::Gaussian;
+    else if (f == "blackman_harris") s.filter = PixelFilter::BlackmanHarris;
+    else v->fail("unknown filter '" + f + "' (blackman_harris, gaussian, box)");
+  }
+  if (auto v = node.optional("filter_width")) {
+    s.filterWidth = v->asDouble();
+    if (!(s.filterWidth > 0 && s.filterWidth <= 8)) v->fail("filter_width must be in (0, 8] pixels");
+  }
+  if (auto v = node.optional("exposure")) s.exposure = v->asDouble();
+  return s;
+}
+
+}  // namespace binsynth

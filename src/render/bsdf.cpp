@@ -1,0 +1,136 @@
+#include "render/bsdf.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/sampling.h"
+
+namespace binsynth {
+
+double dielectricFresnel(double cosThetaI, double eta) {
+  cosThetaI = std::clamp(cosThetaI, 0.0, 1.0);
+  const double sin2T = (1 - cosThetaI * cosThetaI) / (eta * eta);
+  if (sin2T >= 1) return 1.0;
+  const double cosT = std::sqrt(1 - sin2T);
+  const double rs = (cosThetaI - eta * cosT) / (cosThetaI + eta * cosT);
+  const double rp = (eta * cosThetaI - cosT) / (eta * cosThetaI + cosT);
+  return 0.5 * (rs * rs + rp * rp);
+}
+
+PrincipledBsdf::PrincipledBsdf(const Vec3d& baseColor, double roughness, double metallic, double ior, double specular)
+    : diffuse_(baseColor * (1 - metallic)),
+      f0_(baseColor),
+      alpha_(std::max(1e-3, roughness * roughness)),
+      metallic_(metallic),
+      ior_(ior),
+      specular_(specular) {}
+
+Vec3d PrincipledBsdf::fresnel(double c) const {
+  const double dielectric = specular_ * dielectricFresnel(c, ior_);
+  const double m = std::pow(1 - std::clamp(c, 0.0, 1.0), 5.0);
+  const Vec3d metal = f0_ + (Vec3d::Ones() - f0_) * m;
+  return (1 - metallic_) * Vec3d::Constant(dielectric) + metallic_ * metal;
+}
+
+double PrincipledBsdf::ggxD(const Vec3d& h) const {
+  if (h.z() <= 0) return 0;
+  const double a2 = alpha_ * alpha_, c2 = h.z() * h.z();
+  const double d = c2 * (a2 - 1) + 1;
+  return a2 / (kPi * d * d);
+}
+
+static double lambda(const Vec3d& v, double alpha) {
+  const double c2 = v.z() * v.z();
+  if (c2 <= 0) return 1e30;
+  const double t2 = (1 - c2) / c2;
+  return 0.5 * (-1 + std::sqrt(1 + alpha * alpha * t2));
+}
+
+double PrincipledBsdf::smithG1(const Vec3d& v) const { return 1.0 / (1.0 + lambda(v, alpha_)); }
+
+double PrincipledBsdf::specularProbability(const Vec3d& wo) const {
+  // Proportional to the lobes' albedo estimates, clamped so that neither starves.
+  const double fs = luminance(fresnel(wo.z()));
+  const double fd = luminance(diffuse_) * (1 - fs);
+  if (fd <= 0) return 1.0;  // metals: specular only
+  if (fs <= 0) return 0.0;  // specular = 0: Lambert only
+  return std::clamp(fs / (fs + fd), 0.1, 0.9);
+}
+
+Vec3d PrincipledBsdf::eval(const Vec3d& wo, const Vec3d& wi, Lobes lobes) const {
+  if (wo.z() <= 0 || wi.z() <= 0) return Vec3d::Zero();
+  Vec3d f = Vec3d::Zero();
+  if (lobes.glossy) {
+    const Vec3d h = (wo + wi).normalized();
+    const double G = 1.0 / (1.0 + lambda(wo, alpha_) + lambda(wi, alpha_));  // height-correlated
+    f += fresnel(wi.dot(h)) * (ggxD(h) * G / (4 * wo.z() * wi.z()));
+  }
+  if (lobes.diffuse) {
+    // The diffuse base receives what the specular layer does not reflect on the way in and out
+    // (a cheap, reciprocal energy split).
+    const double kd = (1 - luminance(fresnel(wi.z()))) * (1 - luminance(fresnel(wo.z())));
+    f += diffuse_ * (kd / kPi);
+  }
+  return f;
+}
+
+Vec3d PrincipledBsdf::sampleVisibleNormal(const Vec3d& wo, const Vec2d& u) const {
+  // Stretch, sample the projected hemisphere, unstretch (Heitz 2018, "Sampling the GGX
+  // distribution of visible normals").
+  const Vec3d vh = Vec3d(alpha_ * wo.x(), alpha_ * wo.y(), wo.z()).normalized();
+  const double lensq = vh.x() * vh.x() + vh.y() * vh.y();
+  const Vec3d t1 = lensq > 0 ? Vec3d(-vh.y(), vh.x(), 0) / std::sqrt(lensq) : Vec3d(1, 0, 0);
+  const Vec3d t2 = vh.cross(t1);
+  const double r = std::sqrt(u.x()), phi = 2 * kPi * u.y();
+  const double p1 = r * std::cos(phi);
+  double p2 = r * std::sin(phi);
+  const double s = 0.5 * (1 + vh.z());
+  p2 = (1 - s) * std::sqrt(std::max(0.0, 1 - p1 * p1)) + s * p2;
+  const Vec3d nh = p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0, 1 - p1 * p1 - p2 * p2)) * vh;
+  return Vec3d(alpha_ * nh.x(), alpha_ * nh.y(), std::max(1e-9, nh.z())).normalized();
+}
+
+double PrincipledBsdf::visibleNormalPdf(const Vec3d& wo, const Vec3d& h) const {
+  if (wo.z() <= 0) return 0;
+  return smithG1(wo) * std::max(0.0, wo.dot(h)) * ggxD(h) / wo.z();
+}
+
+// Probability of picking the glossy lobe among the allowed ones.
+static double glossyPick(double ps, PrincipledBsdf::Lobes lobes) {
+  if (!lobes.glossy) return 0;
+  if (!lobes.diffuse) return 1;
+  return ps;
+}
+
+double PrincipledBsdf::pdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes) const {
+  if (wo.z() <= 0 || wi.z() <= 0 || !lobes.any()) return 0;
+  const double pg = glossyPick(specularProbability(wo), lobes);
+  double p = 0;
+  if (pg > 0) {
+    const Vec3d h = (wo + wi).normalized();
+    p += pg * visibleNormalPdf(wo, h) / (4 * wo.dot(h));
+  }
+  if (pg < 1) p += (1 - pg) * wi.z() / kPi;
+  return p;
+}
+
+BsdfSample PrincipledBsdf::sample(const Vec3d& wo, double uLobe, const Vec2d& u, Lobes lobes) const {
+  BsdfSample s;
+  if (wo.z() <= 0 || !lobes.any()) return s;
+  const double pg = glossyPick(specularProbability(wo), lobes);
+  if (uLobe < pg) {
+    const Vec3d h = sampleVisibleNormal(wo, u);
+    s.wi = 2 * wo.dot(h) * h - wo;
+    s.lobe = Lobe::Glossy;
+  } else {
+    s.wi = sampleCosineHemisphere(u);
+    s.lobe = Lobe::Diffuse;
+  }
+  if (s.wi.z() <= 0) return BsdfSample{};
+  s.pdf = pdf(wo, s.wi, lobes);
+  s.f = eval(wo, s.wi, lobes);
+  if (!(s.pdf > 0)) return BsdfSample{};
+  return s;
+}
+
+}  // namespace binsynth

@@ -1,0 +1,55 @@
+#pragma once
+// The principled subset: a Lambert base (base colour x (1 - metallic)) under a GGX microfacet
+// specular lobe (Smith height-correlated masking-shadowing, visible-normal sampling). Dielectric
+// specular uses the exact dielectric Fresnel of the IOR (scaled by `specular`); metals use
+// Schlick's Fresnel towards the base colour. All vectors in the local shading frame (z = n).
+#include "assets/material.h"
+#include "core/math.h"
+
+namespace binsynth {
+
+enum class Lobe { None, Diffuse, Glossy };
+
+struct BsdfSample {
+  Vec3d wi;
+  Vec3d f;        // BSDF value (not multiplied by the cosine)
+  double pdf = 0; // solid angle, of the whole mixture (used for MIS)
+  Lobe lobe = Lobe::None;
+};
+
+// A lobe mask restricts the BSDF to some lobes (per-lobe bounce limits): eval, pdf and sample
+// then describe the restricted BSDF, sampled only among the allowed lobes.
+struct BsdfLobes {
+  bool diffuse = true, glossy = true;
+  bool any() const { return diffuse || glossy; }
+};
+
+class PrincipledBsdf {
+ public:
+  PrincipledBsdf(const Vec3d& baseColor, double roughness, double metallic, double ior, double specular);
+
+  using Lobes = BsdfLobes;
+  Vec3d eval(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const;
+  double pdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const;
+  // uLobe picks the lobe, u the direction.
+  BsdfSample sample(const Vec3d& wo, double uLobe, const Vec2d& u, Lobes lobes = {}) const;
+
+  // Pieces, exposed for tests.
+  double ggxD(const Vec3d& h) const;
+  double smithG1(const Vec3d& v) const;
+  double alpha() const { return alpha_; }
+  Vec3d fresnel(double cosThetaI) const;
+  double specularProbability(const Vec3d& wo) const;
+  Vec3d sampleVisibleNormal(const Vec3d& wo, const Vec2d& u) const;  // Heitz 2018
+  double visibleNormalPdf(const Vec3d& wo, const Vec3d& h) const;    // density of h, not of wi
+
+ private:
+  Vec3d diffuse_;
+  Vec3d f0_;
+  double alpha_;
+  double metallic_, ior_, specular_;
+};
+
+double dielectricFresnel(double cosThetaI, double eta);
+
+}  // namespace binsynth

@@ -1,0 +1,160 @@
+#include "render/light_set.h"
+
+#include <cmath>
+#include <limits>
+
+#include "render/sampling.h"
+
+namespace binsynth {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double spotFalloff(const Light& l, const Vec3d& fromLight) {
+  const double c = fromLight.dot(l.direction);
+  const double cosOuter = std::cos(l.spotAngleDeg * kPi / 180), cosInner = std::cos((l.spotAngleDeg - l.spotFalloffDeg) * kPi / 180);
+  if (c <= cosOuter) return 0;
+  if (c >= cosInner) return 1;
+  const double t = (c - cosOuter) / (cosInner - cosOuter);
+  return t * t * (3 - 2 * t);
+}
+
+bool raySphere(const Vec3d& o, const Vec3d& d, const Vec3d& c, double r, double& t) {
+  const Vec3d oc = o - c;
+  const double b = oc.dot(d), cc = oc.squaredNorm() - r * r, disc = b * b - cc;
+  if (disc < 0) return false;
+  const double s = std::sqrt(disc);
+  t = -b - s;
+  if (t <= 0) t = -b + s;
+  return t > 0;
+}
+}  // namespace
+
+LightSet::LightSet(const std::vector<Light>& lights) : lights_(lights) {
+  for (size_t i = 0; i < lights_.size(); ++i) {
+    emission_.push_back(lights_[i].color.cast<double>() * lights_[i].intensity);
+    if (lights_[i].type == LightType::Environment) {
+      envIndex_ = static_cast<int>(i);  // the last one counts; the config allows one
+      envMap_.reset();
+      if (!lights_[i].envMap.empty()) envMap_ = std::make_unique<EnvironmentMap>(lights_[i].envMap, lights_[i].envRotationDeg);
+    }
+  }
+}
+
+LightSample LightSet::sample(const Vec3d& x, double uPick, const Vec2d& u) const {
+  LightSample s;
+  const int n = static_cast<int>(lights_.size());
+  const int i = std::min(n - 1, static_cast<int>(uPick * n));
+  const double pick = 1.0 / n;
+  const Light& l = lights_[i];
+  switch (l.type) {
+    case LightType::Point:
+    case LightType::Spot: {
+      const Vec3d toL = l.position - x;
+      s.dist = toL.norm();
+      s.wi = toL / s.dist;
+      const double rm = s.dist * 1e-3;
+      double fall = 1.0;
+      if (l.type == LightType::Spot) fall = spotFalloff(l, -s.wi);
+      s.Li = emission_[i] * (fall / (rm * rm));
+      s.pdf = pick;
+      s.delta = true;
+      break;
+    }
+    case LightType::Rect: {
+      const Vec3d p = l.position + (u.x() - 0.5) * l.size.x() * l.uAxis + (u.y() - 0.5) * l.size.y() * l.vAxis;
+      const Vec3d toL = p - x;
+      s.dist = toL.norm();
+      s.wi = toL / s.dist;
+      const double cosL = -s.wi.dot(l.direction);
+      if (cosL <= 0) return LightSample{};  // behind the emitting side
+      s.Li = emission_[i];
+      s.pdf = pick * s.dist * s.dist / (l.size.x() * l.size.y() * cosL);
+      break;
+    }
+    case LightType::Sphere: {
+      const Vec3d toC = l.position - x;
+      const double d2 = toC.squaredNorm();
+      if (d2 <= l.radius * l.radius) return LightSample{};
+      const double cosMax = std::sqrt(std::max(0.0, 1 - l.radius * l.radius / d2));
+      const Frame f(toC.normalized());
+      s.wi = f.toWorld(sampleUniformCone(u, cosMax));
+      double t;
+      if (!raySphere(x, s.wi, l.position, l.radius, t)) t = std::sqrt(d2) - l.radius;  // grazing: rounding
+      s.dist = t;
+      s.Li = emission_[i];
+      s.pdf = pick / (2 * kPi * (1 - cosMax));
+      break;
+    }
+    case LightType::Environment: {
+      double p;
+      if (envMap_) {
+        s.wi = envMap_->sample(u, p);
+        s.Li = envMap_->radiance(s.wi) * l.intensity;
+      } else {
+        s.wi = sampleUniformSphere(u);
+        p = 1 / (4 * kPi);
+        s.Li = emission_[i];
+      }
+      s.dist = kInf;
+      s.pdf = pick * p;
+      break;
+    }
+  }
+  return s;
+}
+
+bool LightSet::intersect(const Vec3d& o, const Vec3d& d, double tmax, LightHit& hit) const {
+  bool found = false;
+  for (size_t i = 0; i < lights_.size(); ++i) {
+    const Light& l = lights_[i];
+    double t = kInf;
+    if (l.type == LightType::Rect) {
+      const double denom = d.dot(l.direction);
+      if (denom >= 0) continue;  // seen from behind: rect lights emit on one side and are invisible from the back
+      t = (l.position - o).dot(l.direction) / denom;
+      if (t <= 0) continue;
+      const Vec3d p = o + t * d - l.position;
+      if (std::abs(p.dot(l.uAxis)) > 0.5 * l.size.x() || std::abs(p.dot(l.vAxis)) > 0.5 * l.size.y()) continue;
+    } else if (l.type == LightType::Sphere) {
+      if (!raySphere(o, d, l.position, l.radius, t)) continue;
+    } else {
+      continue;
+    }
+    if (t < tmax && (!found || t < hit.t)) {
+      found = true;
+      hit.t = t;
+      hit.Le = emission_[i];
+      hit.light = static_cast<int>(i);
+    }
+  }
+  return found;
+}
+
+double LightSet::pdf(int index, const Vec3d& x, const Vec3d& d, double t) const {
+  const Light& l = lights_[index];
+  const double pick = 1.0 / lights_.size();
+  if (l.type == LightType::Rect) {
+    const double cosL = -d.dot(l.direction);
+    return cosL > 0 ? pick * t * t / (l.size.x() * l.size.y() * cosL) : 0;
+  }
+  if (l.type == LightType::Sphere) {
+    const double d2 = (l.position - x).squaredNorm();
+    const double cosMax = std::sqrt(std::max(0.0, 1 - l.radius * l.radius / d2));
+    return pick / (2 * kPi * (1 - cosMax));
+  }
+  return 0;
+}
+
+Vec3d LightSet::environment(const Vec3d& d) const {
+  if (envIndex_ < 0) return Vec3d::Zero();
+  return envMap_ ? Vec3d(envMap_->radiance(d) * lights_[envIndex_].intensity) : emission_[envIndex_];
+}
+
+double LightSet::environmentPdf(const Vec3d& d) const {
+  if (envIndex_ < 0) return 0;
+  const double pick = 1.0 / lights_.size();
+  return pick * (envMap_ ? envMap_->pdf(d) : 1 / (4 * kPi));
+}
+
+}  // namespace binsynth

@@ -1,0 +1,52 @@
+#pragma once
+// The scene's lights for next-event estimation and for MIS with BSDF sampling. Rect and sphere
+// lights are emitters that BSDF-sampled rays can hit (intersected analytically: a handful of
+// lights, no Embree geometry); point and spot lights are delta lights (NEE only).
+// Positions in mm; inverse-square falloff of point and spot lights in metres.
+#include <memory>
+#include <vector>
+
+#include "render/env_map.h"
+#include "scene/light.h"
+
+namespace binsynth {
+
+struct LightSample {
+  Vec3d wi = Vec3d::Zero();  // unit direction towards the light
+  double dist = 0;           // mm to the emitting point (infinity for the environment)
+  Vec3d Li = Vec3d::Zero();  // incident radiance (area, env) or intensity / r^2 (delta lights)
+  double pdf = 0;            // solid angle density including the light choice; 1/N for delta lights
+  bool delta = false;
+};
+
+struct LightHit {
+  double t = 0;              // along the (unit) ray, mm
+  Vec3d Le = Vec3d::Zero();
+  int light = -1;
+};
+
+class LightSet {
+ public:
+  explicit LightSet(const std::vector<Light>& lights);  // loads environment maps
+
+  bool empty() const { return lights_.empty(); }
+  size_t size() const { return lights_.size(); }
+  LightSample sample(const Vec3d& x, double uPick, const Vec2d& u) const;
+  // Nearest emitter (rect, sphere) hit by the unit ray (o, d) before tmax.
+  bool intersect(const Vec3d& o, const Vec3d& d, double tmax, LightHit& hit) const;
+  // Density (solid angle, with the light choice) with which sample() would pick direction d
+  // towards light `index` from x, given the hit distance t.
+  double pdf(int index, const Vec3d& x, const Vec3d& d, double t) const;
+  // Environment radiance and its sampling density for escaping rays.
+  Vec3d environment(const Vec3d& d) const;
+  double environmentPdf(const Vec3d& d) const;
+  bool hasEnvironment() const { return envIndex_ >= 0; }
+
+ private:
+  std::vector<Light> lights_;
+  std::vector<Vec3d> emission_;  // colour x intensity
+  int envIndex_ = -1;
+  std::unique_ptr<EnvironmentMap> envMap_;
+};
+
+}  // namespace binsynth

@@ -1,0 +1,44 @@
+#pragma once
+// Unidirectional path tracing with next-event estimation and multiple importance sampling
+// (power heuristic) over the principled BSDF, Russian roulette, per-lobe bounce limits (to
+// match Cycles' settings, e.g. glossy bounces 0), filter importance sampling (each pixel is
+// independent: the same image for any thread count) and exposure. Output: linear RGB.
+#include <cstdint>
+
+#include "image/image.h"
+#include "render/embree_scene.h"
+#include "render/light_set.h"
+#include "render/texture.h"
+
+namespace binsynth {
+
+enum class PixelFilter { Box, Gaussian, BlackmanHarris };
+
+struct PathTracerSettings {
+  int spp = 64;
+  int maxBounces = 8;         // surface interactions after the camera ray
+  int maxDiffuseBounces = 8;  // Cycles-style per-lobe limits
+  int maxGlossyBounces = 8;
+  int rouletteDepth = 3;      // Russian roulette from this bounce on
+  PixelFilter filter = PixelFilter::BlackmanHarris;
+  double filterWidth = 1.5;   // pixels (Cycles' default Blackman-Harris width)
+  double exposure = 0;        // stops: the image is scaled by 2^exposure
+  uint64_t seed = 0;
+  int firstSample = 0;        // render samples [firstSample, firstSample + spp) (progressive/reference)
+};
+
+struct PathTracerStats {
+  int64_t rays = 0;  // every ray cast: camera, continuation and shadow rays
+  double seconds = 0;
+};
+
+ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const TextureCache& textures, const PathTracerSettings& settings,
+                        PathTracerStats* stats = nullptr);
+
+// Radiance along one camera ray through image point (u, v) (exposed for tests).
+Vec3d tracePath(const EmbreeScene& es, const LightSet& lights, const TextureCache& textures, const PathTracerSettings& settings,
+                const Vec3d& orgWorld, const Vec3d& dirWorld, class PixelSampler& sampler, int64_t& rays);
+
+const char* pixelFilterName(PixelFilter f);
+
+}  // namespace binsynth

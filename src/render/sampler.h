@@ -1,0 +1,71 @@
+#pragma once
+// Low-discrepancy samples keyed by (seed, pixel, sample index, dimension): shuffled, Owen-
+// scrambled Sobol (0,2)-sequences, one independent 2D set per dimension pair (Burley 2020,
+// "Practical Hash-based Owen Scrambling"). Any sample of any pixel can be regenerated alone,
+// so images are identical for any thread count or tile order.
+#include <cstdint>
+
+#include "core/math.h"
+
+namespace binsynth {
+
+namespace sobol_detail {
+inline uint32_t reverseBits(uint32_t x) {
+  x = (x << 16) | (x >> 16);
+  x = ((x & 0x00ff00ffu) << 8) | ((x & 0xff00ff00u) >> 8);
+  x = ((x & 0x0f0f0f0fu) << 4) | ((x & 0xf0f0f0f0u) >> 4);
+  x = ((x & 0x33333333u) << 2) | ((x & 0xccccccccu) >> 2);
+  x = ((x & 0x55555555u) << 1) | ((x & 0xaaaaaaaau) >> 1);
+  return x;
+}
+inline uint32_t laineKarras(uint32_t x, uint32_t seed) {
+  x += seed;
+  x ^= x * 0x6c50b47cu;
+  x ^= x * 0xb82f1e52u;
+  x ^= x * 0xc7afe638u;
+  x ^= x * 0x8d22f6e6u;
+  return x;
+}
+inline uint32_t owenScramble(uint32_t x, uint32_t seed) { return reverseBits(laineKarras(reverseBits(x), seed)); }
+inline uint32_t hash32(uint32_t a, uint32_t b) {
+  uint64_t h = (uint64_t(a) << 32) | b;
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdull;
+  h ^= h >> 33;
+  h *= 0xc4ceb9fe1a85ec53ull;
+  h ^= h >> 33;
+  return static_cast<uint32_t>(h);
+}
+// First two Sobol dimensions: van der Corput, and the one of polynomial x + 1.
+inline uint32_t sobol0(uint32_t i) { return reverseBits(i); }
+inline uint32_t sobol1(uint32_t i) {
+  uint32_t v = 0x80000000u, r = 0;
+  for (; i; i >>= 1, v ^= v >> 1)
+    if (i & 1) r ^= v;
+  return r;
+}
+}  // namespace sobol_detail
+
+class PixelSampler {
+ public:
+  PixelSampler(uint64_t seed, uint32_t pixelIndex, uint32_t sampleIndex)
+      : key_(sobol_detail::hash32(static_cast<uint32_t>(seed ^ (seed >> 32)), pixelIndex)), sample_(sampleIndex) {}
+  // The next 2D point of this sample's path (dimension pair k = call number).
+  Vec2d next2D() {
+    using namespace sobol_detail;
+    const uint32_t pairSeed = hash32(key_, pair_++);
+    const uint32_t index = owenScramble(sample_, pairSeed);  // shuffled order per pair
+    const uint32_t x = owenScramble(sobol0(index), hash32(pairSeed, 1u));
+    const uint32_t y = owenScramble(sobol1(index), hash32(pairSeed, 2u));
+    constexpr double s = 1.0 / 4294967296.0;
+    return {x * s, y * s};
+  }
+  double next1D() { return next2D().x(); }
+
+ private:
+  uint32_t key_;
+  uint32_t sample_;
+  uint32_t pair_ = 0;
+};
+
+}  // namespace binsynth

@@ -1,0 +1,60 @@
+#pragma once
+// Warps from the unit square and the MIS weight.
+#include <algorithm>
+#include <cmath>
+
+#include "core/math.h"
+
+namespace binsynth {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Cosine-weighted hemisphere about +z (Malley's method on a concentric disk); pdf = cos / pi.
+inline Vec3d sampleCosineHemisphere(const Vec2d& u) {
+  const double a = 2 * u.x() - 1, b = 2 * u.y() - 1;
+  double r = 0, phi = 0;
+  if (a != 0 || b != 0) {
+    if (std::abs(a) > std::abs(b)) {
+      r = a;
+      phi = kPi / 4 * (b / a);
+    } else {
+      r = b;
+      phi = kPi / 2 - kPi / 4 * (a / b);
+    }
+  }
+  const double x = r * std::cos(phi), y = r * std::sin(phi);
+  return {x, y, std::sqrt(std::max(0.0, 1 - x * x - y * y))};
+}
+
+inline Vec3d sampleUniformSphere(const Vec2d& u) {
+  const double z = 1 - 2 * u.x(), r = std::sqrt(std::max(0.0, 1 - z * z)), phi = 2 * kPi * u.y();
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+// Uniform in the cone of directions within acos(cosMax) of +z; pdf = 1 / (2 pi (1 - cosMax)).
+inline Vec3d sampleUniformCone(const Vec2d& u, double cosMax) {
+  const double c = 1 - u.x() * (1 - cosMax), s = std::sqrt(std::max(0.0, 1 - c * c)), phi = 2 * kPi * u.y();
+  return {s * std::cos(phi), s * std::sin(phi), c};
+}
+
+inline double powerHeuristic(double a, double b) {
+  const double a2 = a * a, b2 = b * b;
+  return a2 + b2 > 0 ? a2 / (a2 + b2) : 0.0;
+}
+
+// Orthonormal basis with n as z (Duff et al. 2017).
+struct Frame {
+  Vec3d s, t, n;
+  explicit Frame(const Vec3d& normal) : n(normal) {
+    const double sign = std::copysign(1.0, n.z());
+    const double a = -1.0 / (sign + n.z()), b = n.x() * n.y() * a;
+    s = Vec3d(1 + sign * n.x() * n.x() * a, sign * b, -sign * n.x());
+    t = Vec3d(b, sign + n.y() * n.y() * a, -n.y());
+  }
+  Vec3d toLocal(const Vec3d& v) const { return {v.dot(s), v.dot(t), v.dot(n)}; }
+  Vec3d toWorld(const Vec3d& v) const { return v.x() * s + v.y() * t + v.z() * n; }
+};
+
+inline double luminance(const Vec3d& c) { return 0.2126 * c.x() + 0.7152 * c.y() + 0.0722 * c.z(); }
+
+}  // namespace binsynth

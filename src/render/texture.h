@@ -1,0 +1,34 @@
+#pragma once
+// Material textures, loaded once before rendering (OpenImageIO), sampled bilinearly with
+// wrapping. 8-bit colour textures are sRGB-decoded; float (EXR/HDR) ones are taken as linear.
+#include <map>
+#include <memory>
+#include <string>
+
+#include "core/math.h"
+#include "image/image.h"
+#include "scene/scene.h"
+
+namespace binsynth {
+
+class Texture {
+ public:
+  Texture(const std::string& file, bool colour);
+  Vec3d lookup(const Vec2d& uv) const;
+
+ private:
+  ImageF img_;
+};
+
+class TextureCache {
+ public:
+  explicit TextureCache(const Scene& scene);  // loads every texture the materials name
+  const Texture* baseColor(int material) const;
+  const Texture* normalMap(int material) const;
+
+ private:
+  std::map<std::string, std::shared_ptr<Texture>> byFile_;
+  std::vector<const Texture*> baseColor_, normal_;
+};
+
+}  // namespace binsynth

@@ -1,0 +1,244 @@
+#include <gtest/gtest.h>
+
+#include <tbb/task_arena.h>
+
+#include <cmath>
+
+#include "render/bsdf.h"
+#include "render/ground_truth.h"
+#include "render/light_set.h"
+#include "render/path_tracer.h"
+#include "render/sampler.h"
+#include "render/sampling.h"
+#include "test_scenes.h"
+
+namespace binsynth {
+using namespace test;
+
+namespace {
+struct Rendered {
+  ImageF img;
+  GroundTruth gt;
+};
+
+Rendered renderScene(const Scene& s, const PathTracerSettings& st) {
+  EmbreeDevice dev;
+  EmbreeScene es(dev, s);
+  const LightSet lights(s.lights);
+  const TextureCache tex(s);
+  Rendered r;
+  r.img = renderPathTraced(es, lights, tex, st);
+  tracePrimary(es, r.gt);
+  return r;
+}
+
+Material lambert(double albedo) {
+  Material m;
+  m.baseColor = Vec3f::Constant(float(albedo));
+  m.specular = 0;
+  m.metallic = 0;
+  return m;
+}
+}  // namespace
+
+TEST(PathTracer, WhiteFurnace) {
+  Scene s = emptySceneAtOrigin(smallIntrinsics(48, 36, 60));
+  s.materials[0] = lambert(1.0);
+  const int sphere = addModel(s, makeSphere(40, 24, 48));
+  s.addInstance("sphere", sphere, pose({0, 0, 200}), 0);
+  Light env;
+  env.type = LightType::Environment;
+  env.intensity = 1.0;
+  s.lights.push_back(env);
+  PathTracerSettings st;
+  st.spp = 64;
+  st.maxBounces = st.maxDiffuseBounces = st.maxGlossyBounces = 256;
+  const Rendered r = renderScene(s, st);
+  double sum = 0, worst = 0;
+  int n = 0;
+  for (int y = 0; y < r.img.height; ++y)
+    for (int x = 0; x < r.img.width; ++x) {
+      const double v = r.img.at(x, y, 1);
+      if (r.gt.instance[r.gt.index(x, y)] == 0) {
+        sum += v;
+        ++n;
+        worst = std::max(worst, std::abs(v - 1.0));
+      } else {
+        bool nearObject = false;  // the pixel filter reaches 0.75 px: stay 2 px away
+        for (int dy = -2; dy <= 2; ++dy)
+          for (int dx = -2; dx <= 2; ++dx) {
+            const int xx = std::clamp(x + dx, 0, r.img.width - 1), yy = std::clamp(y + dy, 0, r.img.height - 1);
+            nearObject = nearObject || r.gt.instance[r.gt.index(xx, yy)] == 0;
+          }
+        if (!nearObject) EXPECT_NEAR(v, 1.0, 1e-6) << "background is the environment itself";
+      }
+    }
+  ASSERT_GT(n, 100);
+  EXPECT_NEAR(sum / n, 1.0, 0.01) << "energy is conserved: the object vanishes in the furnace";
+  EXPECT_LT(worst, 0.25) << "per-pixel noise at 64 spp";
+}
+
+TEST(PathTracer, GgxPdfIntegratesToOneAndMatchesSampling) {
+  for (double rough : {0.2, 0.5, 0.9}) {
+    for (double thetaO : {0.1, 0.8, 1.3}) {
+      const PrincipledBsdf bsdf(Vec3d(0.5, 0.5, 0.5), rough, 1.0, 1.5, 1.0);  // metal: glossy lobe only
+      const Vec3d wo(std::sin(thetaO), 0, std::cos(thetaO));
+      // Normalisation of the distribution of normals and of visible normals (exactly 1).
+      // Midpoint rule in (theta, phi): fine in theta, as D peaks within ~alpha of the normal.
+      const int nT = 2000, nP = 1200;
+      double dInt = 0, vndfInt = 0;
+      for (int i = 0; i < nT; ++i)
+        for (int j = 0; j < nP; ++j) {
+          const double th = 0.5 * kPi * (i + 0.5) / nT, phi = 2 * kPi * (j + 0.5) / nP, c = std::cos(th), sn = std::sin(th);
+          const Vec3d h(sn * std::cos(phi), sn * std::sin(phi), c);
+          const double dw = sn * (0.5 * kPi / nT) * (2 * kPi / nP);
+          dInt += bsdf.ggxD(h) * c * dw;
+          vndfInt += bsdf.visibleNormalPdf(wo, h) * dw;
+        }
+      EXPECT_NEAR(dInt, 1.0, 0.01) << "roughness " << rough;
+      EXPECT_NEAR(vndfInt, 1.0, 0.01) << "roughness " << rough << " theta_o " << thetaO;
+      // The pdf of reflected directions over the upper hemisphere integrates to the share of
+      // samples that do not reflect below the horizon (those are discarded by sample()).
+      double integral = 0;
+      std::vector<double> binPdf(10 * 20, 0.0);
+      for (int i = 0; i < nT; ++i)
+        for (int j = 0; j < nP; ++j) {
+          const double th = 0.5 * kPi * (i + 0.5) / nT, phi = 2 * kPi * (j + 0.5) / nP, c = std::cos(th), sn = std::sin(th);
+          const Vec3d wi(sn * std::cos(phi), sn * std::sin(phi), c);
+          const double p = bsdf.pdf(wo, wi) * sn * (0.5 * kPi / nT) * (2 * kPi / nP);
+          integral += p;
+          binPdf[std::min(9, int(c * 10)) * 20 + std::min(19, int(phi / (2 * kPi) * 20))] += p;
+        }
+      // Chi-square of 200k samples against the same bins.
+      const int N = 200000;
+      std::vector<double> counts(200, 0.0);
+      int above = 0;
+      for (int k = 0; k < N; ++k) {
+        PixelSampler sm(7, uint32_t(k % 1000), uint32_t(k / 1000));
+        const Vec2d u = sm.next2D();
+        const BsdfSample bs = bsdf.sample(wo, sm.next1D(), u);
+        if (bs.lobe == Lobe::None) continue;
+        ++above;
+        double phi = std::atan2(bs.wi.y(), bs.wi.x());
+        if (phi < 0) phi += 2 * kPi;
+        counts[std::min(9, int(bs.wi.z() * 10)) * 20 + std::min(19, int(phi / (2 * kPi) * 20))] += 1;
+      }
+      EXPECT_NEAR(integral, double(above) / N, 0.01) << "roughness " << rough << " theta_o " << thetaO;
+      if (rough < 0.3) EXPECT_GT(integral, 0.97);
+      double chi2 = 0;
+      int dof = 0;
+      for (int b = 0; b < 200; ++b) {
+        const double expected = binPdf[b] * N;
+        if (expected < 5) continue;
+        chi2 += (counts[b] - expected) * (counts[b] - expected) / expected;
+        ++dof;
+      }
+      // Mean dof, sd sqrt(2 dof): 6 sd is a failure of sampling or pdf, not chance. (The numeric
+      // bin integral has a small error of its own, hence not 3 sd.)
+      EXPECT_LT(chi2, dof + 6 * std::sqrt(2.0 * dof)) << "roughness " << rough << " theta_o " << thetaO << " dof " << dof;
+    }
+  }
+}
+
+TEST(PathTracer, EvalMatchesPdfTimesWeightForSampledDirections) {
+  const PrincipledBsdf bsdf(Vec3d(0.6, 0.4, 0.2), 0.4, 0.0, 1.5, 1.0);
+  const Vec3d wo = Vec3d(0.3, 0.1, 0.9).normalized();
+  for (int k = 0; k < 1000; ++k) {
+    PixelSampler sm(3, 1, uint32_t(k));
+    const Vec2d u = sm.next2D();
+    const BsdfSample bs = bsdf.sample(wo, sm.next1D(), u);
+    if (bs.lobe == Lobe::None) continue;
+    EXPECT_NEAR(bs.pdf, bsdf.pdf(wo, bs.wi), 1e-9);
+    EXPECT_LT((bs.f - bsdf.eval(wo, bs.wi)).norm(), 1e-12);
+    // Reciprocity.
+    EXPECT_LT((bsdf.eval(wo, bs.wi) - bsdf.eval(bs.wi, wo)).norm(), 1e-9 * (1 + bsdf.eval(wo, bs.wi).norm()));
+  }
+}
+
+TEST(PathTracer, LambertPlaneUnderPointLightMatchesClosedForm) {
+  Scene s = emptySceneAtOrigin(smallIntrinsics(40, 30, 40));
+  s.materials[0] = lambert(0.7);
+  const int plane = addModel(s, makePlane(2000, 2000));
+  s.addInstance("plane", plane, pose({0, 0, 500}, 180, Vec3d::UnitX()), 0);  // faces the camera
+  Light pl;
+  pl.type = LightType::Point;
+  pl.position = Vec3d(100, -50, 100);
+  pl.intensity = 3.0;  // W/sr
+  s.lights.push_back(pl);
+  PathTracerSettings st;
+  st.spp = 4;
+  st.maxBounces = 0;  // direct light only
+  st.filter = PixelFilter::Box;
+  st.filterWidth = 1e-6;  // sample the pixel centre
+  const Rendered r = renderScene(s, st);
+  const PinholeIntrinsics& k = s.camera.intrinsics;
+  for (auto [x, y] : {std::pair{3, 4}, {20, 15}, {35, 27}, {10, 25}}) {
+    const Vec3d p = k.camRayThrough(x, y) * 500.0;  // on the plane z = 500
+    const Vec3d toL = pl.position - p;
+    const double r2m = toL.squaredNorm() * 1e-6, cosT = toL.normalized().dot(Vec3d(0, 0, -1));
+    const double expected = 0.7 / kPi * pl.intensity * cosT / r2m;
+    EXPECT_NEAR(r.img.at(x, y, 0), expected, 1e-4 * expected) << x << "," << y;
+  }
+}
+
+TEST(PathTracer, AreaLightNeeAndBsdfSamplingAgree) {
+  // Direct light at a point under a rect light, estimated by light sampling only and by BSDF
+  // sampling only (rays that hit the emitter); both are unbiased, so they must agree.
+  Light rect;
+  rect.type = LightType::Rect;
+  rect.position = Vec3d(30, 10, 200);
+  rect.direction = Vec3d(0, 0, -1);
+  rect.size = Vec2d(150, 80);
+  rect.uAxis = Vec3d(1, 0, 0);
+  rect.vAxis = Vec3d(0, -1, 0);
+  rect.intensity = 2.0;
+  const LightSet lights({rect});
+  for (double rough : {0.3, 1.0}) {
+    const PrincipledBsdf bsdf(Vec3d(0.5, 0.6, 0.7), rough, 0.0, 1.5, 1.0);
+    const Vec3d x(0, 0, 0), wo = Vec3d(0.5, 0.2, 0.8).normalized();  // local frame = world, n = +z
+    const int N = 400000;
+    double nee = 0, bsdfEst = 0, mis = 0;
+    for (int k = 0; k < N; ++k) {
+      PixelSampler sm(11, 5, uint32_t(k));
+      const Vec2d pick = sm.next2D(), ul = sm.next2D(), ub = sm.next2D(), ud = sm.next2D();
+      const LightSample ls = lights.sample(x, pick.x(), ul);
+      double fromLight = 0;
+      if (ls.pdf > 0) fromLight = luminance(bsdf.eval(wo, ls.wi).cwiseProduct(ls.Li)) * ls.wi.z() / ls.pdf;
+      nee += fromLight;
+      const BsdfSample bs = bsdf.sample(wo, ub.x(), ud);
+      double fromBsdf = 0, wB = 0;
+      LightHit hit;
+      if (bs.lobe != Lobe::None && lights.intersect(x, bs.wi, 1e30, hit)) {
+        fromBsdf = luminance(bs.f.cwiseProduct(hit.Le)) * bs.wi.z() / bs.pdf;
+        wB = powerHeuristic(bs.pdf, lights.pdf(hit.light, x, bs.wi, hit.t));
+      }
+      bsdfEst += fromBsdf;
+      const double wL = ls.pdf > 0 ? powerHeuristic(ls.pdf, bsdf.pdf(wo, ls.wi)) : 0;
+      mis += wL * fromLight + wB * fromBsdf;
+    }
+    nee /= N, bsdfEst /= N, mis /= N;
+    EXPECT_GT(nee, 0.01);
+    EXPECT_NEAR(bsdfEst / nee, 1.0, 0.02) << "roughness " << rough;
+    EXPECT_NEAR(mis / nee, 1.0, 0.01) << "roughness " << rough;
+  }
+}
+
+TEST(PathTracer, SameImageOnOneAndTwoThreads) {
+  Scene s = emptySceneAtOrigin(smallIntrinsics(40, 30, 40));
+  const int sphere = addModel(s, makeSphere(30));
+  s.addInstance("a", sphere, pose({0, 0, 200}), 0);
+  Light env;
+  env.type = LightType::Environment;
+  env.intensity = 0.5;
+  Light pt;
+  pt.position = Vec3d(100, -100, 0);
+  s.lights = {env, pt};
+  PathTracerSettings st;
+  st.spp = 8;
+  Rendered a, b;
+  tbb::task_arena(1).execute([&] { a = renderScene(s, st); });
+  tbb::task_arena(2).execute([&] { b = renderScene(s, st); });
+  EXPECT_EQ(a.img.pixels, b.img.pixels);
+}
+
+}  // namespace binsynth

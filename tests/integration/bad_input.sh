@@ -45,4 +45,31 @@ expect_error 2 "threads" -- "$BINSYNTH" --threads -3 render "$T/unknown_key.yaml
 [ ! -e "$T/o" ] || fail "output folder created by a rejected command"
 $BINSYNTH --help | grep -q render || fail "--help does not list render"
 $BINSYNTH render --help | grep -q -- "--out" || fail "render --help does not list --out"
-echo "bad input: ok"
+
+# Path tracer inputs: negative intensity, missing and unreadable environment maps.
+check neg_light "$cam
+objects:
+$box
+lights:
+  - {type: spot, position: [0, 0, 100], target: [0, 0, 0], intensity: -1}" "lights[0].intensity: must be >= 0"
+check missing_hdr "$cam
+objects:
+$box
+lights:
+  - {type: environment, map: studio.exr}" "environment map not found"
+echo "this is not an image" > "$T/broken.exr"
+check broken_hdr "$cam
+objects:
+$box
+lights:
+  - {type: environment, map: broken.exr}" "broken.exr"
+check unknown_preset "$cam
+materials:
+  mine: {preset: unobtainium}
+objects:
+$box" "unknown material 'unobtainium'"
+check bad_render "$cam
+objects:
+$box
+render: {spp: 0}" "render.spp"
+echo "bad input (path tracer): ok"

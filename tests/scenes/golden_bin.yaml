@@ -14,3 +14,7 @@ objects:
     obj_id: 1
     pose: {t: [10, -5, 0], axis_angle_deg: [0, 0, 1, 35]}
   - {name: lid, primitive: {type: box, size: [30, 30, 5]}, material: cardboard, obj_id: 2, pose: {t: [0, -5, 32.5], euler_xyz_deg: [8, 0, 0]}}
+lights:
+  - {type: point, position: [100, -150, 400], intensity: 1.5}
+  - {type: environment, color: [0.8, 0.85, 1.0], intensity: 0.4}
+render: {spp: 16, max_bounces: 3}

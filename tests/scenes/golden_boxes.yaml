@@ -9,3 +9,7 @@ objects:
   - {name: a, primitive: {type: box, size: [36, 23, 8]}, material: grey_abs, obj_id: 1, pose: {t: [0, 0, 4], euler_xyz_deg: [0, 0, 20]}}
   - {name: b, primitive: {type: box, size: [30, 20, 20]}, material: cardboard, obj_id: 2, pose: {t: [-25, 25, 10], euler_xyz_deg: [0, 0, -30]}}
   - {name: c, primitive: {type: box, size: [40, 40, 40]}, material: brushed_steel, obj_id: 3, pose: {t: [118, 45, 20], euler_xyz_deg: [0, 0, 10]}}
+lights:
+  - {type: point, position: [100, -150, 400], intensity: 1.5}
+  - {type: environment, color: [0.8, 0.85, 1.0], intensity: 0.4}
+render: {spp: 16, max_bounces: 3}

@@ -26,10 +26,13 @@ PrincipledBsdf::PrincipledBsdf(const Vec3d& baseColor, double roughness, double 
       specular_(specular) {}
 
 Vec3d PrincipledBsdf::fresnel(double c) const {
-  const double dielectric = specular_ * dielectricFresnel(c, ior_);
-  const double m = std::pow(1 - std::clamp(c, 0.0, 1.0), 5.0);
-  const Vec3d metal = f0_ + (Vec3d::Ones() - f0_) * m;
-  return (1 - metallic_) * Vec3d::Constant(dielectric) + metallic_ * metal;
+  Vec3d f = Vec3d::Zero();
+  if (metallic_ < 1) f.setConstant((1 - metallic_) * specular_ * dielectricFresnel(c, ior_));
+  if (metallic_ > 0) {
+    const double x = 1 - std::clamp(c, 0.0, 1.0), x2 = x * x, m = x2 * x2 * x;  // Schlick
+    f += metallic_ * (f0_ + (Vec3d::Ones() - f0_) * m);
+  }
+  return f;
 }
 
 double PrincipledBsdf::ggxD(const Vec3d& h) const {
@@ -46,29 +49,35 @@ static double lambda(const Vec3d& v, double alpha) {
   return 0.5 * (-1 + std::sqrt(1 + alpha * alpha * t2));
 }
 
-double PrincipledBsdf::smithG1(const Vec3d& v) const { return 1.0 / (1.0 + lambda(v, alpha_)); }
+double PrincipledBsdf::smithG1(const Vec3d& v) const { return 1.0 / (1.0 + (cached_ && v == cache_.wo ? cache_.lambda : lambda(v, alpha_))); }
 
-double PrincipledBsdf::specularProbability(const Vec3d& wo) const {
-  // Proportional to the lobes' albedo estimates, clamped so that neither starves.
-  const double fs = luminance(fresnel(wo.z()));
-  const double fd = luminance(diffuse_) * (1 - fs);
-  if (fd <= 0) return 1.0;  // metals: specular only
-  if (fs <= 0) return 0.0;  // specular = 0: Lambert only
-  return std::clamp(fs / (fs + fd), 0.1, 0.9);
+const PrincipledBsdf::OutgoingTerms& PrincipledBsdf::outgoing(const Vec3d& wo) const {
+  if (!cached_ || cache_.wo != wo) {
+    cache_.wo = wo;
+    cache_.fresnelLum = luminance(fresnel(wo.z()));
+    cache_.lambda = lambda(wo, alpha_);
+    const double fs = cache_.fresnelLum, fd = luminance(diffuse_) * (1 - fs);
+    // Proportional to the lobes' albedo estimates, clamped so that neither starves.
+    cache_.glossyProb = fd <= 0 ? 1.0 : fs <= 0 ? 0.0 : std::clamp(fs / (fs + fd), 0.1, 0.9);
+    cached_ = true;
+  }
+  return cache_;
 }
+
+double PrincipledBsdf::specularProbability(const Vec3d& wo) const { return outgoing(wo).glossyProb; }
 
 Vec3d PrincipledBsdf::eval(const Vec3d& wo, const Vec3d& wi, Lobes lobes) const {
   if (wo.z() <= 0 || wi.z() <= 0) return Vec3d::Zero();
   Vec3d f = Vec3d::Zero();
   if (lobes.glossy) {
     const Vec3d h = (wo + wi).normalized();
-    const double G = 1.0 / (1.0 + lambda(wo, alpha_) + lambda(wi, alpha_));  // height-correlated
+    const double G = 1.0 / (1.0 + outgoing(wo).lambda + lambda(wi, alpha_));  // height-correlated
     f += fresnel(wi.dot(h)) * (ggxD(h) * G / (4 * wo.z() * wi.z()));
   }
   if (lobes.diffuse) {
     // The diffuse base receives what the specular layer does not reflect on the way in and out
     // (a cheap, reciprocal energy split).
-    const double kd = (1 - luminance(fresnel(wi.z()))) * (1 - luminance(fresnel(wo.z())));
+    const double kd = (1 - luminance(fresnel(wi.z()))) * (1 - outgoing(wo).fresnelLum);
     f += diffuse_ * (kd / kPi);
   }
   return f;

@@ -44,6 +44,15 @@ class PrincipledBsdf {
   double visibleNormalPdf(const Vec3d& wo, const Vec3d& h) const;    // density of h, not of wi
 
  private:
+  // Terms that depend only on wo, computed once per shading point (eval/pdf/sample are called
+  // several times with the same wo).
+  struct OutgoingTerms {
+    Vec3d wo{0, 0, 0};
+    double fresnelLum = 0, glossyProb = 0, lambda = 0;
+  };
+  const OutgoingTerms& outgoing(const Vec3d& wo) const;
+  mutable OutgoingTerms cache_;
+  mutable bool cached_ = false;
   Vec3d diffuse_;
   Vec3d f0_;
   double alpha_;

@@ -244,22 +244,25 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
   const auto t0 = std::chrono::steady_clock::now();
   const Scene& scene = es.scene();
   const PinholeIntrinsics& k = scene.camera.intrinsics;
-  const int W = k.width, H = k.height;
-  ImageF img(W, H, 3, 0.0f);
+  const int W = k.width;
+  const int wx0 = st.windowW > 0 ? st.windowX0 : 0, wy0 = st.windowW > 0 ? st.windowY0 : 0;
+  const int ww = st.windowW > 0 ? st.windowW : k.width, wh = st.windowW > 0 ? st.windowH : k.height;
+  ImageF img(ww, wh, 3, 0.0f);
   const FilterSampler filter(st.filter, st.filterWidth);
   const Mat3d rot = scene.camera.worldFromCam.linear();
   const Vec3d org = scene.camera.worldFromCam.translation();
   const double scale = std::pow(2.0, st.exposure) / std::max(1, st.spp);
   constexpr int kTile = 16;
-  const int tilesX = (W + kTile - 1) / kTile, tilesY = (H + kTile - 1) / kTile;
+  const int tilesX = (ww + kTile - 1) / kTile, tilesY = (wh + kTile - 1) / kTile;
   tbb::enumerable_thread_specific<int64_t> rayCount(0);
   tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& r) {
     setTracingFloatMode();
     int64_t& rays = rayCount.local();
     for (int tile = r.begin(); tile != r.end(); ++tile) {
-      const int x0 = (tile % tilesX) * kTile, y0 = (tile / tilesX) * kTile;
-      for (int y = y0; y < std::min(y0 + kTile, H); ++y)
-        for (int x = x0; x < std::min(x0 + kTile, W); ++x) {
+      const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
+      for (int ly = ty0; ly < std::min(ty0 + kTile, wh); ++ly)
+        for (int lx = tx0; lx < std::min(tx0 + kTile, ww); ++lx) {
+          const int x = wx0 + lx, y = wy0 + ly;
           Vec3d sum = Vec3d::Zero();
           const uint32_t pixel = static_cast<uint32_t>(y) * static_cast<uint32_t>(W) + static_cast<uint32_t>(x);
           for (int s = st.firstSample; s < st.firstSample + st.spp; ++s) {
@@ -271,7 +274,7 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
             if (!Lr.allFinite()) Lr = Vec3d::Zero();  // a NaN sample must not poison the pixel
             sum += Lr;
           }
-          for (int c = 0; c < 3; ++c) img.at(x, y, c) = static_cast<float>(sum[c] * scale);
+          for (int c = 0; c < 3; ++c) img.at(lx, ly, c) = static_cast<float>(sum[c] * scale);
         }
     }
   });

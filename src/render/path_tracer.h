@@ -25,6 +25,9 @@ struct PathTracerSettings {
   double exposure = 0;        // stops: the image is scaled by 2^exposure
   uint64_t seed = 0;
   int firstSample = 0;        // render samples [firstSample, firstSample + spp) (progressive/reference)
+  // Optional window of the image (pixels [x0, x0 + w) x [y0, y0 + h)); w = 0: the whole image.
+  // Pixels are the same as in a full render: a window is a crop, not a different camera.
+  int windowX0 = 0, windowY0 = 0, windowW = 0, windowH = 0;
 };
 
 struct PathTracerStats {

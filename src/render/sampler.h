@@ -38,11 +38,25 @@ inline uint32_t hash32(uint32_t a, uint32_t b) {
 }
 // First two Sobol dimensions: van der Corput, and the one of polynomial x + 1.
 inline uint32_t sobol0(uint32_t i) { return reverseBits(i); }
+// Byte-wise tables of XORed direction numbers: four lookups instead of a loop over 32 bits.
+struct Sobol1Tables {
+  uint32_t t[4][256];
+  Sobol1Tables() {
+    uint32_t dir[32];
+    dir[0] = 0x80000000u;
+    for (int k = 1; k < 32; ++k) dir[k] = dir[k - 1] ^ (dir[k - 1] >> 1);
+    for (int b = 0; b < 4; ++b)
+      for (int v = 0; v < 256; ++v) {
+        uint32_t r = 0;
+        for (int bit = 0; bit < 8; ++bit)
+          if (v & (1 << bit)) r ^= dir[8 * b + bit];
+        t[b][v] = r;
+      }
+  }
+};
 inline uint32_t sobol1(uint32_t i) {
-  uint32_t v = 0x80000000u, r = 0;
-  for (; i; i >>= 1, v ^= v >> 1)
-    if (i & 1) r ^= v;
-  return r;
+  static const Sobol1Tables tables;  // immutable after construction (thread-safe static init)
+  return tables.t[0][i & 255] ^ tables.t[1][(i >> 8) & 255] ^ tables.t[2][(i >> 16) & 255] ^ tables.t[3][i >> 24];
 }
 }  // namespace sobol_detail
 

@@ -20,5 +20,6 @@ struct Command {
 Command addRenderCommand(CLI::App& app, const GlobalOptions& global);
 Command addDiffCommand(CLI::App& app, const GlobalOptions& global);
 Command addDropCommand(CLI::App& app, const GlobalOptions& global);
+Command addCodebookCommand(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace binsynth

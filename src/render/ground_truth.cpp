@@ -1,5 +1,7 @@
 #include "render/ground_truth.h"
 
+#include "render/screen_bounds.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -115,86 +117,6 @@ void tracePrimary(const EmbreeScene& es, GroundTruth& gt) {
   });
 }
 
-bool projectedRect(const Aabb3d& box, const Rigid3d& camFromModel, const PinholeIntrinsics& k, int& x0, int& y0, int& x1, int& y1) {
-  const int W = k.width, H = k.height;
-  double umin = std::numeric_limits<double>::infinity(), umax = -umin, vmin = umin, vmax = -umin;
-  bool behind = false, allBehind = true;
-  for (int c = 0; c < 8; ++c) {
-    const Vec3d p = camFromModel * box.corner(c);
-    if (p.z() <= 1e-6) {
-      behind = true;
-      continue;
-    }
-    allBehind = false;
-    const Vec2d uv = k.project(p);
-    umin = std::min(umin, uv.x());
-    umax = std::max(umax, uv.x());
-    vmin = std::min(vmin, uv.y());
-    vmax = std::max(vmax, uv.y());
-  }
-  if (allBehind) return false;
-  if (behind) {  // the projection is unbounded: use the whole canvas
-    x0 = -W, y0 = -H, x1 = 2 * W - 1, y1 = 2 * H - 1;
-    return true;
-  }
-  auto clampTo = [](double v, int lo, int hi) { return static_cast<int>(std::clamp(v, double(lo), double(hi))); };
-  x0 = clampTo(std::floor(umin) - 1, -W, 2 * W - 1);
-  x1 = clampTo(std::ceil(umax) + 1, -W, 2 * W - 1);
-  y0 = clampTo(std::floor(vmin) - 1, -H, 2 * H - 1);
-  y1 = clampTo(std::ceil(vmax) + 1, -H, 2 * H - 1);
-  return x0 <= x1 && y0 <= y1;
-}
-
-namespace {
-
-// Convex polygon (the hull of the projected box corners) in pixel coordinates.
-using Polygon2 = std::vector<Vec2d>;
-
-Polygon2 convexHull(std::vector<Vec2d> pts) {
-  std::sort(pts.begin(), pts.end(), [](const Vec2d& a, const Vec2d& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-  auto cross = [](const Vec2d& o, const Vec2d& a, const Vec2d& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  Polygon2 h(2 * pts.size());
-  size_t k = 0;
-  for (size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-    h[k++] = pts[i];
-  }
-  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
-    h[k++] = pts[i - 1];
-  }
-  h.resize(k > 1 ? k - 1 : k);
-  return h;
-}
-
-// x-extent of the polygon inside the horizontal band ya <= y <= yb (Sutherland-Hodgman clip).
-bool bandSpan(const Polygon2& poly, double ya, double yb, double& xmin, double& xmax) {
-  auto clip = [](const Polygon2& in, double y, bool keepAbove) {
-    Polygon2 out;
-    for (size_t i = 0; i < in.size(); ++i) {
-      const Vec2d& a = in[i];
-      const Vec2d& b = in[(i + 1) % in.size()];
-      const bool ina = keepAbove ? a.y() >= y : a.y() <= y, inb = keepAbove ? b.y() >= y : b.y() <= y;
-      if (ina) out.push_back(a);
-      if (ina != inb) {
-        const double t = (y - a.y()) / (b.y() - a.y());
-        out.emplace_back(a.x() + t * (b.x() - a.x()), y);
-      }
-    }
-    return out;
-  };
-  const Polygon2 band = clip(clip(poly, ya, true), yb, false);
-  if (band.empty()) return false;
-  xmin = std::numeric_limits<double>::infinity();
-  xmax = -xmin;
-  for (const Vec2d& p : band) xmin = std::min(xmin, p.x()), xmax = std::max(xmax, p.x());
-  return true;
-}
-
-}  // namespace
-
 // `visibleIds` (the primary pass's instance map) lets pixels where the instance is visible
 // skip their ray: they are covered by definition. Null traces every pixel.
 static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, const GroundTruth* visibleIds, AmodalMask& mask) {
@@ -205,7 +127,7 @@ static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, const Grou
   const Aabb3d& box = es.modelBounds(inst.modelIndex);
   int x0, y0, x1, y1;
   mask = AmodalMask{};
-  if (!projectedRect(box, camFromModel, k, x0, y0, x1, y1)) return;
+  if (!projectedRect(box, camFromModel, k, -k.width, -k.height, 2 * k.width - 1, 2 * k.height - 1, x0, y0, x1, y1)) return;
   mask.x0 = x0;
   mask.y0 = y0;
   mask.w = x1 - x0 + 1;
@@ -213,17 +135,8 @@ static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, const Grou
   mask.covered.assign(static_cast<size_t>(mask.w) * mask.h, 0);
   // When the whole box is in front of the camera its silhouette lies inside the convex hull of
   // the projected corners: only 4x4 blocks overlapping that hull (plus a pixel) are traced.
-  Polygon2 hull;
-  bool useHull = true;
-  {
-    std::vector<Vec2d> pts;
-    for (int c = 0; c < 8; ++c) {
-      const Vec3d p = camFromModel * box.corner(c);
-      if (p.z() <= 1e-6) useHull = false;
-      else pts.push_back(k.project(p));
-    }
-    if (useHull) hull = convexHull(pts);
-  }
+  const Polygon2 hull = projectedHull(box, camFromModel, k);
+  const bool useHull = !hull.empty();
   // Rays in the model's own frame against its own BVH: nothing else can occlude.
   const Rigid3d modelFromCam = camFromModel.inverse(Eigen::Isometry);
   const Mat3d rot = modelFromCam.linear();

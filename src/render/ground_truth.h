@@ -54,9 +54,4 @@ void traceAmodal(const EmbreeScene& es, const GroundTruthOptions& options, Groun
 
 GroundTruth renderGroundTruth(const EmbreeScene& es, const GroundTruthOptions& options = {});
 
-// Screen rectangle (image pixel coordinates, inclusive) bounding the projection of the model's
-// box under camFromModel, clipped to the 3x canvas; the whole canvas when part of the box is
-// behind the camera. Returns false when the box is entirely behind the camera.
-bool projectedRect(const Aabb3d& modelBox, const Rigid3d& camFromModel, const PinholeIntrinsics& k, int& x0, int& y0, int& x1, int& y1);
-
 }  // namespace binsynth

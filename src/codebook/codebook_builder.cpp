@@ -1,0 +1,152 @@
+#include "codebook/codebook_builder.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+
+#include "codebook/npy_writer.h"
+#include "core/atomic_file.h"
+#include "image/image_io.h"
+
+namespace binsynth {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+CodebookStats buildCodebook(const std::shared_ptr<const Model>& model, const CodebookSpec& spec, const fs::path& outDir) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CodebookStats stats;
+  stats.fullGridSize = spec.grid.rotations.size();
+  const std::vector<Mat3d> group = symmetryGroup(spec.symmetry);
+  std::vector<size_t> keep;
+  if (group.size() > 1) {
+    keep = reduceBySymmetry(spec.grid.rotations, group, 0.5 * spec.grid.predictedCoveringDeg);
+  } else {
+    keep.resize(spec.grid.rotations.size());
+    for (size_t i = 0; i < keep.size(); ++i) keep[i] = i;
+  }
+  std::vector<Mat3d> rotations;
+  for (size_t i : keep) rotations.push_back(spec.grid.rotations[i]);
+  const size_t N = rotations.size();
+  stats.entries = N;
+  spdlog::info("codebook: {} grid with {} rotations, {} kept after symmetry reduction (group of {})", spec.grid.type, stats.fullGridSize, N,
+               group.size());
+  std::vector<Mat3d> groupWithoutIdentity(group.begin() + 1, group.end());
+  stats.coveringDeg = measureCoveringRadiusDeg(rotations, spec.coveringProbes, spec.seed, groupWithoutIdentity);
+
+  ensureDirectory(outDir);
+  fs::remove(outDir / "codebook.json");  // the completion marker goes last
+  const int S = spec.render.cropSize;
+  {
+    NpyWriter rot(outDir / "rotations.npy", "<f8", {N, 3, 3}, 8);
+    NpyWriter idx(outDir / "indices.npy", "<i4", {N, 3}, 4);
+    for (size_t i = 0; i < N; ++i) {
+      double r[9];
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) r[a * 3 + b] = rotations[i](a, b);
+      rot.append(r, sizeof(r));
+      const int32_t ids[3] = {static_cast<int32_t>(keep[i]), spec.grid.viewIndex[keep[i]], spec.grid.inPlaneIndex[keep[i]]};
+      idx.append(ids, sizeof(ids));
+    }
+    rot.close();
+    idx.close();
+  }
+  EmbreeDevice device;
+  Scene scene;
+  scene.models.push_back(model);
+  EmbreeScene es(device, scene);
+  NpyWriter images(outDir / "images.npy", "|u1", {N, size_t(S), size_t(S), 3}, 1);
+  NpyWriter boxes(outDir / "boxes.npy", "<i4", {N, 4}, 4);
+  std::unique_ptr<NpyWriter> depth;
+  if (spec.render.depth) depth = std::make_unique<NpyWriter>(outDir / "depth.npy", "<f4", std::vector<size_t>{N, size_t(S), size_t(S)}, 4);
+  // Contact sheet: up to 8 x 8 evenly spread entries.
+  const int sheetN = static_cast<int>(std::min<size_t>(64, N));
+  const int sheetCols = 8, sheetRows = (sheetN + sheetCols - 1) / sheetCols;
+  ImageU8 sheet(sheetCols * S, std::max(1, sheetRows) * S, 3, 0);
+  const size_t batch = 2048;
+  std::vector<CodebookEntry> entries;
+  std::vector<int64_t> rays;
+  auto lastLog = std::chrono::steady_clock::now();
+  for (size_t b0 = 0; b0 < N; b0 += batch) {
+    const size_t n = std::min(batch, N - b0);
+    entries.assign(n, CodebookEntry{});
+    rays.assign(n, 0);
+    tbb::parallel_for(size_t(0), n, [&](size_t i) {
+      setTracingFloatMode();
+      entries[i] = renderCodebookEntry(es, rotations[b0 + i], spec.render, &rays[i]);
+    });
+    for (size_t i = 0; i < n; ++i) {
+      const CodebookEntry& e = entries[i];
+      images.append(e.bgr.data(), e.bgr.size());
+      boxes.append(e.box.data(), sizeof(e.box));
+      if (depth) depth->append(e.depth.data(), e.depth.size() * sizeof(float));
+      stats.rays += rays[i];
+      stats.emptyEntries += e.empty;
+      const size_t global = b0 + i;
+      if (sheetN > 0 && global % std::max<size_t>(1, N / sheetN) == 0 && global / std::max<size_t>(1, N / sheetN) < size_t(sheetN)) {
+        const int slot = static_cast<int>(global / std::max<size_t>(1, N / sheetN));
+        for (int y = 0; y < S; ++y)
+          for (int x = 0; x < S; ++x)
+            for (int c = 0; c < 3; ++c)  // sheet is RGB
+              sheet.at((slot % sheetCols) * S + x, (slot / sheetCols) * S + y, c) = e.bgr[(static_cast<size_t>(y) * S + x) * 3 + (2 - c)];
+      }
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (now - lastLog > std::chrono::seconds(5) || b0 + n == N) {
+      const double el = std::chrono::duration<double>(now - t0).count();
+      const double done = double(b0 + n) / N;
+      spdlog::info("codebook: {}/{} crops ({:.0f}%), {:.1f} s elapsed, ETA {:.1f} s", b0 + n, N, 100 * done, el, el / done * (1 - done));
+      lastLog = now;
+    }
+  }
+  images.close();
+  boxes.close();
+  if (depth) depth->close();
+  if (spec.contactSheet) writePng(outDir / "contact_sheet.png", sheet);
+  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  json j;
+  j["binsynth_version"] = BINSYNTH_VERSION;
+  j["model"] = spec.modelSource;
+  j["count"] = N;
+  j["full_grid_count"] = stats.fullGridSize;
+  j["grid"] = {{"type", spec.grid.type}, {"frequency", spec.grid.frequency}, {"in_plane", spec.grid.inPlane}, {"nside", spec.grid.nside},
+               {"endpoint_quirk", spec.grid.endpointQuirk}, {"predicted_covering_radius_deg", spec.grid.predictedCoveringDeg},
+               {"order", "view-major, in-plane inner; R = Rz(-gamma) R_view"}};
+  j["measured_covering_radius_deg"] = stats.coveringDeg;
+  j["covering_radius_method"] = fmt::format("{} Haar-random probes + local ascent from the 16 worst, distance modulo the symmetries",
+                                            spec.coveringProbes);
+  json syms = json::array();
+  for (const Mat3d& g : group) {
+    json m = json::array();
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) m.push_back(g(a, b));
+    syms.push_back(m);
+  }
+  j["symmetry_group_rotations"] = syms;
+  j["rotation_convention"] = "camFromModel (model -> OpenCV camera), row-major 3x3, float64; t = (0, 0, distance_mm)";
+  const PinholeIntrinsics& k = spec.render.k;
+  j["cam_K"] = {k.fx, 0, k.cx, 0, k.fy, k.cy, 0, 0, 1};
+  j["render_size"] = {k.width, k.height};
+  j["distance_mm"] = spec.render.distance;
+  j["crop"] = {{"size", S}, {"pad_factor", spec.render.padFactor},
+               {"rule", "mask = depth > 0; box = (x0, y0, x1 - x0, y1 - y0) with x0 = max(xmin - 1, 0), x1 = min(xmax + 1, W - 1) (AAE "
+                        "calc_2d_bbox); square side int(max(w, h) * pad_factor) centred on (x0 + w/2, y0 + h/2), black outside the "
+                        "image, nearest-neighbour resize"}};
+  j["channel_order"] = "BGR";
+  j["shading"] = spec.render.pathTraced ? "path traced, material " + spec.render.material.name
+                                        : fmt::format("phong: ambient {}, diffuse {}, specular {} (no exponent), light at [{}, {}, {}] mm in the "
+                                                      "OpenCV camera frame",
+                                                      spec.render.ambient, spec.render.diffuse, spec.render.specular, spec.render.lightCam.x(),
+                                                      spec.render.lightCam.y(), spec.render.lightCam.z());
+  j["files"] = {{"rotations.npy", "N x 3 x 3 float64"}, {"images.npy", "N x S x S x 3 uint8, BGR"}, {"boxes.npy", "N x 4 int32 x, y, w, h"},
+                {"indices.npy", "N x 3 int32: index in the full grid, view index, in-plane index"}};
+  if (spec.render.depth) j["files"]["depth.npy"] = "N x S x S float32 depth in mm (0 = background)";
+  j["empty_entries"] = stats.emptyEntries;
+  writeTextFileAtomically(outDir / "codebook.json", j.dump(2) + "\n");
+  return stats;
+}
+
+}  // namespace binsynth

@@ -1,0 +1,190 @@
+#include "config/codebook_config.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "assets/model_loader.h"
+#include "config/material_library.h"
+#include "config/pose_config.h"
+#include "config/render_config.h"
+
+namespace binsynth {
+namespace fs = std::filesystem;
+
+SymmetrySpec symmetriesFromModelsInfo(const fs::path& file, int objId) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file.string() + ": cannot open models_info.json");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const std::exception& e) {
+    throw InputError(file.string() + ": not valid JSON: " + e.what());
+  }
+  const std::string key = std::to_string(objId);
+  if (!j.contains(key)) throw InputError(file.string() + ": no entry for obj_id " + key);
+  SymmetrySpec s;
+  const auto& e = j[key];
+  if (e.contains("symmetries_discrete"))
+    for (const auto& m : e["symmetries_discrete"]) {
+      if (!m.is_array() || m.size() != 16) throw InputError(file.string() + ": symmetries_discrete entries must have 16 numbers");
+      Mat4d t;
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) t(r, c) = m[r * 4 + c].get<double>();  // row-major
+      s.discrete.push_back(t);
+    }
+  if (e.contains("symmetries_continuous"))
+    for (const auto& c : e["symmetries_continuous"]) s.continuousAxes.emplace_back(c["axis"][0].get<double>(), c["axis"][1].get<double>(), c["axis"][2].get<double>());
+  return s;
+}
+
+CodebookJob parseCodebookConfig(const YamlNode& root, const std::vector<fs::path>& materialDirs) {
+  root.allowOnly({"model", "grid", "symmetry", "render", "contact_sheet", "seed", "covering_probes"});
+  CodebookJob job;
+  const YamlNode m = root["model"];
+  m.allowOnly({"mesh", "units", "repair"}, " for the codebook model");
+  const fs::path meshPath = (fs::path(root.file()).parent_path() / m["mesh"].asString()).lexically_normal();
+  ModelLoadOptions opts;
+  opts.units = defaultUnitFor(meshPath);
+  if (auto u = m.optional("units")) {
+    try {
+      opts.units = parseLengthUnit(u->asString());
+    } catch (const std::invalid_argument& e) {
+      u->fail(e.what());
+    }
+  }
+  opts.dropDegenerate = m.getBool("repair", false);
+  try {
+    job.model = std::make_shared<const Model>(loadModel(meshPath, opts));
+  } catch (const InputError& e) {
+    m["mesh"].fail(e.what());
+  }
+  job.spec.modelSource = meshPath.string();
+  CodebookSpec& spec = job.spec;
+  // Grid.
+  std::string type = "icosphere";
+  double spacing = 5.0;
+  long count = 0;
+  int frequency = 0, inPlane = 0, nside = 0;
+  bool quirk = false;
+  if (auto g = root.optional("grid")) {
+    g->allowOnly({"type", "spacing_deg", "count", "frequency", "in_plane", "nside", "endpoint_quirk"}, " for grid");
+    type = g->getString("type", type);
+    if (type != "icosphere" && type != "aae" && type != "healpix") (*g)["type"].fail("unknown grid type '" + type + "' (icosphere, aae, healpix)");
+    if (auto v = g->optional("spacing_deg")) {
+      spacing = v->asDouble();
+      if (!(spacing >= 0.5 && spacing <= 90)) v->fail("spacing_deg must be in [0.5, 90] (grids finer than 0.5 degrees have > 10^8 entries)");
+    }
+    if (auto v = g->optional("count")) {
+      count = static_cast<long>(v->asInt());
+      if (count < 1 || count > 50'000'000) v->fail("count must be in [1, 5e7]");
+    }
+    if (auto v = g->optional("frequency")) {
+      frequency = static_cast<int>(v->asInt());
+      if (frequency < 1 || frequency > 200) v->fail("frequency must be in [1, 200]");
+    }
+    if (auto v = g->optional("in_plane")) {
+      inPlane = static_cast<int>(v->asInt());
+      if (inPlane < 1 || inPlane > 3600) v->fail("in_plane must be in [1, 3600]");
+    }
+    if (auto v = g->optional("nside")) {
+      nside = static_cast<int>(v->asInt());
+      if (nside < 1 || nside > 128) v->fail("nside must be in [1, 128]");
+    }
+    quirk = g->getBool("endpoint_quirk", false);
+    if (quirk && type == "healpix") (*g)["endpoint_quirk"].fail("endpoint_quirk applies to icosphere/aae grids");
+  }
+  if (type == "aae") spec.grid = aaeGrid(quirk);
+  else if (type == "healpix") spec.grid = nside > 0 ? healpixGrid(nside) : gridForSpacing("healpix", spacing, count);
+  else if (frequency > 0) spec.grid = icosphereGrid(frequency, inPlane, quirk);
+  else spec.grid = gridForSpacing("icosphere", spacing, count);
+  // Symmetry.
+  if (auto s = root.optional("symmetry")) {
+    s->allowOnly({"discrete", "continuous", "models_info", "obj_id", "continuous_steps"}, " for symmetry");
+    if (auto mi = s->optional("models_info"))
+      spec.symmetry = symmetriesFromModelsInfo((fs::path(root.file()).parent_path() / mi->asString()).lexically_normal(),
+                                               static_cast<int>(s->getInt("obj_id", 1)));
+    if (auto d = s->optional("discrete")) {
+      d->expectSequence();
+      for (size_t i = 0; i < d->size(); ++i) {
+        const auto v = d->at(i).asDoubles(16);
+        Mat4d t;
+        for (int r = 0; r < 4; ++r)
+          for (int c = 0; c < 4; ++c) t(r, c) = v[r * 4 + c];
+        const Mat3d rot = t.topLeftCorner<3, 3>();
+        if ((rot * rot.transpose() - Mat3d::Identity()).cwiseAbs().maxCoeff() > 1e-4 || std::abs(rot.determinant() - 1) > 1e-4)
+          d->at(i).fail("not a rigid transform (row-major 4x4 with a rotation in the top-left 3x3)");
+        spec.symmetry.discrete.push_back(t);
+      }
+    }
+    if (auto c = s->optional("continuous")) {
+      c->expectSequence();
+      for (size_t i = 0; i < c->size(); ++i) {
+        const YamlNode e = c->at(i);
+        e.allowOnly({"axis", "offset"}, " for a continuous symmetry");
+        const Vec3d a = parseVec3(e["axis"]);
+        if (a.norm() < 1e-9) e["axis"].fail("axis has zero length");
+        spec.symmetry.continuousAxes.push_back(a);
+      }
+    }
+    if (auto v = s->optional("continuous_steps")) {
+      spec.symmetry.continuousSteps = static_cast<int>(v->asInt());
+      if (spec.symmetry.continuousSteps < 2 || spec.symmetry.continuousSteps > 720) v->fail("continuous_steps must be in [2, 720]");
+    }
+  }
+  // Rendering.
+  CodebookRenderSettings& r = spec.render;
+  if (auto rn = root.optional("render")) {
+    rn->allowOnly({"resolution", "intrinsics", "distance_mm", "crop_size", "pad_factor", "color", "light_position_cam", "ambient", "diffuse",
+                   "specular", "shading", "material", "path_tracer", "depth"},
+                  " for codebook render");
+    if (auto v = rn->optional("resolution")) {
+      const auto wh = v->asDoubles(2);
+      r.k.width = static_cast<int>(wh[0]);
+      r.k.height = static_cast<int>(wh[1]);
+      if (r.k.width < 1 || r.k.height < 1) v->fail("image size must be positive");
+    }
+    if (auto v = rn->optional("intrinsics")) {
+      v->allowOnly({"fx", "fy", "cx", "cy"});
+      r.k.fx = (*v)["fx"].asDouble();
+      r.k.fy = (*v)["fy"].asDouble();
+      r.k.cx = (*v)["cx"].asDouble();
+      r.k.cy = (*v)["cy"].asDouble();
+      if (!(r.k.fx > 0) || !(r.k.fy > 0)) v->fail("fx and fy must be > 0");
+    }
+    if (auto v = rn->optional("distance_mm")) {
+      r.distance = v->asDouble();
+      if (!(r.distance > 0)) v->fail("must be > 0");
+    }
+    if (auto v = rn->optional("crop_size")) {
+      r.cropSize = static_cast<int>(v->asInt());
+      if (r.cropSize < 8 || r.cropSize > 1024) v->fail("crop_size must be in [8, 1024]");
+    }
+    if (auto v = rn->optional("pad_factor")) {
+      r.padFactor = v->asDouble();
+      if (!(r.padFactor >= 1 && r.padFactor <= 4)) v->fail("pad_factor must be in [1, 4]");
+    }
+    if (auto v = rn->optional("color")) r.color = parseVec3(*v) / 255.0;
+    if (auto v = rn->optional("light_position_cam")) r.lightCam = parseVec3(*v);
+    r.ambient = rn->getDouble("ambient", r.ambient);
+    r.diffuse = rn->getDouble("diffuse", r.diffuse);
+    r.specular = rn->getDouble("specular", r.specular);
+    const std::string shading = rn->getString("shading", "phong");
+    if (shading != "phong" && shading != "path") (*rn)["shading"].fail("shading must be phong or path");
+    r.pathTraced = shading == "path";
+    if (r.pathTraced) {
+      MaterialLibrary lib(materialDirs);
+      const std::string mat = rn->getString("material", "grey_abs");
+      r.material = lib.preset(mat, rn->has("material") ? (*rn)["material"] : *rn);
+      r.pathTracer.spp = 16;
+      r.pathTracer.maxBounces = 1;  // one object on black: direct light and self-reflection
+      if (auto p = rn->optional("path_tracer")) r.pathTracer = parseRenderSettings(*p, r.pathTracer);
+    }
+    r.depth = rn->getBool("depth", false);
+  }
+  spec.contactSheet = root.getBool("contact_sheet", true);
+  spec.seed = static_cast<uint64_t>(root.getInt("seed", 1));
+  spec.coveringProbes = static_cast<int>(root.getInt("covering_probes", spec.coveringProbes));
+  return job;
+}
+
+}  // namespace binsynth

@@ -1,0 +1,21 @@
+#pragma once
+// YAML -> codebook spec (see docs/codebook.md for every key).
+#include <filesystem>
+#include <memory>
+
+#include "codebook/codebook_builder.h"
+#include "config/yaml_node.h"
+
+namespace binsynth {
+
+struct CodebookJob {
+  std::shared_ptr<const Model> model;
+  CodebookSpec spec;
+};
+
+CodebookJob parseCodebookConfig(const YamlNode& root, const std::vector<std::filesystem::path>& materialDirs);
+
+// Symmetries from a BOP models_info.json entry (symmetries_discrete / symmetries_continuous).
+SymmetrySpec symmetriesFromModelsInfo(const std::filesystem::path& file, int objId);
+
+}  // namespace binsynth

@@ -144,14 +144,18 @@ CodebookEntry cropFrom(const HitBuffer& hb, const Mat3d& camFromModelRot, const 
         }
     }
   }
-  for (int v = 0; v < S; ++v)
-    for (int u = 0; u < S; ++u) {
-      size_t i;
-      const int x = srcX[u], y = srcY[v];
-      if (x < 0 || y < 0 || x >= k.width || y >= k.height || !hb.at(x, y, i)) continue;
+  // Shade each covered source pixel once (the resize repeats most of them), as BGR bytes.
+  std::vector<std::array<uint8_t, 3>> shaded(hb.t.size());
+  for (int ly = 0; ly < hb.h; ++ly)
+    for (int lx = 0; lx < hb.w; ++lx) {
+      const size_t i = static_cast<size_t>(ly) * hb.w + lx;
+      if (!(hb.t[i] > 0)) continue;
+      const int x = hb.x0 + lx, y = hb.y0 + ly;
       Vec3d c;
       if (s.pathTraced) {
-        c = pathColours.empty() ? Vec3d::Zero() : pathColours[static_cast<size_t>(y - top) * side + (x - left)];
+        const int cx = x - left, cy = y - top;
+        c = (pathColours.empty() || cx < 0 || cy < 0 || cx >= side || cy >= side) ? Vec3d::Zero()
+                                                                                 : pathColours[static_cast<size_t>(cy) * side + cx];
       } else {
         const Vec3d p = k.camRayThrough(x, y) * double(hb.t[i]);
         Vec3d n = (camFromModelRot * hb.nModel[i].cast<double>()).normalized();
@@ -161,9 +165,17 @@ CodebookEntry cropFrom(const HitBuffer& hb, const Mat3d& camFromModelRot, const 
         const Vec3d r = 2 * n.dot(l) * n - l;
         c = s.ambient * s.color + s.diffuse * ndl * s.color + Vec3d::Constant(s.specular * std::max(0.0, r.dot(view)));
       }
+      for (int ch = 0; ch < 3; ++ch) shaded[i][ch] = static_cast<uint8_t>(std::lround(255.0 * std::clamp(c[2 - ch], 0.0, 1.0)));  // BGR
+    }
+  for (int v = 0; v < S; ++v)
+    for (int u = 0; u < S; ++u) {
+      size_t i;
+      const int x = srcX[u], y = srcY[v];
+      if (x < 0 || y < 0 || x >= k.width || y >= k.height || !hb.at(x, y, i)) continue;
       const size_t o = (static_cast<size_t>(v) * S + u) * 3;
-      for (int ch = 0; ch < 3; ++ch)  // BGR
-        e.bgr[o + ch] = static_cast<uint8_t>(std::lround(255.0 * std::clamp(c[2 - ch], 0.0, 1.0)));
+      e.bgr[o] = shaded[i][0];
+      e.bgr[o + 1] = shaded[i][1];
+      e.bgr[o + 2] = shaded[i][2];
       if (s.depth) e.depth[static_cast<size_t>(v) * S + u] = hb.t[i];
     }
   return e;

@@ -1,0 +1,40 @@
+# `binsynth codebook`: NPY files that numpy loads, metadata, symmetry, bad input.
+source "$(dirname "$0")/common.sh"
+"$BINSYNTH" codebook --model "$SRC/scenes/models/plate.ply" --out "$T/cb" --spacing 20 2>/dev/null
+cat > "$T/sym.yaml" <<YAML
+model: {mesh: $SRC/scenes/models/channel.ply}
+grid: {type: icosphere, frequency: 3}
+symmetry:
+  discrete: [[-1, 0, 0, 0,  0, -1, 0, 0,  0, 0, 1, 0,  0, 0, 0, 1]]
+render: {depth: true, crop_size: 64}
+YAML
+"$BINSYNTH" codebook "$T/sym.yaml" --out "$T/sym" 2>/dev/null
+"$PY" - "$T/cb" "$T/sym" <<'PYEOF'
+import json, sys
+import numpy as np
+cb, sym = sys.argv[1], sys.argv[2]
+meta = json.load(open(cb + "/codebook.json"))
+R = np.load(cb + "/rotations.npy"); I = np.load(cb + "/images.npy"); B = np.load(cb + "/boxes.npy")
+n = meta["count"]
+assert R.shape == (n, 3, 3) and R.dtype == np.float64, R.shape
+assert I.shape == (n, 128, 128, 3) and I.dtype == np.uint8
+assert B.shape == (n, 4) and B.dtype == np.int32
+assert np.allclose(np.einsum("nij,nkj->nik", R, R), np.eye(3), atol=1e-12)
+assert np.allclose(np.linalg.det(R), 1.0)
+assert meta["channel_order"] == "BGR" and meta["measured_covering_radius_deg"] <= 209 / n ** (1 / 3)
+assert (I.reshape(n, -1).max(axis=1) > 0).all(), "every crop shows the object"
+assert (B[:, 2] > 0).all() and (B[:, 3] > 0).all()
+m2 = json.load(open(sym + "/codebook.json"))
+D = np.load(sym + "/depth.npy")
+assert m2["full_grid_count"] == (10 * 9 + 2) * round(360 * 3 / 63.43)
+assert 0.5 * m2["full_grid_count"] <= m2["count"] < 0.7 * m2["full_grid_count"], (m2["count"], m2["full_grid_count"])
+assert D.shape == (m2["count"], 64, 64) and D.dtype == np.float32 and D.max() > 600
+print("codebook:", n, "entries;", m2["count"], "of", m2["full_grid_count"], "with a 2-fold symmetry")
+PYEOF
+expect_error 2 "give either a config file or --model" -- "$BINSYNTH" codebook --out "$T/x"
+printf 'model: {mesh: %s}\ngrid: {type: hexagonal}\n' "$SRC/scenes/models/plate.ply" > "$T/bad.yaml"
+expect_error 2 "unknown grid type 'hexagonal'" -- "$BINSYNTH" codebook "$T/bad.yaml" --out "$T/y"
+printf 'model: {mesh: %s}\nsymmetry: {discrete: [[2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]]}\n' "$SRC/scenes/models/plate.ply" > "$T/bad2.yaml"
+expect_error 2 "not a rigid transform" -- "$BINSYNTH" codebook "$T/bad2.yaml" --out "$T/z"
+[ ! -e "$T/y" ] && [ ! -e "$T/z" ] || fail "output written for a rejected config"
+echo "codebook cli: ok"

@@ -21,5 +21,6 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global);
 Command addDiffCommand(CLI::App& app, const GlobalOptions& global);
 Command addDropCommand(CLI::App& app, const GlobalOptions& global);
 Command addCodebookCommand(CLI::App& app, const GlobalOptions& global);
+Command addGenerateCommand(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace binsynth

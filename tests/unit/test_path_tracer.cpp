@@ -70,7 +70,9 @@ TEST(PathTracer, WhiteFurnace) {
             const int xx = std::clamp(x + dx, 0, r.img.width - 1), yy = std::clamp(y + dy, 0, r.img.height - 1);
             nearObject = nearObject || r.gt.instance[r.gt.index(xx, yy)] == 0;
           }
-        if (!nearObject) EXPECT_NEAR(v, 1.0, 1e-6) << "background is the environment itself";
+        if (!nearObject) {
+          EXPECT_NEAR(v, 1.0, 1e-6) << "background is the environment itself";
+        }
       }
     }
   ASSERT_GT(n, 100);
@@ -124,7 +126,9 @@ TEST(PathTracer, GgxPdfIntegratesToOneAndMatchesSampling) {
         counts[std::min(9, int(bs.wi.z() * 10)) * 20 + std::min(19, int(phi / (2 * kPi) * 20))] += 1;
       }
       EXPECT_NEAR(integral, double(above) / N, 0.01) << "roughness " << rough << " theta_o " << thetaO;
-      if (rough < 0.3) EXPECT_GT(integral, 0.97);
+      if (rough < 0.3) {
+        EXPECT_GT(integral, 0.97);
+      }
       double chi2 = 0;
       int dof = 0;
       for (int b = 0; b < 200; ++b) {

@@ -1,0 +1,12 @@
+# 30 parts per scene, like the reference study's realistic training set (BOP-style 25 views per scene).
+seed: 30
+scenes: 40
+views: 25
+name: bin_picking_30
+part: {mesh: ../scenes/models/plate.ply, units: mm, material: grey_abs, obj_id: 1}
+count: 30
+bin: {inner_size: [300, 200, 100], wall: 8, material: blue_bin}
+camera: {preset: realsense_d435_640x480, cap_angle_deg: 20, height_mm: [270, 330]}
+lights: {count: [1, 4], intensity: [3, 12], temperature_k: [3500, 6500], environment: [0.1, 0.4]}
+materials: {albedo_jitter: 0.05, roughness_jitter: 0.1}
+render: {spp: 50, max_bounces: 3, glossy_bounces: 1}

@@ -1,0 +1,55 @@
+// binsynth generate CONFIG.yaml --out DIR [--shard i/N] [--only-scene K]: the dataset job.
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+
+#include "cli/commands.h"
+#include "config/material_library.h"
+#include "core/error.h"
+#include "jobs/generate_job.h"
+
+namespace binsynth {
+namespace fs = std::filesystem;
+
+fs::path defaultCacheDir();  // drop_command.cpp
+
+Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
+  struct Args {
+    std::string config, out, shard, cache;
+    int onlyScene = -1;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand("generate", "Generate a BOP (train_pbr) + COCO dataset from a config");
+  sub->add_option("config", args->config, "Dataset config YAML (see docs/dataset.md)")->required();
+  sub->add_option("--out", args->out, "Dataset folder (re-running skips complete scenes)")->required();
+  sub->add_option("--shard", args->shard, "i/N: make only scenes k with k % N == i (e.g. $SLURM_ARRAY_TASK_ID/N)");
+  sub->add_option("--only-scene", args->onlyScene, "Make only scene K");
+  sub->add_option("--cache", args->cache, "Convex decomposition cache folder");
+  auto run = [args, &global]() -> int {
+    DatasetConfig cfg = parseDatasetConfig(args->config);
+    if (global.seedGiven) cfg.seed = global.seed;
+    GenerateOptions opts;
+    if (!args->shard.empty()) {
+      const auto slash = args->shard.find('/');
+      try {
+        if (slash == std::string::npos) throw std::invalid_argument("no slash");
+        opts.shardIndex = std::stoi(args->shard.substr(0, slash));
+        opts.shardCount = std::stoi(args->shard.substr(slash + 1));
+      } catch (const std::exception&) {
+        throw InputError("--shard '" + args->shard + "': expected i/N, e.g. 0/4");
+      }
+    }
+    if (args->onlyScene >= 0) opts.onlyScene = args->onlyScene;
+    opts.materialDirs = {fs::path(args->config).parent_path() / "materials", defaultMaterialsDir()};
+    opts.cacheDir = args->cache.empty() ? defaultCacheDir() : fs::path(args->cache);
+    const StageSeconds st = runGenerate(cfg, args->out, opts);
+    const double total = st.physics + st.bvh + st.groundTruth + st.render + st.encodeWrite;
+    spdlog::info("generated {} scenes / {} images ({} complete scenes skipped) in {:.1f} s: physics {:.2f} s, bvh {:.2f} s, ground truth {:.2f} s, "
+                 "render {:.2f} s, encode+write {:.2f} s",
+                 st.scenes, st.images, st.skipped, total, st.physics, st.bvh, st.groundTruth, st.render, st.encodeWrite);
+    return 0;
+  };
+  return {sub, run};
+}
+
+}  // namespace binsynth

@@ -1,0 +1,42 @@
+#pragma once
+// YAML -> dataset job (docs/dataset.md lists every key with its default).
+#include <string>
+
+#include "config/physics_config.h"
+#include "render/path_tracer.h"
+#include "scene/camera.h"
+
+namespace binsynth {
+
+struct DatasetConfig {
+  uint64_t seed = 1;
+  int scenes = 1, views = 5;
+  std::string name = "binsynth";
+  PartConfig part;
+  std::pair<int, int> count{30, 30};
+  BinSpec bin;
+  std::string binMaterial = "blue_bin", floorMaterial = "matte_floor";
+  DropSpec drop;
+  DecompositionParams decomposition;
+  // Camera.
+  PinholeIntrinsics intrinsics{640, 480, 615.0, 615.0, 319.5, 239.5};
+  double capAngleDeg = 20, heightMin = 270, heightMax = 330, lookJitter = 15, rollMaxDeg = 180;
+  // Lights.
+  std::pair<int, int> lightCount{1, 4};
+  double lightIntensityMin = 3, lightIntensityMax = 12, temperatureMin = 3500, temperatureMax = 6500;
+  double lightHeightMin = 500, lightHeightMax = 1200, lightSpread = 400, lightSize = 200;
+  double envMin = 0.1, envMax = 0.4;
+  // Material jitter around the part preset.
+  double albedoJitter = 0.05, roughnessJitter = 0.1;
+  PathTracerSettings render;
+  std::string rgbFormat = "jpg";
+  int jpegQuality = 95;
+  double depthScale = 0.1;
+};
+
+DatasetConfig parseDatasetConfig(const std::string& file);
+
+// Known sensors, for `camera: {preset: NAME}`.
+bool intrinsicsPreset(const std::string& name, PinholeIntrinsics& k);
+
+}  // namespace binsynth

@@ -1,0 +1,29 @@
+#pragma once
+// The dataset job: S scenes x V views in the BOP train_pbr layout with COCO annotations.
+// Scene k's random draws come only from (job seed, k, purpose), so any scene can be made alone
+// (--only-scene) or in any shard with identical bytes.
+#include <filesystem>
+#include <optional>
+
+#include "config/dataset_config.h"
+
+namespace binsynth {
+
+struct GenerateOptions {
+  int shardIndex = 0, shardCount = 1;
+  std::optional<int> onlyScene;
+  std::vector<std::filesystem::path> materialDirs;
+  std::filesystem::path cacheDir;  // convex decomposition cache
+};
+
+struct StageSeconds {
+  double physics = 0, bvh = 0, groundTruth = 0, render = 0, encodeWrite = 0;
+  int scenes = 0, images = 0, skipped = 0;
+};
+
+StageSeconds runGenerate(const DatasetConfig& cfg, const std::filesystem::path& outDir, const GenerateOptions& opts);
+
+// Scene k belongs to shard i of N when k % N == i.
+bool sceneInShard(int scene, int shardIndex, int shardCount);
+
+}  // namespace binsynth

@@ -1,0 +1,121 @@
+# `binsynth generate`: BOP + COCO layout read back independently; shards, --only-scene and
+# resume give the same bytes; bad configs are clear errors.
+source "$(dirname "$0")/common.sh"
+cfg="$T/ds.yaml"
+cat > "$cfg" <<YAML
+seed: 11
+scenes: 3
+views: 2
+name: t
+part: {mesh: $SRC/scenes/models/channel.ply, units: mm, obj_id: 1}
+count: [8, 12]
+bin: {inner_size: [160, 120, 60], wall: 5}
+camera: {resolution: [160, 120], intrinsics: {fx: 150, fy: 151, cx: 79.5, cy: 59.5}, cap_angle_deg: 20, height_mm: [270, 330]}
+render: {spp: 2, max_bounces: 2}
+YAML
+run() { "$BINSYNTH" generate "$cfg" --cache "$T/cache" "$@" 2>>"$T/log"; }
+run --out "$T/full"
+run --out "$T/s0" --shard 0/2
+run --out "$T/s1" --shard 1/2
+run --out "$T/one" --only-scene 1
+tree() { (cd "$1/train_pbr" && find . -type f | sort | xargs sha256sum); }
+for s in 000000 000001 000002; do
+  src="$T/s0"; [ "$s" = 000001 ] && src="$T/s1"
+  diff <(cd "$T/full/train_pbr/$s" && find . -type f | sort | xargs sha256sum) <(cd "$src/train_pbr/$s" && find . -type f | sort | xargs sha256sum) \
+    || fail "scene $s differs between the unsharded run and its shard"
+done
+diff <(cd "$T/full/train_pbr/000001" && find . -type f | sort | xargs sha256sum) <(cd "$T/one/train_pbr/000001" && find . -type f | sort | xargs sha256sum) \
+  || fail "--only-scene 1 differs"
+[ ! -e "$T/one/train_pbr/000000" ] || fail "--only-scene made other scenes"
+before=$(tree "$T/full")
+run --out "$T/full"
+grep -q "3 complete scenes skipped" "$T/log" || fail "re-run did not skip complete scenes"
+[ "$before" = "$(tree "$T/full")" ] || fail "re-run changed files"
+[ -z "$(find "$T/full" -name '.*partial')" ] || fail "partial files left behind"
+"$PY" - "$T/full" <<'PYEOF'
+import json, os, sys
+import numpy as np, png
+root = sys.argv[1]
+cam = json.load(open(root + "/camera.json"))
+assert set(cam) == {"cx", "cy", "depth_scale", "fx", "fy", "height", "width"}, cam
+info = json.load(open(root + "/models/models_info.json"))["1"]
+assert abs(info["size_x"] - 27) < 1e-3 and abs(info["size_z"] - 9) < 1e-3 and info["diameter"] > 27
+hdr = open(root + "/models/obj_000001.ply").read(400)
+assert "property float x" in hdr and "property float nx" in hdr and "property list uchar int vertex_indices" in hdr
+def load_png(p):
+    w, h, rows, meta = png.Reader(filename=p).read()
+    return np.array([list(r) for r in rows]), meta
+def rle_decode(counts, h, w):
+    flat = np.zeros(h * w, dtype=bool); pos = 0; val = False
+    for c in counts:
+        flat[pos:pos + c] = val; pos += c; val = not val
+    assert pos == h * w
+    return flat.reshape((w, h)).T   # column-major
+ann_total = 0
+for scene in sorted(os.listdir(root + "/train_pbr")):
+    d = root + "/train_pbr/" + scene
+    sc = json.load(open(d + "/scene_camera.json")); sg = json.load(open(d + "/scene_gt.json"))
+    si = json.load(open(d + "/scene_gt_info.json")); coco = json.load(open(d + "/scene_gt_coco.json"))
+    assert sorted(sc) == sorted(sg) == sorted(si) == ["0", "1"], sorted(sc)
+    anns = {}
+    for a in coco["annotations"]:
+        anns.setdefault(a["image_id"], []).append(a)
+    for im in sc:
+        K = np.array(sc[im]["cam_K"]).reshape(3, 3)
+        assert K[0, 0] == 150 and K[1, 1] == 151 and K[0, 2] == 79.5
+        depth, meta = load_png(d + "/depth/%06d.png" % int(im))
+        assert meta["bitdepth"] == 16 and depth.shape == (120, 160)
+        z = depth * sc[im]["depth_scale"]
+        assert 150 < z[z > 0].min() and z.max() < 600, (z[z > 0].min(), z.max())
+        assert len(sg[im]) == len(si[im]) >= 8
+        visible_union = np.zeros((120, 160), dtype=int)
+        for g, (gt, gi) in enumerate(zip(sg[im], si[im])):
+            R = np.array(gt["cam_R_m2c"]).reshape(3, 3); t = np.array(gt["cam_t_m2c"])
+            assert np.allclose(R @ R.T, np.eye(3), atol=1e-6) and abs(np.linalg.det(R) - 1) < 1e-6
+            assert 200 < t[2] < 400, t          # mm, camera 27-33 cm above the floor
+            m, mm = load_png(d + "/mask/%06d_%06d.png" % (int(im), g)); v, _ = load_png(d + "/mask_visib/%06d_%06d.png" % (int(im), g))
+            assert mm["bitdepth"] == 8 and set(np.unique(m)) <= {0, 255}
+            assert ((v > 0) <= (m > 0)).all(), "visible within amodal"
+            assert (v > 0).sum() == gi["px_count_visib"]
+            assert gi["px_count_all"] >= (m > 0).sum() and gi["px_count_valid"] <= (m > 0).sum()
+            visible_union += (v > 0)
+            if gi["px_count_visib"] > 0:
+                ys, xs = np.nonzero(v)
+                assert gi["bbox_visib"] == [xs.min(), ys.min(), xs.max() - xs.min(), ys.max() - ys.min()]
+                assert abs(gi["visib_fract"] - gi["px_count_visib"] / gi["px_count_all"]) < 1e-9
+            else:
+                assert gi["bbox_obj"] == [-1, -1, -1, -1] and gi["bbox_visib"] == [-1, -1, -1, -1]
+        assert visible_union.max() <= 1, "visible masks overlap"
+        for a in anns.get(int(im), []):
+            mask = rle_decode(a["segmentation"]["counts"], *a["segmentation"]["size"])
+            assert a["area"] == mask.sum() and a["iscrowd"] == 0 and a["category_id"] == 1
+            ann_total += 1
+    assert [i["file_name"] for i in coco["images"]] == ["rgb/000000.jpg", "rgb/000001.jpg"]
+allc = json.load(open(root + "/coco_annotations.json"))
+assert len(allc["images"]) == 6 and len(allc["annotations"]) == ann_total and ann_total > 0
+assert len({a["id"] for a in allc["annotations"]}) == ann_total
+print("dataset:", ann_total, "COCO annotations checked")
+PYEOF
+bad() {  # name, yaml, fragment
+  printf '%s\n' "$2" > "$T/$1.yaml"
+  expect_error 2 "$3" -- "$BINSYNTH" generate "$T/$1.yaml" --out "$T/out_$1" --cache "$T/cache"
+  [ ! -e "$T/out_$1" ] || fail "$1: output written for a rejected config"
+}
+base="part: {mesh: $SRC/scenes/models/channel.ply}
+bin: {inner_size: [160, 120, 60]}"
+bad unknown "$base
+count: 5
+scens: 2" "unknown key 'scens'"
+bad type "$base
+count: 5
+views: many" "views: expected an integer"
+bad range "$base
+count: [9, 3]" "min > max"
+bad missing "part: {mesh: nothere.ply}
+bin: {inner_size: [160, 120, 60]}
+count: 5" "nothere.ply: mesh file not found"
+bad lights "$base
+count: 5
+lights: {intensity: [5, 1]}" "lights.intensity"
+expect_error 2 "--shard" -- "$BINSYNTH" generate "$cfg" --out "$T/x" --shard 3/2
+echo "dataset cli: ok"

@@ -22,5 +22,6 @@ Command addDiffCommand(CLI::App& app, const GlobalOptions& global);
 Command addDropCommand(CLI::App& app, const GlobalOptions& global);
 Command addCodebookCommand(CLI::App& app, const GlobalOptions& global);
 Command addGenerateCommand(CLI::App& app, const GlobalOptions& global);
+Command addValidateCommand(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace binsynth

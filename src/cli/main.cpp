@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", logLevel, "trace, debug, info, warn, error, off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
 
-  const std::vector<Command> commands = {addRenderCommand(app, global), addDiffCommand(app, global), addDropCommand(app, global), addCodebookCommand(app, global), addGenerateCommand(app, global)};
+  const std::vector<Command> commands = {addRenderCommand(app, global), addDiffCommand(app, global), addDropCommand(app, global), addCodebookCommand(app, global), addGenerateCommand(app, global), addValidateCommand(app, global)};
 
   try {
     app.parse(argc, argv);

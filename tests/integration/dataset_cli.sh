@@ -96,6 +96,47 @@ assert len(allc["images"]) == 6 and len(allc["annotations"]) == ann_total and an
 assert len({a["id"] for a in allc["annotations"]}) == ann_total
 print("dataset:", ann_total, "COCO annotations checked")
 PYEOF
+# validate: the good dataset passes, broken copies are caught.
+"$BINSYNTH" validate "$T/full" > "$T/valid.txt" || fail "validate rejects a generated dataset: $(cat "$T/valid.txt")"
+grep -q "valid$" "$T/valid.txt" || fail "no 'valid' line"
+breakcopy() {  # name, python snippet run with d = the copy's scene 000000 folder
+  rm -rf "$T/broken_$1"; cp -r "$T/full" "$T/broken_$1"
+  "$PY" - "$T/broken_$1/train_pbr/000000" <<PYB
+import json, sys, os
+import numpy as np, png
+d = sys.argv[1]
+$2
+PYB
+  set +e
+  "$BINSYNTH" validate "$T/broken_$1" > "$T/broken_$1.txt" 2>&1
+  local rc=$?
+  set -e
+  [ "$rc" -ne 0 ] || fail "validate did not catch: $1"
+  grep -q "^problem:" "$T/broken_$1.txt" || fail "no problem listed for $1"
+}
+breakcopy t_in_m '
+g = json.load(open(d + "/scene_gt.json"))
+g["0"][0]["cam_t_m2c"] = [v / 1000 for v in g["0"][0]["cam_t_m2c"]]
+json.dump(g, open(d + "/scene_gt.json", "w"))'
+breakcopy transposed_R '
+g = json.load(open(d + "/scene_gt.json"))
+R = np.array(g["0"][0]["cam_R_m2c"]).reshape(3, 3)
+g["0"][0]["cam_R_m2c"] = R.T.reshape(-1).tolist()
+json.dump(g, open(d + "/scene_gt.json", "w"))'
+breakcopy depth_scale '
+c = json.load(open(d + "/scene_camera.json"))
+c["0"]["depth_scale"] = 1.0
+json.dump(c, open(d + "/scene_camera.json", "w"))'
+breakcopy shifted_mask '
+for kind in ("mask", "mask_visib"):
+    p = d + "/%s/000000_000000.png" % kind
+    w, h, rows, meta = png.Reader(filename=p).read()
+    a = np.array([list(r) for r in rows], dtype=np.uint8)
+    a = np.roll(a, 6, axis=1)
+    png.Writer(w, h, greyscale=True, bitdepth=8).write(open(p, "wb"), a.tolist())'
+breakcopy missing_file 'os.remove(d + "/depth/000001.png")'
+expect_error 2 "not a folder" -- "$BINSYNTH" validate "$T/nowhere"
+
 bad() {  # name, yaml, fragment
   printf '%s\n' "$2" > "$T/$1.yaml"
   expect_error 2 "$3" -- "$BINSYNTH" generate "$T/$1.yaml" --out "$T/out_$1" --cache "$T/cache"

@@ -1,0 +1,219 @@
+#include "dataset/bop_validator.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "assets/model_loader.h"
+#include "image/image_io.h"
+#include "render/embree_scene.h"
+#include "render/ground_truth.h"
+
+namespace binsynth {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct Checker {
+  ValidationReport& r;
+  size_t max;
+  bool add(const std::string& p) {
+    if (r.problems.size() < max) r.problems.push_back(p);
+    return false;
+  }
+};
+
+bool loadJson(const fs::path& f, json& j, Checker& c) {
+  std::ifstream in(f);
+  if (!in) return c.add(f.string() + ": missing");
+  try {
+    in >> j;
+  } catch (const std::exception& e) {
+    return c.add(f.string() + ": not valid JSON: " + e.what());
+  }
+  return true;
+}
+
+bool numbers(const json& v, size_t n) {
+  if (!v.is_array() || v.size() != n) return false;
+  for (const auto& x : v)
+    if (!x.is_number()) return false;
+  return true;
+}
+
+}  // namespace
+
+ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {
+  ValidationReport rep;
+  Checker c{rep, maxProblems};
+  json modelsInfo;
+  loadJson(root / "models" / "models_info.json", modelsInfo, c);
+  std::map<int, std::shared_ptr<const Model>> models;
+  auto model = [&](int id) -> std::shared_ptr<const Model> {
+    auto it = models.find(id);
+    if (it != models.end()) return it->second;
+    const fs::path p = root / "models" / fmt::format("obj_{:06d}.ply", id);
+    std::shared_ptr<const Model> m;
+    try {
+      m = std::make_shared<const Model>(loadModel(p, {}));
+    } catch (const std::exception& e) {
+      c.add(p.string() + ": " + e.what());
+    }
+    return models[id] = m;
+  };
+  std::vector<fs::path> splits;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(root, ec))
+    if (e.is_directory() && e.path().filename() != "models" && e.path().filename() != "models_eval") splits.push_back(e.path());
+  std::sort(splits.begin(), splits.end());
+  if (splits.empty()) c.add(root.string() + ": no split folder (e.g. train_pbr/)");
+  EmbreeDevice device;
+  for (const fs::path& split : splits) {
+    const bool pbr = split.filename().string().find("pbr") != std::string::npos;
+    std::vector<fs::path> scenes;
+    for (const auto& e : fs::directory_iterator(split, ec))
+      if (e.is_directory()) scenes.push_back(e.path());
+    std::sort(scenes.begin(), scenes.end());
+    for (const fs::path& sd : scenes) {
+      ++rep.scenes;
+      const std::string S = sd.string();
+      json cam, gt, info;
+      if (!loadJson(sd / "scene_camera.json", cam, c) || !loadJson(sd / "scene_gt.json", gt, c)) continue;
+      const bool haveInfo = loadJson(sd / "scene_gt_info.json", info, c);
+      for (auto it = cam.begin(); it != cam.end(); ++it) {
+        const std::string key = it.key();
+        ++rep.images;
+        const std::string where = S + " image " + key;
+        if (key.empty() || key.find_first_not_of("0123456789") != std::string::npos) c.add(where + ": image id is not a plain integer key");
+        const json& cm = it.value();
+        if (!numbers(cm.value("cam_K", json()), 9)) {
+          c.add(where + ": cam_K must be 9 numbers");
+          continue;
+        }
+        if (!cm.contains("depth_scale") || !cm["depth_scale"].is_number() || !(cm["depth_scale"].get<double>() > 0)) {
+          c.add(where + ": depth_scale missing or not > 0");
+          continue;
+        }
+        const double depthScale = cm["depth_scale"];
+        const int im = std::atoi(key.c_str());
+        const std::string imName = fmt::format("{:06d}", im);
+        const fs::path rgb = sd / "rgb" / (imName + (pbr ? ".jpg" : ".png"));
+        if (!fs::is_regular_file(rgb)) c.add(rgb.string() + ": missing (PBR splits use .jpg, others .png)");
+        ImageU16 depth;
+        try {
+          depth = readImageU16(sd / "depth" / (imName + ".png"));
+        } catch (const std::exception& e) {
+          c.add(std::string(e.what()));
+        }
+        if (!gt.contains(key)) {
+          c.add(where + ": in scene_camera.json but not in scene_gt.json");
+          continue;
+        }
+        const json& list = gt[key];
+        if (haveInfo && (!info.contains(key) || info[key].size() != list.size())) c.add(where + ": scene_gt_info.json does not match scene_gt.json");
+        PinholeIntrinsics K;
+        const auto k9 = cm["cam_K"];
+        K.fx = k9[0], K.cx = k9[2], K.fy = k9[4], K.cy = k9[5];
+        K.width = depth.width;
+        K.height = depth.height;
+        for (size_t g = 0; g < list.size(); ++g) {
+          ++rep.instances;
+          const std::string w = where + fmt::format(" gt {}", g);
+          const json& e = list[g];
+          if (!e.contains("obj_id") || !e["obj_id"].is_number_integer() || e["obj_id"].get<int>() < 1) {
+            c.add(w + ": obj_id must be an integer >= 1");
+            continue;
+          }
+          if (!numbers(e.value("cam_R_m2c", json()), 9) || !numbers(e.value("cam_t_m2c", json()), 3)) {
+            c.add(w + ": cam_R_m2c (9 numbers) / cam_t_m2c (3 numbers) missing");
+            continue;
+          }
+          Mat3d R;
+          for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < 3; ++b) R(a, b) = e["cam_R_m2c"][a * 3 + b];
+          if ((R * R.transpose() - Mat3d::Identity()).cwiseAbs().maxCoeff() > 1e-4 || std::abs(R.determinant() - 1) > 1e-4) {
+            c.add(w + ": cam_R_m2c is not a rotation (orthonormal, det +1)");
+            continue;
+          }
+          const Vec3d t(e["cam_t_m2c"][0], e["cam_t_m2c"][1], e["cam_t_m2c"][2]);
+          const int objId = e["obj_id"];
+          if (!modelsInfo.contains(std::to_string(objId))) c.add(w + fmt::format(": obj_id {} not in models_info.json", objId));
+          ImageU8 mask, visib;
+          try {
+            mask = readImageU8(sd / "mask" / fmt::format("{}_{:06d}.png", imName, g));
+            visib = readImageU8(sd / "mask_visib" / fmt::format("{}_{:06d}.png", imName, g));
+          } catch (const std::exception& ex) {
+            c.add(w + ": " + ex.what());
+            continue;
+          }
+          int64_t nVisib = 0, outside = 0, nMask = 0;
+          for (size_t p = 0; p < mask.pixels.size(); ++p) {
+            nVisib += visib.pixels[p] > 0;
+            nMask += mask.pixels[p] > 0;
+            outside += visib.pixels[p] > 0 && mask.pixels[p] == 0;
+          }
+          if (outside) c.add(w + fmt::format(": {} mask_visib pixels lie outside mask", outside));
+          if (haveInfo && info.contains(key) && g < info[key].size()) {
+            const json& gi = info[key][g];
+            if (gi.value("px_count_visib", -1) != nVisib)
+              c.add(w + fmt::format(": px_count_visib {} but mask_visib has {} pixels", gi.value("px_count_visib", -1), nVisib));
+          }
+          const auto m = model(objId);
+          if (!m || depth.width == 0) continue;
+          // Geometry: the posed model, rendered alone with the same K, against mask and depth.
+          Scene scene;
+          scene.camera.intrinsics = K;
+          scene.models.push_back(m);
+          scene.addMaterial(Material{});
+          Rigid3d camFromModel = Rigid3d::Identity();
+          camFromModel.linear() = R;
+          camFromModel.translation() = t;
+          scene.addInstance("object", 0, camFromModel, 0);
+          EmbreeScene es(device, scene);
+          GroundTruth alone;
+          tracePrimary(es, alone);
+          int64_t inter = 0, uni = 0, depthBad = 0, depthChecked = 0;
+          for (size_t p = 0; p < mask.pixels.size(); ++p) {
+            const bool a = alone.depth[p] > 0, b = mask.pixels[p] > 0;
+            inter += a && b;
+            uni += a || b;
+            if (visib.pixels[p] > 0 && depth.pixels[p] > 0) {
+              ++depthChecked;
+              if (std::abs(depth.pixels[p] * depthScale - alone.depth[p]) > std::max(1.0, 2 * depthScale)) ++depthBad;
+            }
+          }
+          if (uni > 0 && double(inter) / double(uni) < 0.9)
+            c.add(w + fmt::format(": mask and the posed model's silhouette disagree (IoU {:.2f}); wrong pose, units or mask?", double(inter) / double(uni)));
+          if (depthChecked > 20 && depthBad > depthChecked / 10)
+            c.add(w + fmt::format(": depth at {} of {} visible pixels differs from the posed model by > {:.1f} mm (depth_scale or pose wrong?)",
+                                  depthBad, depthChecked, std::max(1.0, 2 * depthScale)));
+          if (haveInfo && info.contains(key) && g < info[key].size()) {
+            const json& bb = info[key][g].value("bbox_obj", json());
+            if (numbers(bb, 4) && bb[0].get<int>() != -1) {
+              int64_t in = 0, tot = 0;
+              for (const auto& part : m->parts)
+                for (size_t vi = 0; vi < part.mesh.positions.size(); vi += 7) {
+                  const Vec3d pc = camFromModel * part.mesh.positions[vi].cast<double>();
+                  if (pc.z() <= 0) continue;
+                  const Vec2d uv = K.project(pc);
+                  ++tot;
+                  in += uv.x() >= bb[0].get<double>() - 1.5 && uv.x() <= bb[0].get<double>() + bb[2].get<double>() + 1.5 &&
+                        uv.y() >= bb[1].get<double>() - 1.5 && uv.y() <= bb[1].get<double>() + bb[3].get<double>() + 1.5;
+                }
+              if (tot > 0 && in < tot * 0.99) c.add(w + fmt::format(": {} of {} projected model vertices fall outside bbox_obj", tot - in, tot));
+            }
+          }
+        }
+      }
+      if (!fs::is_regular_file(sd / "scene_gt_coco.json")) c.add(S + "/scene_gt_coco.json: missing");
+    }
+  }
+  return rep;
+}
+
+}  // namespace binsynth

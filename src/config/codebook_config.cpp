@@ -3,7 +3,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "assets/model_loader.h"
+#include "config/mesh_config.h"
 #include "config/material_library.h"
 #include "config/pose_config.h"
 #include "config/render_config.h"
@@ -42,23 +42,8 @@ CodebookJob parseCodebookConfig(const YamlNode& root, const std::vector<fs::path
   CodebookJob job;
   const YamlNode m = root["model"];
   m.allowOnly({"mesh", "units", "repair"}, " for the codebook model");
-  const fs::path meshPath = (fs::path(root.file()).parent_path() / m["mesh"].asString()).lexically_normal();
-  ModelLoadOptions opts;
-  opts.units = defaultUnitFor(meshPath);
-  if (auto u = m.optional("units")) {
-    try {
-      opts.units = parseLengthUnit(u->asString());
-    } catch (const std::invalid_argument& e) {
-      u->fail(e.what());
-    }
-  }
-  opts.dropDegenerate = m.getBool("repair", false);
-  try {
-    job.model = std::make_shared<const Model>(loadModel(meshPath, opts));
-  } catch (const InputError& e) {
-    m["mesh"].fail(e.what());
-  }
-  job.spec.modelSource = meshPath.string();
+  job.model = loadMeshNode(m);
+  job.spec.modelSource = meshPath(m).string();
   CodebookSpec& spec = job.spec;
   // Grid.
   std::string type = "icosphere";

@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "assets/model_loader.h"
+#include "config/mesh_config.h"
 #include "config/pose_config.h"
 
 namespace binsynth {
@@ -19,30 +19,11 @@ static double nonNegative(const YamlNode& n) {
   return v;
 }
 
-static std::shared_ptr<const Model> loadMeshKey(const YamlNode& node, const YamlNode& meshNode, const char* unitsKey) {
-  const fs::path path = (fs::path(node.file()).parent_path() / meshNode.asString()).lexically_normal();
-  ModelLoadOptions opts;
-  opts.units = defaultUnitFor(path);
-  if (auto u = node.optional(unitsKey)) {
-    try {
-      opts.units = parseLengthUnit(u->asString());
-    } catch (const std::invalid_argument& e) {
-      u->fail(e.what());
-    }
-  }
-  opts.dropDegenerate = node.getBool("repair", false);
-  try {
-    return std::make_shared<const Model>(loadModel(path, opts));
-  } catch (const InputError& e) {
-    meshNode.fail(e.what());
-  }
-}
-
 PartConfig parsePartConfig(const YamlNode& node) {
   node.allowOnly({"mesh", "units", "repair", "collision", "collision_mesh", "friction", "restitution", "density", "material", "obj_id"},
                  " for a part");
   PartConfig p;
-  p.model = loadMeshKey(node, node["mesh"], "units");
+  p.model = loadMeshNode(node, "mesh");
   if (auto c = node.optional("collision")) {
     const std::string m = c->asString();
     if (m == "auto") p.collision = CollisionMethod::Auto;
@@ -50,7 +31,7 @@ PartConfig parsePartConfig(const YamlNode& node) {
     else if (m == "decompose") p.collision = CollisionMethod::Decompose;
     else c->fail("unknown collision method '" + m + "' (auto, hull, decompose)");
   }
-  if (auto cm = node.optional("collision_mesh")) p.collisionMesh = loadMeshKey(node, *cm, "units");
+  if (node.has("collision_mesh")) p.collisionMesh = loadMeshNode(node, "collision_mesh");
   if (auto v = node.optional("friction")) p.friction = nonNegative(*v);
   if (auto v = node.optional("restitution")) {
     p.restitution = nonNegative(*v);

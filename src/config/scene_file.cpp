@@ -4,6 +4,7 @@
 #include "assets/primitives.h"
 #include "config/camera_config.h"
 #include "config/light_config.h"
+#include "config/mesh_config.h"
 #include "config/pose_config.h"
 #include "config/render_config.h"
 #include "core/error.h"
@@ -74,17 +75,8 @@ int ObjectLoader::loadModel(const YamlNode& obj) {
     return static_cast<int>(scene_.models.size()) - 1;
   }
   const YamlNode meshNode = obj["mesh"];
-  const fs::path path = (fs::path(obj.file()).parent_path() / meshNode.asString()).lexically_normal();
-  ModelLoadOptions opts;
-  opts.units = defaultUnitFor(path);
-  if (auto u = obj.optional("units")) {
-    try {
-      opts.units = parseLengthUnit(u->asString());
-    } catch (const std::invalid_argument& e) {
-      u->fail(e.what());
-    }
-  }
-  opts.dropDegenerate = obj.getBool("repair", false);
+  const fs::path path = meshPath(obj);
+  const ModelLoadOptions opts = parseModelLoadOptions(obj, path);
   const std::string key = path.string() + "|" + std::to_string(toMillimetres(opts.units)) + "|" + (opts.dropDegenerate ? "r" : "");
   if (auto it = modelByKey_.find(key); it != modelByKey_.end()) return it->second;
   Model m;

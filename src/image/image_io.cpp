@@ -32,7 +32,9 @@ static void writeWith(const fs::path& file, const char* format, const Image<T>& 
   });
 }
 
-void writePng(const fs::path& file, const ImageU8& image) { writeWith(file, "png", image, TypeDesc::UINT8, {{"png:compressionLevel", 6}}, nullptr); }
+void writePng(const fs::path& file, const ImageU8& image, int compressionLevel) {
+  writeWith(file, "png", image, TypeDesc::UINT8, {{"png:compressionLevel", compressionLevel}}, nullptr);
+}
 void writePng16(const fs::path& file, const ImageU16& image) { writeWith(file, "png", image, TypeDesc::UINT16, {{"png:compressionLevel", 6}}, nullptr); }
 void writeJpeg(const fs::path& file, const ImageU8& image, int quality) {
   writeWith(file, "jpeg", image, TypeDesc::UINT8, {{"CompressionQuality", quality}}, nullptr);

@@ -7,7 +7,8 @@
 
 namespace binsynth {
 
-void writePng(const std::filesystem::path& file, const ImageU8& image);
+// compressionLevel: zlib level 0-9; binary masks compress well at 1, which is ~3x faster than 6.
+void writePng(const std::filesystem::path& file, const ImageU8& image, int compressionLevel = 6);
 void writePng16(const std::filesystem::path& file, const ImageU16& image);
 void writeJpeg(const std::filesystem::path& file, const ImageU8& image, int quality = 95);
 void writeExr(const std::filesystem::path& file, const ImageF& image);  // float32, zip compression

@@ -216,8 +216,8 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
                             {"px_count_valid", info.pxCountValid}, {"px_count_visib", info.pxCountVisib}, {"visib_fract", info.visibFract}});
         const ImageU8 full = amodalMaskImage(gt, inst), visib = visibleMaskImage(gt, inst);
         const std::string mname = fmt::format("{}_{:06d}.png", im, g);
-        writePng(dir / "mask" / mname, full);
-        writePng(dir / "mask_visib" / mname, visib);
+        writePng(dir / "mask" / mname, full, 1);
+        writePng(dir / "mask_visib" / mname, visib, 1);
         if (info.pxCountVisib > 0) {
           // Amodal in-image box with COCO's +1 convention.
           int x0 = K.width, y0 = K.height, x1 = -1, y1 = -1;

@@ -204,7 +204,8 @@ Vec3d tracePath(const EmbreeScene& es, const LightSet& lights, const TextureCach
           if (!occluded(es, so, ls.wi, ls.dist)) {
             Vec3d f = fAll;
             if (!ls.delta && cont.any()) {
-              const Vec3d fCont = bsdf.eval(wo, wi, cont);
+              const bool allLobes = cont.diffuse && cont.glossy;  // the common case: no second eval
+              const Vec3d fCont = allLobes ? fAll : bsdf.eval(wo, wi, cont);
               f = (fAll - fCont) + fCont * powerHeuristic(ls.pdf, bsdf.pdf(wo, wi, cont));
             }
             L += beta.cwiseProduct(f).cwiseProduct(ls.Li) * (cosI / ls.pdf);

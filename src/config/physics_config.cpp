@@ -47,8 +47,9 @@ PartConfig parsePartConfig(const YamlNode& node) {
 }
 
 BinSpec parseBinSpec(const YamlNode& node, std::string* material) {
-  node.allowOnly({"inner_size", "wall", "friction", "restitution", "material"}, " for a bin");
   BinSpec b;
+  node.allowOnly({"inner_size", "wall", "friction", "restitution", "material", "mesh", "units", "repair"}, " for a bin");
+  if (node.has("mesh")) b.mesh = loadMeshNode(node, "mesh");
   const YamlNode sz = node["inner_size"];
   const Vec3d s = parseVec3(sz);
   if (!(s.minCoeff() > 0)) sz.fail("bin sizes must be > 0 (mm)");

@@ -17,7 +17,7 @@ Scene buildPileScene(const PartConfig& part, const BinSpec& bin, const std::vect
     m.parts.push_back({std::move(mesh), -1});
     return std::make_shared<const Model>(std::move(m));
   };
-  s.models.push_back(primitive(makeBin(bin.innerSize, bin.wall), "bin"));
+  s.models.push_back(bin.mesh ? bin.mesh : primitive(makeBin(bin.innerSize, bin.wall), "bin"));
   s.models.push_back(primitive(makePlane(20 * bin.innerSize.x(), 20 * bin.innerSize.y()), "plane"));
   s.models.push_back(part.model);
   s.addInstance("bin", 0, Rigid3d::Identity(), binMat).annotated = false;

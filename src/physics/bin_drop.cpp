@@ -96,6 +96,7 @@ struct World {
   btSequentialImpulseConstraintSolver solver;
   btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
+  std::vector<std::unique_ptr<btTriangleMesh>> meshes;
   std::vector<std::unique_ptr<btMotionState>> motions;
   std::vector<std::unique_ptr<btRigidBody>> bodies;
   ~World() {
@@ -131,16 +132,30 @@ DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec
   w.world.getSolverInfo().m_numIterations = sim.solverIterations;
   const double margin = sim.margin * kUnitPerMm;
 
-  // Static bin: boxes keep their margin inside, so the walls are exact.
-  auto binShape = std::make_unique<btCompoundShape>();
-  for (const BoxPiece& b : binBoxes(bin)) {
+  // Static bin: boxes keep their margin inside, so the walls are exact; a user mesh becomes a
+  // BVH triangle mesh shape.
+  std::unique_ptr<btCollisionShape> binShape;
+  if (bin.mesh) {
+    auto tm = std::make_unique<btTriangleMesh>();
+    for (const auto& partMesh : bin.mesh->parts)
+      for (const auto& t : partMesh.mesh.triangles)
+        tm->addTriangle(toBt(partMesh.mesh.positions[t[0]].cast<double>() * kUnitPerMm), toBt(partMesh.mesh.positions[t[1]].cast<double>() * kUnitPerMm),
+                        toBt(partMesh.mesh.positions[t[2]].cast<double>() * kUnitPerMm));
+    auto shape = std::make_unique<btBvhTriangleMeshShape>(tm.get(), true);
+    shape->setMargin(btScalar(margin));
+    binShape = std::move(shape);
+    w.meshes.push_back(std::move(tm));
+  } else {
+    binShape = std::make_unique<btCompoundShape>();
+  }
+  for (const BoxPiece& b : bin.mesh ? std::vector<BoxPiece>{} : binBoxes(bin)) {
     auto box = std::make_unique<btBoxShape>(toBt(b.halfExtents * kUnitPerMm));
     box->setMargin(btScalar(margin));
     box->initializePolyhedralFeatures();
     btTransform t;
     t.setIdentity();
     t.setOrigin(toBt(b.center * kUnitPerMm));
-    binShape->addChildShape(t, box.get());
+    static_cast<btCompoundShape*>(binShape.get())->addChildShape(t, box.get());
     w.shapes.push_back(std::move(box));
   }
   {

@@ -6,10 +6,12 @@
 // default tolerances (0.04 units margin, 0.8 units/s sleeping thresholds) and piles jitter; in
 // cm the solver's tolerances are proportionate. Gravity, margins (0.2 mm), CCD radii and settle
 // thresholds are converted from mm accordingly. See docs/physics.md for every choice.
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/math.h"
+#include "assets/triangle_mesh.h"
 #include "physics/collision_geometry.h"
 
 namespace binsynth {
@@ -17,6 +19,9 @@ namespace binsynth {
 struct BinSpec {
   Vec3d innerSize{300, 200, 100};  // mm; floor top at z = 0, centred on the origin
   double wall = 8;                 // mm
+  // Optional user bin (a static triangle mesh, mm, floor top at z = 0). innerSize still gives
+  // the spawn area and the "inside the bin" test.
+  std::shared_ptr<const Model> mesh;
   double friction = 0.6;
   double restitution = 0.05;
 };

@@ -2,8 +2,10 @@
 
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+#include <BulletCollision/CollisionShapes/btTriangleShape.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpa2.h>
 
+#include <algorithm>
 #include <memory>
 
 #include "physics/bin_boxes.h"
@@ -48,13 +50,36 @@ PenetrationReport measurePenetration(const CollisionGeometry& geometry, const st
     centers.push_back(c);
     radii.push_back(r);
   }
-  std::vector<std::unique_ptr<btBoxShape>> boxes;
+  // The bin as convex pieces with bounding spheres: its five boxes, or every triangle of a user
+  // bin mesh (a triangle is convex; its EPA depth against a hull is the overlap).
+  std::vector<std::unique_ptr<btConvexShape>> boxes;
   std::vector<btTransform> boxTr;
-  for (const BoxPiece& b : binBoxes(bin)) {
-    auto s = std::make_unique<btBoxShape>(btVector3(btScalar(b.halfExtents.x()), btScalar(b.halfExtents.y()), btScalar(b.halfExtents.z())));
-    s->setMargin(0);
-    boxes.push_back(std::move(s));
-    boxTr.emplace_back(btMatrix3x3::getIdentity(), btVector3(btScalar(b.center.x()), btScalar(b.center.y()), btScalar(b.center.z())));
+  std::vector<Vec3d> binCenters;
+  std::vector<double> binRadii;
+  if (bin.mesh) {
+    for (const auto& part : bin.mesh->parts)
+      for (const auto& t : part.mesh.triangles) {
+        const Vec3d a = part.mesh.positions[t[0]].cast<double>(), b = part.mesh.positions[t[1]].cast<double>(),
+                    c = part.mesh.positions[t[2]].cast<double>();
+        const Vec3d m = (a + b + c) / 3.0;
+        auto tri = std::make_unique<btTriangleShape>(btVector3(btScalar(a.x() - m.x()), btScalar(a.y() - m.y()), btScalar(a.z() - m.z())),
+                                                     btVector3(btScalar(b.x() - m.x()), btScalar(b.y() - m.y()), btScalar(b.z() - m.z())),
+                                                     btVector3(btScalar(c.x() - m.x()), btScalar(c.y() - m.y()), btScalar(c.z() - m.z())));
+        tri->setMargin(0);
+        boxes.push_back(std::move(tri));
+        boxTr.emplace_back(btMatrix3x3::getIdentity(), btVector3(btScalar(m.x()), btScalar(m.y()), btScalar(m.z())));
+        binCenters.push_back(m);
+        binRadii.push_back(std::max({(a - m).norm(), (b - m).norm(), (c - m).norm()}));
+      }
+  } else {
+    for (const BoxPiece& b : binBoxes(bin)) {
+      auto s = std::make_unique<btBoxShape>(btVector3(btScalar(b.halfExtents.x()), btScalar(b.halfExtents.y()), btScalar(b.halfExtents.z())));
+      s->setMargin(0);
+      boxes.push_back(std::move(s));
+      boxTr.emplace_back(btMatrix3x3::getIdentity(), btVector3(btScalar(b.center.x()), btScalar(b.center.y()), btScalar(b.center.z())));
+      binCenters.push_back(b.center);
+      binRadii.push_back(b.halfExtents.norm());
+    }
   }
   PenetrationReport rep;
   const size_t n = worldFromModel.size();
@@ -80,6 +105,7 @@ PenetrationReport measurePenetration(const CollisionGeometry& geometry, const st
     }
     for (size_t a = 0; a < hulls.size(); ++a)
       for (size_t b = 0; b < boxes.size(); ++b) {
+        if ((worldFromModel[i] * centers[a] - binCenters[b]).norm() > radii[a] + binRadii[b]) continue;
         ++rep.pairsTested;
         const double d = overlap(hulls[a].get(), tr[i], boxes[b].get(), boxTr[b]);
         rep.partBin[i] = std::max(rep.partBin[i], d);

@@ -170,3 +170,29 @@ TEST(Physics, DecompositionCacheIsUsedSecondTime) {
 }
 
 }  // namespace binsynth
+
+namespace binsynth {
+
+TEST(Physics, UserBinMeshHoldsThePileLikeTheBoxBin) {
+  const PartPhysics p = channelPhysics();
+  BinSpec bin;
+  bin.innerSize = {200, 150, 80};
+  Model mesh;
+  mesh.source = "user bin";
+  // The box bin's own geometry as a triangle mesh: the pile must behave the same way.
+  TriangleMesh m = makeBin(bin.innerSize, 6.0);
+  mesh.parts.push_back({m, -1});
+  bin.mesh = std::make_shared<const Model>(mesh);
+  DropSpec spec;
+  spec.count = 30;
+  spec.seed = 4;
+  const DropResult r = dropParts(p, bin, spec);
+  // Triangle-mesh contacts are less robust than box contacts: a part may slip through a seam of
+  // the floor. It must then be reported, never written.
+  EXPECT_GE(r.worldFromModel.size(), 27u);
+  EXPECT_EQ(r.worldFromModel.size() + r.removed.size(), 30u);
+  expectPlausible(r, bin, static_cast<int>(r.worldFromModel.size()));
+  EXPECT_GT(measurePenetration(p.geometry, r.worldFromModel, bin).pairsTested, 30);
+}
+
+}  // namespace binsynth

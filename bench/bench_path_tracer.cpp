@@ -48,8 +48,6 @@ void rawIncoherent(const EmbreeScene& es, const GroundTruth& gt, double& closest
   const PinholeIntrinsics& k = s.camera.intrinsics;
   const Mat3d rot = s.camera.worldFromCam.linear();
   const Vec3d org = s.camera.worldFromCam.translation();
-  const Mat3d camFromWorldRot = rot.transpose();
-  (void)camFromWorldRot;
   std::vector<std::array<float, 6>> closest, shadow;  // origin + direction
   for (int y = 0; y < gt.height; ++y)
     for (int x = 0; x < gt.width; ++x) {

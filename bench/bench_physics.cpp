@@ -61,13 +61,13 @@ int main(int argc, char** argv) {
       penPP.push_back(r.maxPenetrationParts);
       penBin.push_back(r.maxPenetrationBin);
       removed.push_back(double(r.removed.size()));
-      render.push_back(timePileRender(part, bin, r.worldFromModel));
+      if (s == 0) render.push_back(timePileRender(part, bin, r.worldFromModel));  // one image per size: it is the slow part
     }
     const double w = median(wall), rs = median(render);
     std::printf("%6d %8.0f %10.3f %10.2f %8.0f %9.0f %10.3f %9.3f %9.0f %9.3f %.2f\n", c.n, c.bin.x(), w, median(simT), median(steps),
                 median(steps) / w, *std::max_element(penPP.begin(), penPP.end()), *std::max_element(penBin.begin(), penBin.end()),
                 *std::max_element(removed.begin(), removed.end()), rs, w / rs);
   }
-  std::printf("(medians over %d seeds; penetration and removed: worst seed; render = %s)\n", seeds, pileRenderDescription());
+  std::printf("(physics: medians over %d seeds; penetration and removed: worst seed; render: first seed, %s)\n", seeds, pileRenderDescription());
   return 0;
 }

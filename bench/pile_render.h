@@ -1,25 +1,42 @@
 #pragma once
-// Times rendering one 640x480 image of a settled pile with the renderer binsynth uses for it.
+// Times rendering one 640x480 image of a settled pile the way the dataset job does: BVH build,
+// ground truth and the path tracer at its default settings (64 spp, 8 bounces), a rect light
+// and an environment.
 #include <chrono>
 
 #include "jobs/pile_scene.h"
 #include "render/embree_scene.h"
 #include "render/ground_truth.h"
-#include "render/preview_shading.h"
+#include "render/light_set.h"
+#include "render/path_tracer.h"
+#include "render/texture.h"
 
 namespace binsynth {
 
-inline const char* pileRenderDescription() { return "BVH build + ground truth + preview shading, 640x480"; }
+inline const char* pileRenderDescription() { return "BVH + ground truth + path tracer at default settings (64 spp), 640x480"; }
 
 inline double timePileRender(const PartConfig& part, const BinSpec& bin, const std::vector<Rigid3d>& poses) {
   Material m;
-  const Scene scene = buildPileScene(part, bin, poses, {m, m, m}, overheadCamera(bin, 640, 480, 300));
+  Scene scene = buildPileScene(part, bin, poses, {m, m, m}, overheadCamera(bin, 640, 480, 300));
+  Light rect;
+  rect.type = LightType::Rect;
+  rect.position = Vec3d(50, -50, 700);
+  rect.direction = Vec3d(0, 0, -1);
+  rect.size = Vec2d(200, 200);
+  rect.intensity = 8;
+  Light env;
+  env.type = LightType::Environment;
+  env.intensity = 0.2;
+  scene.lights = {rect, env};
   const auto t0 = std::chrono::steady_clock::now();
   EmbreeDevice device;
   EmbreeScene es(device, scene);
   const GroundTruth gt = renderGroundTruth(es);
-  const ImageF img = shadePreview(scene, gt);
+  const LightSet lights(scene.lights);
+  const TextureCache tex(scene);
+  const ImageF img = renderPathTraced(es, lights, tex, PathTracerSettings{});
   (void)img;
+  (void)gt;
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 

@@ -2,6 +2,7 @@
 // Each subcommand registers its options on the CLI11 app and returns the function that runs it.
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <functional>
 
 namespace binsynth {
@@ -16,6 +17,9 @@ struct Command {
   CLI::App* app = nullptr;       // the subcommand
   std::function<int()> run;      // runs it after parsing; returns the exit code
 };
+
+// Where convex decompositions are cached by default ($XDG_CACHE_HOME or ~/.cache, /binsynth).
+std::filesystem::path defaultCacheDir();
 
 Command addRenderCommand(CLI::App& app, const GlobalOptions& global);
 Command addDiffCommand(CLI::App& app, const GlobalOptions& global);

@@ -11,8 +11,6 @@
 namespace binsynth {
 namespace fs = std::filesystem;
 
-fs::path defaultCacheDir();  // drop_command.cpp
-
 Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
   struct Args {
     std::string config, out, shard, cache;

@@ -13,7 +13,6 @@ struct Material {
   float metallic = 0.0f;
   float ior = 1.5f;        // dielectric specular via Fresnel; 1.5 = glTF's 4% at normal incidence
   float specular = 1.0f;   // scales the dielectric specular lobe (0 = pure Lambert)
-  float anisotropy = 0.0f; // reserved for brushed metals; 0 = isotropic
   std::string baseColorTexture;  // absolute path or empty
   std::string normalTexture;     // absolute path or empty
   float normalScale = 1.0f;

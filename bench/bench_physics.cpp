@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   std::printf("%6s %8s %10s %10s %8s %9s %10s %9s %9s %9s %s\n", "parts", "bin_mm", "wall_s", "sim_s", "steps", "steps/s", "pen_pp_mm",
               "pen_bin", "removed", "render_s", "physics/render");
   struct Case { int n; Vec3d bin; };
-  for (const Case c : {Case{30, {200, 150, 80}}, Case{300, {400, 300, 120}}, Case{1000, {400, 300, 200}}}) {
+  for (const Case& c : {Case{30, {200, 150, 80}}, Case{300, {400, 300, 120}}, Case{1000, {400, 300, 200}}}) {
     BinSpec bin;
     bin.innerSize = c.bin;
     std::vector<double> wall, simT, steps, penPP, penBin, removed, render;

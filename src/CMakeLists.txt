@@ -4,7 +4,9 @@ file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS
   physics/*.cpp dataset/*.cpp codebook/*.cpp jobs/*.cpp)
 
 add_library(binsynth_core STATIC ${CORE_SOURCES})
-target_include_directories(binsynth_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${BULLET_INCLUDE_DIR})
+target_include_directories(binsynth_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Bullet's own headers (HACD) warn under -Wextra: include them as system headers.
+target_include_directories(binsynth_core SYSTEM PUBLIC ${BULLET_INCLUDE_DIR})
 target_compile_definitions(binsynth_core PUBLIC
   BINSYNTH_SHARE_DIR="${BINSYNTH_SHARE_DIR}"
   BINSYNTH_VERSION="${PROJECT_VERSION}")

@@ -11,8 +11,8 @@ namespace binsynth {
 enum class Lobe { None, Diffuse, Glossy };
 
 struct BsdfSample {
-  Vec3d wi;
-  Vec3d f;        // BSDF value (not multiplied by the cosine)
+  Vec3d wi = Vec3d::Zero();
+  Vec3d f = Vec3d::Zero();  // BSDF value (not multiplied by the cosine)
   double pdf = 0; // solid angle, of the whole mixture (used for MIS)
   Lobe lobe = Lobe::None;
 };

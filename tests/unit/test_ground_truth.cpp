@@ -112,7 +112,9 @@ TEST(GroundTruth, AmodalContainsVisibleWithoutForcing) {
     }
     EXPECT_EQ(missing, 0) << "instance " << i;
     EXPECT_GT(visible, 0);
-    if (i < 3) EXPECT_GT(amodal, visible) << "instance " << i << " should be partly occluded";
+    if (i < 3) {
+      EXPECT_GT(amodal, visible) << "instance " << i << " should be partly occluded";
+    }
   }
 }
 

@@ -22,10 +22,9 @@ struct BoxAccumulator {
 };
 }  // namespace
 
-InstanceGtInfo computeGtInfo(const GroundTruth& gt, int instance) {
-  InstanceGtInfo info;
+// Amodal counts and box of one instance (its own rectangle only).
+static void amodalStats(const GroundTruth& gt, int instance, InstanceGtInfo& info, BoxAccumulator& all) {
   const AmodalMask& m = gt.amodal.at(instance);
-  BoxAccumulator all, visib;
   for (int ly = 0; ly < m.h; ++ly)
     for (int lx = 0; lx < m.w; ++lx) {
       if (!m.covered[static_cast<size_t>(ly) * m.w + lx]) continue;
@@ -34,17 +33,45 @@ InstanceGtInfo computeGtInfo(const GroundTruth& gt, int instance) {
       ++info.pxCountAll;
       if (x >= 0 && y >= 0 && x < gt.width && y < gt.height && gt.depth[gt.index(x, y)] > 0) ++info.pxCountValid;
     }
+}
+
+static void finish(InstanceGtInfo& info, const BoxAccumulator& all, const BoxAccumulator& visib) {
+  if (info.pxCountVisib > 0) {
+    info.bboxObj = all.box();
+    info.bboxVisib = visib.box();
+  }
+  info.visibFract = info.pxCountAll > 0 ? static_cast<double>(info.pxCountVisib) / static_cast<double>(info.pxCountAll) : 0.0;
+}
+
+std::vector<InstanceGtInfo> computeAllGtInfo(const GroundTruth& gt) {
+  const size_t n = gt.amodal.size();
+  std::vector<InstanceGtInfo> infos(n);
+  std::vector<BoxAccumulator> all(n), visib(n);
+  for (int y = 0; y < gt.height; ++y)
+    for (int x = 0; x < gt.width; ++x) {
+      const int id = gt.instance[gt.index(x, y)];
+      if (id < 0) continue;
+      visib[id].add(x, y);
+      ++infos[id].pxCountVisib;
+    }
+  for (size_t i = 0; i < n; ++i) {
+    amodalStats(gt, static_cast<int>(i), infos[i], all[i]);
+    finish(infos[i], all[i], visib[i]);
+  }
+  return infos;
+}
+
+InstanceGtInfo computeGtInfo(const GroundTruth& gt, int instance) {
+  InstanceGtInfo info;
+  BoxAccumulator all, visib;
+  amodalStats(gt, instance, info, all);
   for (int y = 0; y < gt.height; ++y)
     for (int x = 0; x < gt.width; ++x)
       if (gt.instance[gt.index(x, y)] == instance) {
         visib.add(x, y);
         ++info.pxCountVisib;
       }
-  if (info.pxCountVisib > 0) {
-    info.bboxObj = all.box();
-    info.bboxVisib = visib.box();
-  }
-  info.visibFract = info.pxCountAll > 0 ? static_cast<double>(info.pxCountVisib) / static_cast<double>(info.pxCountAll) : 0.0;
+  finish(info, all, visib);
   return info;
 }
 
@@ -56,6 +83,16 @@ ImageU8 amodalMaskImage(const GroundTruth& gt, int instance) {
   for (int y = ys; y < ye; ++y)
     for (int x = xs; x < xe; ++x)
       if (m.covered[static_cast<size_t>(y - m.y0) * m.w + (x - m.x0)]) img.at(x, y) = 255;
+  return img;
+}
+
+ImageU8 visibleMaskImage(const GroundTruth& gt, int instance, const InstanceGtInfo& info) {
+  ImageU8 img(gt.width, gt.height, 1, 0);
+  if (info.pxCountVisib == 0) return img;
+  const BopBox& b = info.bboxVisib;
+  for (int y = b.y; y <= b.y + b.h; ++y)
+    for (int x = b.x; x <= b.x + b.w; ++x)
+      if (gt.instance[gt.index(x, y)] == instance) img.at(x, y) = 255;
   return img;
 }
 

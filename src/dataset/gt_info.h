@@ -23,9 +23,13 @@ struct InstanceGtInfo {
 
 // Exact visibility: a pixel is visible for the instance its pixel-centre ray hits first.
 InstanceGtInfo computeGtInfo(const GroundTruth& gt, int instance);
+// The same for every instance with one pass over the visible ids (not one per instance).
+std::vector<InstanceGtInfo> computeAllGtInfo(const GroundTruth& gt);
 
 // 0/255 masks of one instance, image-sized: amodal (clipped to the image) and visible.
 ImageU8 amodalMaskImage(const GroundTruth& gt, int instance);
 ImageU8 visibleMaskImage(const GroundTruth& gt, int instance);
+// Faster when the instance's visible box is known (info from computeAllGtInfo).
+ImageU8 visibleMaskImage(const GroundTruth& gt, int instance, const InstanceGtInfo& info);
 
 }  // namespace binsynth

@@ -51,6 +51,7 @@ void writeRenderOutput(const fs::path& dir, const Scene& scene, const GroundTrut
     ensureDirectory(dir / "mask");
     ensureDirectory(dir / "mask_visib");
   }
+  const std::vector<InstanceGtInfo> infos = withAmodal ? computeAllGtInfo(gt) : std::vector<InstanceGtInfo>{};
   for (size_t i = 0; i < scene.instances.size(); ++i) {
     const Instance& inst = scene.instances[i];
     const Rigid3d camFromModel = camFromWorld * inst.worldFromModel;
@@ -63,7 +64,7 @@ void writeRenderOutput(const fs::path& dir, const Scene& scene, const GroundTrut
     e["cam_R_m2c"] = rowMajor(camFromModel.linear());
     e["cam_t_m2c"] = vec(camFromModel.translation());
     if (withAmodal && inst.annotated) {
-      const InstanceGtInfo info = computeGtInfo(gt, static_cast<int>(i));
+      const InstanceGtInfo& info = infos[i];
       e["bbox_obj"] = info.bboxObj.array();
       e["bbox_visib"] = info.bboxVisib.array();
       e["px_count_all"] = info.pxCountAll;
@@ -72,7 +73,7 @@ void writeRenderOutput(const fs::path& dir, const Scene& scene, const GroundTrut
       e["visib_fract"] = info.visibFract;
       const std::string name = fmt::format("{:06d}.png", i);
       writePng(dir / "mask" / name, amodalMaskImage(gt, static_cast<int>(i)));
-      writePng(dir / "mask_visib" / name, visibleMaskImage(gt, static_cast<int>(i)));
+      writePng(dir / "mask_visib" / name, visibleMaskImage(gt, static_cast<int>(i), info));
     }
     j["instances"].push_back(e);
   }

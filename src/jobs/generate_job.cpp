@@ -204,6 +204,7 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
       sceneCamera[std::to_string(v)] = {{"cam_K", rowMajor(K.K())}, {"depth_scale", cfg.depthScale}, {"cam_R_w2c", rowMajor(camFromWorld.linear())},
                                         {"cam_t_w2c", vec3(camFromWorld.translation())}};
       json gtList = json::array(), infoList = json::array();
+      const std::vector<InstanceGtInfo> infos = computeAllGtInfo(gt);
       coco["images"].push_back({{"id", v}, {"file_name", "rgb/" + im + "." + ext}, {"width", K.width}, {"height", K.height},
                                 {"date_captured", ""}, {"license", 1}, {"coco_url", ""}, {"flickr_url", ""}});
       for (size_t g = 0; g < annotated.size(); ++g) {
@@ -211,18 +212,19 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
         const Rigid3d camFromModel = camFromWorld * scene.instances[inst].worldFromModel;
         gtList.push_back({{"obj_id", scene.instances[inst].objId}, {"cam_R_m2c", rowMajor(camFromModel.linear())},
                           {"cam_t_m2c", vec3(camFromModel.translation())}});
-        const InstanceGtInfo info = computeGtInfo(gt, inst);
+        const InstanceGtInfo& info = infos[inst];
         infoList.push_back({{"bbox_obj", info.bboxObj.array()}, {"bbox_visib", info.bboxVisib.array()}, {"px_count_all", info.pxCountAll},
                             {"px_count_valid", info.pxCountValid}, {"px_count_visib", info.pxCountVisib}, {"visib_fract", info.visibFract}});
-        const ImageU8 full = amodalMaskImage(gt, inst), visib = visibleMaskImage(gt, inst);
+        const ImageU8 full = amodalMaskImage(gt, inst), visib = visibleMaskImage(gt, inst, info);
         const std::string mname = fmt::format("{}_{:06d}.png", im, g);
         writePng(dir / "mask" / mname, full, 1);
         writePng(dir / "mask_visib" / mname, visib, 1);
         if (info.pxCountVisib > 0) {
-          // Amodal in-image box with COCO's +1 convention.
+          // Amodal in-image box with COCO's +1 convention (from the amodal rectangle only).
           int x0 = K.width, y0 = K.height, x1 = -1, y1 = -1;
-          for (int y = 0; y < K.height; ++y)
-            for (int x = 0; x < K.width; ++x)
+          const AmodalMask& am = gt.amodal[inst];
+          for (int y = std::max(0, am.y0); y < std::min(K.height, am.y0 + am.h); ++y)
+            for (int x = std::max(0, am.x0); x < std::min(K.width, am.x0 + am.w); ++x)
               if (full.at(x, y)) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
           coco["annotations"].push_back({{"id", annId++}, {"image_id", v}, {"category_id", scene.instances[inst].objId}, {"iscrowd", 0},
                                          {"area", info.pxCountVisib}, {"bbox", {x0, y0, x1 - x0 + 1, y1 - y0 + 1}},

@@ -177,6 +177,23 @@ TEST(GroundTruth, FullyOccludedInstanceHasMinusOneBoxes) {
   EXPECT_EQ(info.visibFract, 0.0);
 }
 
+TEST(GroundTruth, OnePassStatisticsEqualPerInstanceOnes) {
+  const Scene s = clutterScene();
+  const GroundTruth gt = render(s, true);
+  const std::vector<InstanceGtInfo> all = computeAllGtInfo(gt);
+  ASSERT_EQ(all.size(), s.instances.size());
+  for (int i = 0; i < static_cast<int>(all.size()); ++i) {
+    const InstanceGtInfo one = computeGtInfo(gt, i);
+    EXPECT_EQ(all[i].bboxObj.array(), one.bboxObj.array());
+    EXPECT_EQ(all[i].bboxVisib.array(), one.bboxVisib.array());
+    EXPECT_EQ(all[i].pxCountAll, one.pxCountAll);
+    EXPECT_EQ(all[i].pxCountValid, one.pxCountValid);
+    EXPECT_EQ(all[i].pxCountVisib, one.pxCountVisib);
+    EXPECT_EQ(all[i].visibFract, one.visibFract);
+    EXPECT_EQ(visibleMaskImage(gt, i, all[i]).pixels, visibleMaskImage(gt, i).pixels);
+  }
+}
+
 TEST(GroundTruth, SameBuffersOnOneAndTwoThreads) {
   const Scene s = clutterScene();
   GroundTruth a, b;

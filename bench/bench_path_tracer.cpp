@@ -92,6 +92,28 @@ void rawIncoherent(const EmbreeScene& es, const GroundTruth& gt, double& closest
   shadowRate = run(shadow, true);
 }
 
+// A bench pile of one part file, lit, with everything the path tracer needs. Members in
+// dependency order: the Embree scene refers to `scene`.
+struct LitPile {
+  std::shared_ptr<const Model> part;
+  bench::BinPileSpec spec;
+  Scene scene;
+  EmbreeDevice device;
+  EmbreeScene es;
+  LightSet lights;
+  TextureCache tex;
+  explicit LitPile(const char* file)
+      : part(std::make_shared<const Model>(loadModel(file, {}))),
+        scene(withLights(bench::makeBinPileScene(part, spec))),
+        es(device, scene),
+        lights(scene.lights),
+        tex(scene) {}
+  static Scene withLights(Scene s) {
+    addLights(s);
+    return s;
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -107,14 +129,8 @@ int main(int argc, char** argv) {
     if (std::string(argv[i]) == "--window") window = std::atoi(argv[i + 1]);
   }
   if (heavy) {
-    const auto part = std::make_shared<const Model>(loadModel(argv[1], {}));
-    bench::BinPileSpec spec;
-    Scene scene = bench::makeBinPileScene(part, spec);
-    addLights(scene);
-    EmbreeDevice device;
-    EmbreeScene es(device, scene);
-    const LightSet lights(scene.lights);
-    const TextureCache tex(scene);
+    const LitPile pile(argv[1]);
+    const auto& [part, spec, scene, device, es, lights, tex] = pile;
     GroundTruth gt;
     tracePrimary(es, gt);
     double rawClosest, rawShadow;
@@ -149,14 +165,8 @@ int main(int argc, char** argv) {
     }
   }
   {
-    const auto part = std::make_shared<const Model>(loadModel(argv[2], {}));
-    bench::BinPileSpec spec;
-    Scene scene = bench::makeBinPileScene(part, spec);
-    addLights(scene);
-    EmbreeDevice device;
-    EmbreeScene es(device, scene);
-    const LightSet lights(scene.lights);
-    const TextureCache tex(scene);
+    const LitPile pile(argv[2]);
+    const auto& [part, spec, scene, device, es, lights, tex] = pile;
     PathTracerSettings st;
     st.spp = 64;
     st.maxBounces = 3;

@@ -105,7 +105,7 @@ struct LitPile {
   explicit LitPile(const char* file)
       : part(std::make_shared<const Model>(loadModel(file, {}))),
         scene(withLights(bench::makeBinPileScene(part, spec))),
-        es(device, scene),
+        es(device, scene, BvhPrecision::Fast),
         lights(scene.lights),
         tex(scene) {}
   static Scene withLights(Scene s) {
@@ -178,6 +178,13 @@ int main(int argc, char** argv) {
       t.push_back(stats.seconds);
     }
     std::sort(t.begin(), t.end());
+    GroundTruth gt;
+    tracePrimary(es, gt);
+    double rawClosest, rawShadow;
+    rawIncoherent(es, gt, rawClosest, rawShadow);
+    const double rawMix = 2.0 / (1.0 / rawClosest + 1.0 / rawShadow);
+    std::printf("light part raw Embree incoherent: closest-hit %.2f, shadow %.2f, mix %.2f Mrays/s; path tracer %.0f%% of the mix\n",
+                rawClosest / 1e6, rawShadow / 1e6, rawMix / 1e6, 100 * stats.rays / stats.seconds / rawMix);
     std::printf("light part: %d parts x %zu triangles, 640x480, 64 spp, max 3 bounces, 0 glossy: %.2f s median of 3 (%.2f Mrays/s); "
                 "target < 12 s, BlenderProc/Cycles ~25 s\n",
                 spec.parts, part->triangleCount(), t[1], stats.rays / stats.seconds / 1e6);

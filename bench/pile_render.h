@@ -31,10 +31,11 @@ inline double timePileRender(const PartConfig& part, const BinSpec& bin, const s
   const auto t0 = std::chrono::steady_clock::now();
   EmbreeDevice device;
   EmbreeScene es(device, scene);
+  const EmbreeScene shadingBvh(device, scene, BvhPrecision::Fast);
   const GroundTruth gt = renderGroundTruth(es);
   const LightSet lights(scene.lights);
   const TextureCache tex(scene);
-  const ImageF img = renderPathTraced(es, lights, tex, PathTracerSettings{});
+  const ImageF img = renderPathTraced(shadingBvh, lights, tex, PathTracerSettings{});
   (void)img;
   (void)gt;
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -60,12 +60,13 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
     const auto t0 = std::chrono::steady_clock::now();
     EmbreeDevice device;
     EmbreeScene es(device, scene);
+    const EmbreeScene shadingBvh(device, scene, BvhPrecision::Fast);
     GroundTruthOptions gto;
     gto.amodal = !args->noAmodal;
     const GroundTruth gt = renderGroundTruth(es, gto);
     const double gtSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     PathTracerStats stats;
-    const ImageF rgb = args->preview ? shadePreview(scene, gt) : renderPathTraced(es, lights, textures, pts, &stats);
+    const ImageF rgb = args->preview ? shadePreview(scene, gt) : renderPathTraced(shadingBvh, lights, textures, pts, &stats);
     if (args->preview)
       spdlog::info("ground truth and preview {}x{}, {} instances, {} triangles in {:.3f} s", gt.width, gt.height, scene.instances.size(),
                    es.stats().triangles, gtSeconds);

@@ -25,10 +25,6 @@ struct HitBuffer {
   }
 };
 
-struct alignas(64) Valid16 {
-  int v[16];
-};
-
 // Traces pixels [x0, x0+w) x [y0, y0+h) (restricted to `hull` spans if non-empty) against the
 // model BVH in the model frame.
 HitBuffer traceRect(const EmbreeScene& es, const Rigid3d& camFromModel, const PinholeIntrinsics& k, int x0, int y0, int w, int h,

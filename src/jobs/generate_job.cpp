@@ -168,6 +168,7 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
     t0 = Clock::now();
     EmbreeDevice device;
     EmbreeScene es(device, scene);
+    const EmbreeScene shadingBvh(device, scene, BvhPrecision::Fast);
     const LightSet lights(scene.lights);
     const TextureCache textures(scene);
     st.bvh += since(t0);
@@ -193,7 +194,7 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
       t0 = Clock::now();
       PathTracerSettings pts = cfg.render;
       pts.seed = deriveSeed(cfg.seed, static_cast<uint64_t>(k) * 1000 + v, "render");
-      const ImageF rgb = renderPathTraced(es, lights, textures, pts);
+      const ImageF rgb = renderPathTraced(shadingBvh, lights, textures, pts);
       st.render += since(t0);
       t0 = Clock::now();
       const std::string im = fmt::format("{:06d}", v);

@@ -66,19 +66,19 @@ const PrincipledBsdf::OutgoingTerms& PrincipledBsdf::outgoing(const Vec3d& wo) c
 
 double PrincipledBsdf::specularProbability(const Vec3d& wo) const { return outgoing(wo).glossyProb; }
 
-Vec3d PrincipledBsdf::eval(const Vec3d& wo, const Vec3d& wi, Lobes lobes) const {
-  if (wo.z() <= 0 || wi.z() <= 0) return Vec3d::Zero();
-  Vec3d f = Vec3d::Zero();
+BsdfValue PrincipledBsdf::evalLobes(const Vec3d& wo, const Vec3d& wi, Lobes lobes) const {
+  BsdfValue f;
+  if (wo.z() <= 0 || wi.z() <= 0) return f;
   if (lobes.glossy) {
     const Vec3d h = (wo + wi).normalized();
     const double G = 1.0 / (1.0 + outgoing(wo).lambda + lambda(wi, alpha_));  // height-correlated
-    f += fresnel(wi.dot(h)) * (ggxD(h) * G / (4 * wo.z() * wi.z()));
+    f.glossy = fresnel(wi.dot(h)) * (ggxD(h) * G / (4 * wo.z() * wi.z()));
   }
   if (lobes.diffuse) {
     // The diffuse base receives what the specular layer does not reflect on the way in and out
     // (a cheap, reciprocal energy split).
     const double kd = (1 - luminance(fresnel(wi.z()))) * (1 - outgoing(wo).fresnelLum);
-    f += diffuse_ * (kd / kPi);
+    f.diffuse = diffuse_ * (kd / kPi);
   }
   return f;
 }

@@ -24,12 +24,22 @@ struct BsdfLobes {
   bool any() const { return diffuse || glossy; }
 };
 
+// The BSDF value split by lobe (a path's lobe limits weigh them differently in MIS).
+struct BsdfValue {
+  Vec3d diffuse = Vec3d::Zero(), glossy = Vec3d::Zero();
+  Vec3d sum() const { return diffuse + glossy; }
+  Vec3d of(BsdfLobes lobes) const {
+    return (lobes.diffuse ? diffuse : Vec3d::Zero()) + (lobes.glossy ? glossy : Vec3d::Zero());
+  }
+};
+
 class PrincipledBsdf {
  public:
   PrincipledBsdf(const Vec3d& baseColor, double roughness, double metallic, double ior, double specular);
 
   using Lobes = BsdfLobes;
-  Vec3d eval(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const;
+  Vec3d eval(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const { return evalLobes(wo, wi, lobes).sum(); }
+  BsdfValue evalLobes(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const;
   double pdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const;
   // uLobe picks the lobe, u the direction.
   BsdfSample sample(const Vec3d& wo, double uLobe, const Vec2d& u, Lobes lobes = {}) const;

@@ -35,10 +35,9 @@ void EmbreeDevice::check(const char* what) const {
   if (e != RTC_ERROR_NONE) throw std::runtime_error(std::string("Embree error ") + std::to_string(e) + " during " + what);
 }
 
-static RTCScene buildModel(RTCDevice dev, const Model& model) {
+static RTCScene buildModel(RTCDevice dev, const Model& model, BvhPrecision precision) {
   RTCScene s = rtcNewScene(dev);
-  // ROBUST: watertight edges, so that masks have no seams between adjacent triangles.
-  rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST);
+  if (precision == BvhPrecision::Watertight) rtcSetSceneFlags(s, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(s, RTC_BUILD_QUALITY_MEDIUM);
   for (size_t p = 0; p < model.parts.size(); ++p) {
     const TriangleMesh& m = model.parts[p].mesh;
@@ -60,12 +59,12 @@ static RTCScene buildModel(RTCDevice dev, const Model& model) {
   return s;
 }
 
-EmbreeScene::EmbreeScene(const EmbreeDevice& device, const Scene& scene) : scene_(scene) {
+EmbreeScene::EmbreeScene(const EmbreeDevice& device, const Scene& scene, BvhPrecision precision) : scene_(scene) {
   RTCDevice dev = device.get();
   setTracingFloatMode();
   auto t0 = std::chrono::steady_clock::now();
   for (const auto& model : scene.models) {
-    models_.push_back(buildModel(dev, *model));
+    models_.push_back(buildModel(dev, *model, precision));
     bounds_.push_back(model->bounds());
     stats_.triangles += model->triangleCount();
   }

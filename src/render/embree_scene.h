@@ -31,9 +31,14 @@ struct EmbreeBuildStats {
   size_t triangles = 0;      // unique triangles (instanced once)
 };
 
+// Watertight: Embree's robust traversal, no rays slipping through shared edges (ground truth:
+// masks and depth must have no seams). Fast: about 7 % faster traversal; a rare ray through an
+// edge only adds noise to a path-traced image.
+enum class BvhPrecision { Watertight, Fast };
+
 class EmbreeScene {
  public:
-  EmbreeScene(const EmbreeDevice& device, const Scene& scene);
+  EmbreeScene(const EmbreeDevice& device, const Scene& scene, BvhPrecision precision = BvhPrecision::Watertight);
   ~EmbreeScene();
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
@@ -54,6 +59,11 @@ class EmbreeScene {
 
 // Flush-to-zero / denormals-are-zero for the calling thread (Embree wants it in every tracer).
 void setTracingFloatMode();
+
+// The active-lane mask of a 16-wide packet (Embree wants it 64-byte aligned).
+struct alignas(64) Valid16 {
+  int v[16];
+};
 
 // Fills an Embree ray (mask, flags and ids initialised as Embree requires).
 inline void initRayHit(RTCRayHit& rh, const float org[3], const float dir[3], float tnear, float tfar) {

@@ -27,10 +27,6 @@ struct CameraRays {
   }
 };
 
-struct alignas(64) Valid16 {
-  int v[16];
-};
-
 }  // namespace
 
 void tracePrimary(const EmbreeScene& es, GroundTruth& gt) {

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "render/bsdf.h"
 #include "render/sampler.h"
@@ -54,6 +55,30 @@ bool occluded(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, double tmax
   return ray.tfar == -std::numeric_limits<float>::infinity();
 }
 
+void setPacketLane(RTCRayHit16& p, int j, const Vec3d& o, const Vec3d& d) {
+  p.ray.org_x[j] = float(o.x()), p.ray.org_y[j] = float(o.y()), p.ray.org_z[j] = float(o.z());
+  p.ray.dir_x[j] = float(d.x()), p.ray.dir_y[j] = float(d.y()), p.ray.dir_z[j] = float(d.z());
+  p.ray.tnear[j] = 0.0f;
+  p.ray.tfar[j] = std::numeric_limits<float>::infinity();
+  p.ray.time[j] = 0.0f;
+  p.ray.mask[j] = 0xFFFFFFFFu;
+  p.ray.id[j] = 0;
+  p.ray.flags[j] = 0;
+  p.hit.geomID[j] = p.hit.primID[j] = p.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+}
+
+// Lane j of a packet as a single-ray hit.
+RTCRayHit packetLane(const RTCRayHit16& p, int j) {
+  RTCRayHit r;
+  r.ray.org_x = p.ray.org_x[j], r.ray.org_y = p.ray.org_y[j], r.ray.org_z = p.ray.org_z[j];
+  r.ray.dir_x = p.ray.dir_x[j], r.ray.dir_y = p.ray.dir_y[j], r.ray.dir_z = p.ray.dir_z[j];
+  r.ray.tnear = p.ray.tnear[j], r.ray.tfar = p.ray.tfar[j], r.ray.time = 0, r.ray.mask = p.ray.mask[j], r.ray.id = 0, r.ray.flags = 0;
+  r.hit.Ng_x = p.hit.Ng_x[j], r.hit.Ng_y = p.hit.Ng_y[j], r.hit.Ng_z = p.hit.Ng_z[j];
+  r.hit.u = p.hit.u[j], r.hit.v = p.hit.v[j];
+  r.hit.primID = p.hit.primID[j], r.hit.geomID = p.hit.geomID[j], r.hit.instID[0] = p.hit.instID[0][j];
+  return r;
+}
+
 SurfaceHit surfaceOf(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, const RTCRayHit& rh, const TextureCache& tex) {
   const Scene& scene = es.scene();
   const Instance& inst = scene.instances[rh.hit.instID[0]];
@@ -98,45 +123,45 @@ PrincipledBsdf bsdfAt(const Scene& scene, const TextureCache& tex, const Surface
   return PrincipledBsdf(base, m.roughness, m.metallic, m.ior, m.specular);
 }
 
-// Filter importance sampling: a pixel offset drawn from the filter, weight 1.
-struct FilterSampler {
-  PixelFilter filter;
-  double width;
-  std::array<double, 257> cdf{};  // Blackman-Harris, tabulated over [-width/2, width/2]
-  FilterSampler(PixelFilter f, double w) : filter(f), width(w) {
-    if (f != PixelFilter::BlackmanHarris) return;
-    cdf[0] = 0;
-    for (int i = 0; i < 256; ++i) {
-      const double x = (i + 0.5) / 256.0;  // [0, 1] across the window
-      const double bh = 0.35875 - 0.48829 * std::cos(2 * kPi * x) + 0.14128 * std::cos(4 * kPi * x) - 0.01168 * std::cos(6 * kPi * x);
-      cdf[i + 1] = cdf[i] + bh;
+// Filter importance sampling: a pixel offset drawn from the filter, weight 1. The filter's
+// inverse CDF is tabulated once (the warp runs twice per camera ray).
+class FilterSampler {
+ public:
+  FilterSampler(PixelFilter f, double width) {
+    constexpr int kFine = 4096;
+    std::vector<double> cdf(kFine + 1, 0.0);
+    for (int i = 0; i < kFine; ++i) cdf[i + 1] = cdf[i] + weight(f, (i + 0.5) / kFine);
+    for (double& c : cdf) c /= cdf[kFine];
+    int i = 0;
+    for (int k = 0; k <= kInv; ++k) {
+      const double u = double(k) / kInv;
+      while (i < kFine - 1 && cdf[i + 1] < u) ++i;
+      const double t = std::clamp((u - cdf[i]) / std::max(1e-15, cdf[i + 1] - cdf[i]), 0.0, 1.0);
+      inv_[k] = ((i + t) / kFine - 0.5) * width;
     }
-    for (double& c : cdf) c /= cdf[256];
   }
   double warp1(double u) const {
-    switch (filter) {
-      case PixelFilter::Box: return (u - 0.5) * width;
-      case PixelFilter::Gaussian: {
-        // Inverse of a Gaussian with sigma = width / 6, truncated at +-width/2 (Acklam-free:
-        // bisection on the erf CDF is plenty for a pixel offset).
-        const double sigma = width / 6, lo0 = std::erf(-0.5 * width / (sigma * std::sqrt(2.0)));
-        const double target = lo0 + u * (-2 * lo0);
-        double lo = -0.5 * width, hi = 0.5 * width;
-        for (int k = 0; k < 40; ++k) {
-          const double mid = 0.5 * (lo + hi);
-          (std::erf(mid / (sigma * std::sqrt(2.0))) < target ? lo : hi) = mid;
-        }
-        return 0.5 * (lo + hi);
-      }
-      case PixelFilter::BlackmanHarris: {
-        const auto it = std::upper_bound(cdf.begin(), cdf.end(), u);
-        const int i = std::clamp(static_cast<int>(it - cdf.begin()) - 1, 0, 255);
-        const double t = (u - cdf[i]) / std::max(1e-12, cdf[i + 1] - cdf[i]);
-        return ((i + t) / 256.0 - 0.5) * width;
-      }
-    }
-    return 0;
+    const double x = u * kInv;
+    const int k = std::min(kInv - 1, static_cast<int>(x));
+    return inv_[k] + (x - k) * (inv_[k + 1] - inv_[k]);
   }
+
+ private:
+  static constexpr int kInv = 1024;
+  // Filter weight at x in [0, 1] across its window.
+  static double weight(PixelFilter f, double x) {
+    switch (f) {
+      case PixelFilter::Box: return 1.0;
+      case PixelFilter::Gaussian: {
+        const double z = (x - 0.5) * 6;  // sigma = width / 6, truncated at +-3 sigma
+        return std::exp(-0.5 * z * z);
+      }
+      case PixelFilter::BlackmanHarris:
+        return 0.35875 - 0.48829 * std::cos(2 * kPi * x) + 0.14128 * std::cos(4 * kPi * x) - 0.01168 * std::cos(6 * kPi * x);
+    }
+    return 1.0;
+  }
+  std::array<double, kInv + 1> inv_{};
 };
 
 }  // namespace
@@ -151,7 +176,7 @@ const char* pixelFilterName(PixelFilter f) {
 }
 
 Vec3d tracePath(const EmbreeScene& es, const LightSet& lights, const TextureCache& tex, const PathTracerSettings& st, const Vec3d& org,
-                const Vec3d& dir0, PixelSampler& sampler, int64_t& rays) {
+                const Vec3d& dir0, PixelSampler& sampler, int64_t& rays, const RTCRayHit* cameraHit) {
   const Scene& scene = es.scene();
   Vec3d L = Vec3d::Zero(), beta = Vec3d::Ones();
   Vec3d o = org, d = dir0.normalized();
@@ -162,7 +187,13 @@ Vec3d tracePath(const EmbreeScene& es, const LightSet& lights, const TextureCach
   for (int depth = 0;; ++depth) {
     RTCRayHit rh;
     ++rays;
-    const bool hitSurface = intersect(es, o, d, rh);
+    bool hitSurface;
+    if (depth == 0 && cameraHit) {
+      rh = *cameraHit;
+      hitSurface = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    } else {
+      hitSurface = intersect(es, o, d, rh);
+    }
     const double tSurf = hitSurface ? double(rh.ray.tfar) : kInf;
     LightHit lh;
     if (lights.intersect(o, d, tSurf, lh)) {
@@ -197,15 +228,15 @@ Vec3d tracePath(const EmbreeScene& es, const LightSet& lights, const TextureCach
       if (ls.pdf > 0 && ls.Li.maxCoeff() > 0 && ls.wi.dot(s.ng) > 0) {
         const Vec3d wi = frame.toLocal(ls.wi);
         const double cosI = std::abs(wi.z());
-        const Vec3d fAll = bsdf.eval(wo, wi);
+        const BsdfValue fLobes = bsdf.evalLobes(wo, wi);
+        const Vec3d fAll = fLobes.sum();
         if (fAll.maxCoeff() > 0) {
           ++rays;
           const Vec3d so = offsetOrigin(s.p, s.ng, ls.wi);
           if (!occluded(es, so, ls.wi, ls.dist)) {
             Vec3d f = fAll;
             if (!ls.delta && cont.any()) {
-              const bool allLobes = cont.diffuse && cont.glossy;  // the common case: no second eval
-              const Vec3d fCont = allLobes ? fAll : bsdf.eval(wo, wi, cont);
+              const Vec3d fCont = fLobes.of(cont);
               f = (fAll - fCont) + fCont * powerHeuristic(ls.pdf, bsdf.pdf(wo, wi, cont));
             }
             L += beta.cwiseProduct(f).cwiseProduct(ls.Li) * (cosI / ls.pdf);
@@ -259,23 +290,45 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
   tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& r) {
     setTracingFloatMode();
     int64_t& rays = rayCount.local();
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(64) RTCRayHit16 packet;
+    Valid16 valid;
+    std::array<Vec3d, 16> sum, dirs;
     for (int tile = r.begin(); tile != r.end(); ++tile) {
       const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
-      for (int ly = ty0; ly < std::min(ty0 + kTile, wh); ++ly)
-        for (int lx = tx0; lx < std::min(tx0 + kTile, ww); ++lx) {
-          const int x = wx0 + lx, y = wy0 + ly;
-          Vec3d sum = Vec3d::Zero();
-          const uint32_t pixel = static_cast<uint32_t>(y) * static_cast<uint32_t>(W) + static_cast<uint32_t>(x);
+      // Camera rays of a 4x4 pixel block (one sample each) go to Embree as one coherent packet;
+      // each path then continues on its own. Every pixel's samples are summed in sample order.
+      for (int by = ty0; by < std::min(ty0 + kTile, wh); by += 4)
+        for (int bx = tx0; bx < std::min(tx0 + kTile, ww); bx += 4) {
+          sum.fill(Vec3d::Zero());
           for (int s = st.firstSample; s < st.firstSample + st.spp; ++s) {
-            PixelSampler sampler(st.seed, pixel, static_cast<uint32_t>(s));
-            const Vec2d uf = sampler.next2D();
-            const double px = x + filter.warp1(uf.x()), py = y + filter.warp1(uf.y());
-            const Vec3d dir = rot * k.camRayThrough(px, py);
-            Vec3d Lr = tracePath(es, lights, tex, st, org, dir, sampler, rays);
-            if (!Lr.allFinite()) Lr = Vec3d::Zero();  // a NaN sample must not poison the pixel
-            sum += Lr;
+            std::array<PixelSampler, 16> samplers;
+            for (int j = 0; j < 16; ++j) {
+              const int lx = bx + (j & 3), ly = by + (j >> 2);
+              valid.v[j] = (lx < std::min(tx0 + kTile, ww) && ly < std::min(ty0 + kTile, wh)) ? -1 : 0;
+              const int x = wx0 + lx, y = wy0 + ly;
+              const uint32_t pixel = static_cast<uint32_t>(y) * static_cast<uint32_t>(W) + static_cast<uint32_t>(x);
+              samplers[j] = PixelSampler(st.seed, pixel, static_cast<uint32_t>(s));
+              const Vec2d uf = samplers[j].next2D();
+              const double px = x + filter.warp1(uf.x()), py = y + filter.warp1(uf.y());
+              dirs[j] = (rot * k.camRayThrough(px, py)).normalized();
+              setPacketLane(packet, j, org, dirs[j]);
+            }
+            rtcIntersect16(valid.v, es.top(), &ctx, &packet);
+            for (int j = 0; j < 16; ++j) {
+              if (!valid.v[j]) continue;
+              const RTCRayHit hit = packetLane(packet, j);
+              Vec3d Lr = tracePath(es, lights, tex, st, org, dirs[j], samplers[j], rays, &hit);
+              if (!Lr.allFinite()) Lr = Vec3d::Zero();  // a NaN sample must not poison the pixel
+              sum[j] += Lr;
+            }
           }
-          for (int c = 0; c < 3; ++c) img.at(lx, ly, c) = static_cast<float>(sum[c] * scale);
+          for (int j = 0; j < 16; ++j) {
+            if (!valid.v[j]) continue;
+            for (int c = 0; c < 3; ++c) img.at(bx + (j & 3), by + (j >> 2), c) = static_cast<float>(sum[j][c] * scale);
+          }
         }
     }
   });

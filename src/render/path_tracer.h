@@ -38,9 +38,11 @@ struct PathTracerStats {
 ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const TextureCache& textures, const PathTracerSettings& settings,
                         PathTracerStats* stats = nullptr);
 
-// Radiance along one camera ray through image point (u, v) (exposed for tests).
+// Radiance along one camera ray (dirWorld unit length). `cameraHit`, if given, is that ray's
+// already traced hit (camera rays are traced in packets).
 Vec3d tracePath(const EmbreeScene& es, const LightSet& lights, const TextureCache& textures, const PathTracerSettings& settings,
-                const Vec3d& orgWorld, const Vec3d& dirWorld, class PixelSampler& sampler, int64_t& rays);
+                const Vec3d& orgWorld, const Vec3d& dirWorld, class PixelSampler& sampler, int64_t& rays,
+                const RTCRayHit* cameraHit = nullptr);
 
 const char* pixelFilterName(PixelFilter f);
 

@@ -11,8 +11,7 @@ namespace binsynth {
 
 namespace sobol_detail {
 inline uint32_t reverseBits(uint32_t x) {
-  x = (x << 16) | (x >> 16);
-  x = ((x & 0x00ff00ffu) << 8) | ((x & 0xff00ff00u) >> 8);
+  x = __builtin_bswap32(x);  // bytes in one instruction, then bits within bytes
   x = ((x & 0x0f0f0f0fu) << 4) | ((x & 0xf0f0f0f0u) >> 4);
   x = ((x & 0x33333333u) << 2) | ((x & 0xccccccccu) >> 2);
   x = ((x & 0x55555555u) << 1) | ((x & 0xaaaaaaaau) >> 1);
@@ -27,17 +26,16 @@ inline uint32_t laineKarras(uint32_t x, uint32_t seed) {
   return x;
 }
 inline uint32_t owenScramble(uint32_t x, uint32_t seed) { return reverseBits(laineKarras(reverseBits(x), seed)); }
-inline uint32_t hash32(uint32_t a, uint32_t b) {
-  uint64_t h = (uint64_t(a) << 32) | b;
+inline uint64_t mix64(uint64_t h) {  // murmur3's finaliser
   h ^= h >> 33;
   h *= 0xff51afd7ed558ccdull;
   h ^= h >> 33;
   h *= 0xc4ceb9fe1a85ec53ull;
   h ^= h >> 33;
-  return static_cast<uint32_t>(h);
+  return h;
 }
-// First two Sobol dimensions: van der Corput, and the one of polynomial x + 1.
-inline uint32_t sobol0(uint32_t i) { return reverseBits(i); }
+inline uint32_t hash32(uint32_t a, uint32_t b) { return static_cast<uint32_t>(mix64((uint64_t(a) << 32) | b)); }
+// First two Sobol dimensions: van der Corput (reverseBits), and the one of polynomial x + 1.
 // Byte-wise tables of XORed direction numbers: four lookups instead of a loop over 32 bits.
 struct Sobol1Tables {
   uint32_t t[4][256];
@@ -62,23 +60,27 @@ inline uint32_t sobol1(uint32_t i) {
 
 class PixelSampler {
  public:
+  PixelSampler() = default;
   PixelSampler(uint64_t seed, uint32_t pixelIndex, uint32_t sampleIndex)
       : key_(sobol_detail::hash32(static_cast<uint32_t>(seed ^ (seed >> 32)), pixelIndex)), sample_(sampleIndex) {}
   // The next 2D point of this sample's path (dimension pair k = call number).
   Vec2d next2D() {
     using namespace sobol_detail;
-    const uint32_t pairSeed = hash32(key_, pair_++);
-    const uint32_t index = owenScramble(sample_, pairSeed);  // shuffled order per pair
-    const uint32_t x = owenScramble(sobol0(index), hash32(pairSeed, 1u));
-    const uint32_t y = owenScramble(sobol1(index), hash32(pairSeed, 2u));
+    // One 64-bit hash per dimension pair gives the shuffle seed and the two scramble seeds.
+    const uint64_t h = mix64((uint64_t(key_) << 32) | pair_++);
+    const uint32_t shuffleSeed = static_cast<uint32_t>(h), seedX = static_cast<uint32_t>(h >> 32);
+    const uint32_t seedY = static_cast<uint32_t>((h * 0x9e3779b97f4a7c15ull) >> 32);
+    const uint32_t index = owenScramble(sample_, shuffleSeed);  // shuffled order per pair
+    const uint32_t x = reverseBits(laineKarras(index, seedX));  // = owenScramble(reverseBits(index))
+    const uint32_t y = owenScramble(sobol1(index), seedY);
     constexpr double s = 1.0 / 4294967296.0;
     return {x * s, y * s};
   }
   double next1D() { return next2D().x(); }
 
  private:
-  uint32_t key_;
-  uint32_t sample_;
+  uint32_t key_ = 0;
+  uint32_t sample_ = 0;
   uint32_t pair_ = 0;
 };
 

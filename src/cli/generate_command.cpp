@@ -7,13 +7,14 @@
 #include "config/material_library.h"
 #include "core/error.h"
 #include "jobs/generate_job.h"
+#include "jobs/progress.h"
 
 namespace binsynth {
 namespace fs = std::filesystem;
 
 Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
   struct Args {
-    std::string config, out, shard, cache;
+    std::string config, out, shard, cache, progress = "auto";
     int onlyScene = -1;
   };
   auto args = std::make_shared<Args>();
@@ -23,6 +24,8 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--shard", args->shard, "i/N: make only scenes k with k % N == i (e.g. $SLURM_ARRAY_TASK_ID/N)");
   sub->add_option("--only-scene", args->onlyScene, "Make only scene K");
   sub->add_option("--cache", args->cache, "Convex decomposition cache folder");
+  sub->add_option("--progress", args->progress, "bar (redrawn on stderr), log (a line per scene) or auto (bar on a terminal)")
+      ->check(CLI::IsMember({"auto", "bar", "log"}));
   auto run = [args, &global]() -> int {
     DatasetConfig cfg = parseDatasetConfig(args->config);
     if (global.seedGiven) cfg.seed = global.seed;
@@ -40,6 +43,7 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
     if (args->onlyScene >= 0) opts.onlyScene = args->onlyScene;
     opts.materialDirs = {fs::path(args->config).parent_path() / "materials", defaultMaterialsDir()};
     opts.cacheDir = args->cache.empty() ? defaultCacheDir() : fs::path(args->cache);
+    opts.progressBar = args->progress == "bar" || (args->progress == "auto" && stderrIsTerminal());
     const StageSeconds st = runGenerate(cfg, args->out, opts);
     const double total = st.physics + st.bvh + st.groundTruth + st.render + st.encodeWrite;
     spdlog::info("generated {} scenes / {} images ({} complete scenes skipped) in {:.1f} s: physics {:.2f} s, bvh {:.2f} s, ground truth {:.2f} s, "

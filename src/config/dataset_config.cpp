@@ -1,5 +1,6 @@
 #include "config/dataset_config.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "config/camera_config.h"
@@ -27,8 +28,8 @@ static std::pair<double, double> range(const YamlNode& n, double lo, double hi) 
 
 DatasetConfig parseDatasetConfig(const std::string& file) {
   const YamlNode root = YamlNode::loadFile(file);
-  root.allowOnly({"seed", "scenes", "views", "name", "part", "count", "bin", "floor_material", "drop", "simulation", "decomposition", "camera",
-                  "lights", "materials", "render", "output"});
+  root.allowOnly({"seed", "scenes", "views", "name", "part", "count", "bin", "bin_appearance", "floor_material", "floor", "drop", "simulation",
+                  "decomposition", "camera", "lights", "materials", "render", "output"});
   DatasetConfig c;
   c.seed = static_cast<uint64_t>(root.getInt("seed", 1));
   if (auto v = root.optional("scenes")) {
@@ -44,6 +45,48 @@ DatasetConfig parseDatasetConfig(const std::string& file) {
   c.count = parseCountRange(root["count"]);
   c.bin = parseBinSpec(root["bin"], &c.binMaterial);
   c.floorMaterial = root.getString("floor_material", c.floorMaterial);
+  if (auto b = root.optional("bin_appearance")) {
+    b->allowOnly({"materials", "hue_jitter_deg", "value_jitter"}, " for bin_appearance");
+    if (auto m = b->optional("materials")) {
+      m->expectSequence();
+      if (m->size() == 0) m->fail("materials needs at least one preset name");
+      for (size_t i = 0; i < m->size(); ++i) c.binMaterials.push_back(m->at(i).asString());
+    }
+    if (auto v = b->optional("hue_jitter_deg")) {
+      c.binHueJitterDeg = v->asDouble();
+      if (!(c.binHueJitterDeg >= 0 && c.binHueJitterDeg <= 180)) v->fail("hue_jitter_deg must be in [0, 180]");
+    }
+    if (auto v = b->optional("value_jitter")) {
+      c.binValueJitter = v->asDouble();
+      if (!(c.binValueJitter >= 0 && c.binValueJitter < 1)) v->fail("value_jitter must be in [0, 1)");
+    }
+  }
+  if (auto f = root.optional("floor")) {
+    f->allowOnly({"material", "textures", "tile_mm"}, " for floor");
+    if (f->has("material")) {
+      if (root.has("floor_material")) (*f)["material"].fail("give the floor material once: floor.material or floor_material");
+      c.floorMaterial = (*f)["material"].asString();
+    }
+    if (auto t = f->optional("textures")) {
+      const std::string v = t->asString();
+      if (v == "none") c.floorTextures = DatasetConfig::FloorTextures::None;
+      else if (v == "procedural") c.floorTextures = DatasetConfig::FloorTextures::Procedural;
+      else {
+        const fs::path dir = fs::path(v).is_absolute() ? fs::path(v) : fs::path(root.file()).parent_path() / v;
+        if (!fs::is_directory(dir)) t->fail("textures must be none, procedural or a folder of images; '" + dir.string() + "' is not a folder");
+        for (const auto& e : fs::directory_iterator(dir)) {
+          std::string ext = e.path().extension().string();
+          std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+          if (e.is_regular_file() && (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".exr" || ext == ".hdr" || ext == ".tif" || ext == ".tiff"))
+            c.floorTextureFiles.push_back(fs::absolute(e.path()).lexically_normal().string());
+        }
+        if (c.floorTextureFiles.empty()) t->fail("folder '" + dir.string() + "' holds no images (png, jpg, exr, hdr, tif)");
+        std::sort(c.floorTextureFiles.begin(), c.floorTextureFiles.end());  // the draw must not depend on directory order
+        c.floorTextures = DatasetConfig::FloorTextures::Folder;
+      }
+    }
+    if (auto v = f->optional("tile_mm")) std::tie(c.floorTileMm.first, c.floorTileMm.second) = range(*v, 1, 1e5);
+  }
   auto drop = root.optional("drop");
   auto sim = root.optional("simulation");
   parseDropSettings(drop ? &*drop : nullptr, sim ? &*sim : nullptr, c.drop);
@@ -88,12 +131,23 @@ DatasetConfig parseDatasetConfig(const std::string& file) {
   c.render.maxBounces = 4;
   if (auto r = root.optional("render")) c.render = parseRenderSettings(*r, c.render);
   if (auto o = root.optional("output")) {
-    o->allowOnly({"rgb_format", "jpeg_quality", "depth_scale"}, " for output");
+    o->allowOnly({"rgb_format", "jpeg_quality", "depth_scale", "visible_masks", "bop19_delta_mm"}, " for output");
     c.rgbFormat = o->getString("rgb_format", c.rgbFormat);
     if (c.rgbFormat != "jpg" && c.rgbFormat != "png") (*o)["rgb_format"].fail("rgb_format must be jpg (BOP PBR splits) or png");
     c.jpegQuality = static_cast<int>(o->getInt("jpeg_quality", c.jpegQuality));
     c.depthScale = o->getDouble("depth_scale", c.depthScale);
     if (!(c.depthScale > 0)) (*o)["depth_scale"].fail("must be > 0");
+    if (auto v = o->optional("visible_masks")) {
+      const std::string m = v->asString();
+      if (m == "exact") c.visibility.mode = VisibleMaskMode::Exact;
+      else if (m == "bop19") c.visibility.mode = VisibleMaskMode::Bop19;
+      else v->fail("visible_masks must be exact (first-hit ids, a partition) or bop19 (the BOP toolkit's depth-tolerance rule)");
+    }
+    if (auto v = o->optional("bop19_delta_mm")) {
+      if (c.visibility.mode != VisibleMaskMode::Bop19) v->fail("bop19_delta_mm needs visible_masks: bop19");
+      c.visibility.deltaMm = v->asDouble();
+      if (!(c.visibility.deltaMm >= 0 && c.visibility.deltaMm <= 1000)) v->fail("bop19_delta_mm must be in [0, 1000]");
+    }
   }
   return c;
 }

@@ -1,8 +1,10 @@
 #pragma once
 // YAML -> dataset job (docs/dataset.md lists every key with its default).
 #include <string>
+#include <vector>
 
 #include "config/physics_config.h"
+#include "dataset/visibility.h"
 #include "render/path_tracer.h"
 #include "scene/camera.h"
 
@@ -16,6 +18,15 @@ struct DatasetConfig {
   std::pair<int, int> count{30, 30};
   BinSpec bin;
   std::string binMaterial = "blue_bin", floorMaterial = "matte_floor";
+  // Bin appearance, one draw per scene: a preset from the list (empty = binMaterial), then its
+  // hue rotated by up to +-binHueJitterDeg and its brightness scaled by 1 +- binValueJitter.
+  std::vector<std::string> binMaterials;
+  double binHueJitterDeg = 0, binValueJitter = 0;
+  // Floor texture per scene: none (the plain floor material), procedural, or an image drawn
+  // from a folder (floorTextureFiles, sorted); one texture tile spans floorTileMm.
+  enum class FloorTextures { None, Procedural, Folder } floorTextures = FloorTextures::None;
+  std::vector<std::string> floorTextureFiles;
+  std::pair<double, double> floorTileMm{200, 600};
   DropSpec drop;
   DecompositionParams decomposition;
   // Camera.
@@ -32,6 +43,7 @@ struct DatasetConfig {
   std::string rgbFormat = "jpg";
   int jpegQuality = 95;
   double depthScale = 0.1;
+  VisibilityRule visibility;  // mask_visib rule: exact (default) or bop19
 };
 
 DatasetConfig parseDatasetConfig(const std::string& file);

@@ -7,12 +7,13 @@
 
 namespace binsynth {
 
+uint16_t encodeDepthValue(double zMm, double depthScale) {
+  return static_cast<uint16_t>(std::clamp(std::round(zMm / depthScale), 0.0, 65535.0));
+}
+
 ImageU16 encodeDepth16(const GroundTruth& gt, double depthScale) {
   ImageU16 img(gt.width, gt.height, 1, 0);
-  for (size_t p = 0; p < gt.depth.size(); ++p) {
-    const double v = std::round(gt.depth[p] / depthScale);
-    img.pixels[p] = static_cast<uint16_t>(std::clamp(v, 0.0, 65535.0));
-  }
+  for (size_t p = 0; p < gt.depth.size(); ++p) img.pixels[p] = encodeDepthValue(gt.depth[p], depthScale);
   return img;
 }
 

@@ -43,23 +43,25 @@ static void finish(InstanceGtInfo& info, const BoxAccumulator& all, const BoxAcc
   info.visibFract = info.pxCountAll > 0 ? static_cast<double>(info.pxCountVisib) / static_cast<double>(info.pxCountAll) : 0.0;
 }
 
-std::vector<InstanceGtInfo> computeAllGtInfo(const GroundTruth& gt) {
+std::vector<InstanceGtInfo> computeAllGtInfo(const GroundTruth& gt, const std::vector<VisibleMask>& visible) {
   const size_t n = gt.amodal.size();
   std::vector<InstanceGtInfo> infos(n);
-  std::vector<BoxAccumulator> all(n), visib(n);
-  for (int y = 0; y < gt.height; ++y)
-    for (int x = 0; x < gt.width; ++x) {
-      const int id = gt.instance[gt.index(x, y)];
-      if (id < 0) continue;
-      visib[id].add(x, y);
-      ++infos[id].pxCountVisib;
-    }
   for (size_t i = 0; i < n; ++i) {
-    amodalStats(gt, static_cast<int>(i), infos[i], all[i]);
-    finish(infos[i], all[i], visib[i]);
+    BoxAccumulator all, visib;
+    if (i < visible.size()) {
+      const VisibleMask& m = visible[i];
+      for (int ly = 0; ly < m.h; ++ly)
+        for (int lx = 0; lx < m.w; ++lx)
+          if (m.covered[static_cast<size_t>(ly) * m.w + lx]) visib.add(m.x0 + lx, m.y0 + ly);
+      infos[i].pxCountVisib = m.count;
+    }
+    amodalStats(gt, static_cast<int>(i), infos[i], all);
+    finish(infos[i], all, visib);
   }
   return infos;
 }
+
+std::vector<InstanceGtInfo> computeAllGtInfo(const GroundTruth& gt) { return computeAllGtInfo(gt, exactVisibleMasks(gt)); }
 
 InstanceGtInfo computeGtInfo(const GroundTruth& gt, int instance) {
   InstanceGtInfo info;
@@ -86,13 +88,11 @@ ImageU8 amodalMaskImage(const GroundTruth& gt, int instance) {
   return img;
 }
 
-ImageU8 visibleMaskImage(const GroundTruth& gt, int instance, const InstanceGtInfo& info) {
-  ImageU8 img(gt.width, gt.height, 1, 0);
-  if (info.pxCountVisib == 0) return img;
-  const BopBox& b = info.bboxVisib;
-  for (int y = b.y; y <= b.y + b.h; ++y)
-    for (int x = b.x; x <= b.x + b.w; ++x)
-      if (gt.instance[gt.index(x, y)] == instance) img.at(x, y) = 255;
+ImageU8 visibleMaskImage(const VisibleMask& m, int width, int height) {
+  ImageU8 img(width, height, 1, 0);
+  for (int ly = 0; ly < m.h; ++ly)
+    for (int lx = 0; lx < m.w; ++lx)
+      if (m.covered[static_cast<size_t>(ly) * m.w + lx]) img.at(m.x0 + lx, m.y0 + ly) = 255;
   return img;
 }
 

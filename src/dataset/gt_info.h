@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "image/image.h"
+#include "dataset/visibility.h"
 #include "render/ground_truth.h"
 
 namespace binsynth {
@@ -21,15 +22,17 @@ struct InstanceGtInfo {
   double visibFract = 0;
 };
 
-// Exact visibility: a pixel is visible for the instance its pixel-centre ray hits first.
-InstanceGtInfo computeGtInfo(const GroundTruth& gt, int instance);
-// The same for every instance with one pass over the visible ids (not one per instance).
+// Statistics of every instance from its amodal mask and its visible mask (either rule).
+std::vector<InstanceGtInfo> computeAllGtInfo(const GroundTruth& gt, const std::vector<VisibleMask>& visible);
+// Exact rule: computeAllGtInfo(gt, exactVisibleMasks(gt)).
 std::vector<InstanceGtInfo> computeAllGtInfo(const GroundTruth& gt);
+// One instance, exact rule, by a plain scan of the whole image (the reference the tests use).
+InstanceGtInfo computeGtInfo(const GroundTruth& gt, int instance);
 
-// 0/255 masks of one instance, image-sized: amodal (clipped to the image) and visible.
+// 0/255 masks, image-sized: amodal (clipped to the image), visible (either rule), and the
+// exact visible mask by a plain scan of the ids.
 ImageU8 amodalMaskImage(const GroundTruth& gt, int instance);
+ImageU8 visibleMaskImage(const VisibleMask& mask, int width, int height);
 ImageU8 visibleMaskImage(const GroundTruth& gt, int instance);
-// Faster when the instance's visible box is known (info from computeAllGtInfo).
-ImageU8 visibleMaskImage(const GroundTruth& gt, int instance, const InstanceGtInfo& info);
 
 }  // namespace binsynth

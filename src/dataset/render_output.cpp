@@ -51,7 +51,8 @@ void writeRenderOutput(const fs::path& dir, const Scene& scene, const GroundTrut
     ensureDirectory(dir / "mask");
     ensureDirectory(dir / "mask_visib");
   }
-  const std::vector<InstanceGtInfo> infos = withAmodal ? computeAllGtInfo(gt) : std::vector<InstanceGtInfo>{};
+  const std::vector<VisibleMask> visible = withAmodal ? exactVisibleMasks(gt) : std::vector<VisibleMask>{};
+  const std::vector<InstanceGtInfo> infos = withAmodal ? computeAllGtInfo(gt, visible) : std::vector<InstanceGtInfo>{};
   for (size_t i = 0; i < scene.instances.size(); ++i) {
     const Instance& inst = scene.instances[i];
     const Rigid3d camFromModel = camFromWorld * inst.worldFromModel;
@@ -73,7 +74,7 @@ void writeRenderOutput(const fs::path& dir, const Scene& scene, const GroundTrut
       e["visib_fract"] = info.visibFract;
       const std::string name = fmt::format("{:06d}.png", i);
       writePng(dir / "mask" / name, amodalMaskImage(gt, static_cast<int>(i)));
-      writePng(dir / "mask_visib" / name, visibleMaskImage(gt, static_cast<int>(i), info));
+      writePng(dir / "mask_visib" / name, visibleMaskImage(visible[i], gt.width, gt.height));
     }
     j["instances"].push_back(e);
   }

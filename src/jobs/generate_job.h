@@ -14,6 +14,7 @@ struct GenerateOptions {
   std::optional<int> onlyScene;
   std::vector<std::filesystem::path> materialDirs;
   std::filesystem::path cacheDir;  // convex decomposition cache
+  bool progressBar = false;        // redraw a bar on stderr (a terminal) instead of log lines
 };
 
 struct StageSeconds {

@@ -18,7 +18,8 @@ Scene buildPileScene(const PartConfig& part, const BinSpec& bin, const std::vect
     return std::make_shared<const Model>(std::move(m));
   };
   s.models.push_back(bin.mesh ? bin.mesh : primitive(makeBin(bin.innerSize, bin.wall), "bin"));
-  s.models.push_back(primitive(makePlane(20 * bin.innerSize.x(), 20 * bin.innerSize.y()), "plane"));
+  const Vec2d floor = floorPlaneSize(bin);
+  s.models.push_back(primitive(makePlane(floor.x(), floor.y()), "plane"));
   s.models.push_back(part.model);
   s.addInstance("bin", 0, Rigid3d::Identity(), binMat).annotated = false;
   Rigid3d floorPose = Rigid3d::Identity();
@@ -27,6 +28,8 @@ Scene buildPileScene(const PartConfig& part, const BinSpec& bin, const std::vect
   for (size_t i = 0; i < worldFromModel.size(); ++i) s.addInstance("part" + std::to_string(i), 2, worldFromModel[i], partMat, part.objId);
   return s;
 }
+
+Vec2d floorPlaneSize(const BinSpec& bin) { return {20 * bin.innerSize.x(), 20 * bin.innerSize.y()}; }
 
 PinholeCamera overheadCamera(const BinSpec& bin, int width, int height, double heightMm) {
   PinholeCamera c;

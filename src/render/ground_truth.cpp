@@ -115,7 +115,9 @@ void tracePrimary(const EmbreeScene& es, GroundTruth& gt) {
 
 // `visibleIds` (the primary pass's instance map) lets pixels where the instance is visible
 // skip their ray: they are covered by definition. Null traces every pixel.
-static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, const GroundTruth* visibleIds, AmodalMask& mask) {
+static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, const GroundTruth& primary, const GroundTruthOptions& options,
+                                AmodalMask& mask) {
+  const GroundTruth* visibleIds = options.unionVisible ? &primary : nullptr;
   const Scene& scene = es.scene();
   const Instance& inst = scene.instances[instIndex];
   const PinholeIntrinsics& k = scene.camera.intrinsics;
@@ -129,6 +131,7 @@ static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, const Grou
   mask.w = x1 - x0 + 1;
   mask.h = y1 - y0 + 1;
   mask.covered.assign(static_cast<size_t>(mask.w) * mask.h, 0);
+  if (options.amodalDepth) mask.depth.assign(mask.covered.size(), 0.0f);
   // When the whole box is in front of the camera its silhouette lies inside the convex hull of
   // the projected corners: only 4x4 blocks overlapping that hull (plus a pixel) are traced.
   const Polygon2 hull = projectedHull(box, camFromModel, k);
@@ -142,9 +145,11 @@ static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, const Grou
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  alignas(64) RTCRay16 ray;
+  alignas(64) RTCRayHit16 rh;
+  RTCRay16& ray = rh.ray;
   Valid16 valid;
   int64_t traced = 0;
+  const auto inImage = [&](int x, int y) { return x >= 0 && y >= 0 && x < primary.width && y < primary.height; };
   for (int by = 0; by < mask.h; by += 4) {
     int bxStart = 0, bxEnd = mask.w;
     if (useHull) {
@@ -156,18 +161,20 @@ static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, const Grou
     }
     for (int bx = bxStart; bx < bxEnd; bx += 4) {
       int active = 0;
+      bool needDepth = false;
       for (int j = 0; j < 16; ++j) {
         const int lx = bx + (j & 3), ly = by + (j >> 2);
+        const int x = x0 + lx, y = y0 + ly;
         valid.v[j] = (lx < mask.w && ly < mask.h) ? -1 : 0;
-        if (valid.v[j] && visibleIds) {
-          const int x = x0 + lx, y = y0 + ly;
-          if (x >= 0 && y >= 0 && x < visibleIds->width && y < visibleIds->height && visibleIds->instance[visibleIds->index(x, y)] == instIndex) {
-            mask.covered[static_cast<size_t>(ly) * mask.w + lx] = 1;
-            valid.v[j] = 0;
-          }
+        if (valid.v[j] && visibleIds && inImage(x, y) && visibleIds->instance[visibleIds->index(x, y)] == instIndex) {
+          const size_t m = static_cast<size_t>(ly) * mask.w + lx;
+          mask.covered[m] = 1;
+          if (options.amodalDepth) mask.depth[m] = visibleIds->depth[visibleIds->index(x, y)];  // the first hit is this instance
+          valid.v[j] = 0;
         }
         active += valid.v[j] != 0;
-        const Vec3d d = rot * k.camRayThrough(x0 + lx, y0 + ly);
+        needDepth |= options.amodalDepth && valid.v[j] && inImage(x, y);
+        const Vec3d d = rot * k.camRayThrough(x, y);
         ray.org_x[j] = org[0];
         ray.org_y[j] = org[1];
         ray.org_z[j] = org[2];
@@ -180,9 +187,22 @@ static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, const Grou
         ray.mask[j] = 0xFFFFFFFFu;
         ray.id[j] = 0;
         ray.flags[j] = 0;
+        rh.hit.geomID[j] = rh.hit.primID[j] = rh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
       }
       if (active == 0) continue;
       traced += active;
+      if (needDepth) {
+        // Closest hits: the direction has z = 1 in the camera frame (rotation keeps lengths), so t is z.
+        rtcIntersect16(valid.v, blas, &ctx, &rh);
+        for (int j = 0; j < 16; ++j) {
+          if (!valid.v[j] || rh.hit.geomID[j] == RTC_INVALID_GEOMETRY_ID) continue;
+          const int lx = bx + (j & 3), ly = by + (j >> 2);
+          const size_t m = static_cast<size_t>(ly) * mask.w + lx;
+          mask.covered[m] = 1;
+          if (inImage(x0 + lx, y0 + ly)) mask.depth[m] = rh.ray.tfar[j];
+        }
+        continue;
+      }
       rtcOccluded16(valid.v, blas, &ctx, &ray);
       for (int j = 0; j < 16; ++j) {
         if (!valid.v[j] || ray.tfar[j] != -std::numeric_limits<float>::infinity()) continue;
@@ -202,7 +222,7 @@ void traceAmodal(const EmbreeScene& es, const GroundTruthOptions& options, Groun
   tbb::parallel_for(0, n, [&](int i) {
     if (!scene.instances[i].annotated) return;
     setTracingFloatMode();
-    traceInstanceAmodal(es, i, options.unionVisible ? &gt : nullptr, gt.amodal[i]);
+    traceInstanceAmodal(es, i, gt, options, gt.amodal[i]);
   });
   int64_t rays = 0;
   for (AmodalMask& m : gt.amodal) {

@@ -18,6 +18,9 @@ namespace binsynth {
 struct AmodalMask {
   int x0 = 0, y0 = 0, w = 0, h = 0;
   std::vector<uint8_t> covered;  // w * h, row-major, 0/1
+  // With GroundTruthOptions::amodalDepth: z (mm) of the instance rendered alone at covered
+  // pixels inside the image (w * h, 0 elsewhere), what the BOP toolkit's bop19 rule compares.
+  std::vector<float> depth;
   int64_t pxCountAll = 0;        // covered pixels on the whole 3x canvas
   int64_t pxCountInImage = 0;    // covered pixels inside the image
   int64_t raysTraced = 0;        // rays the amodal pass cast for it
@@ -44,6 +47,9 @@ struct GroundTruthOptions {
   // amodal >= visible holds exactly even where two passes' float rounding could disagree on a
   // silhouette edge. Off traces every pixel (tests use it to check the two passes agree).
   bool unionVisible = true;
+  // Also record each instance's own depth inside the image (closest hits instead of occlusion
+  // tests): needed for the BOP toolkit's depth-tolerance visibility (bop19 masks).
+  bool amodalDepth = false;
 };
 
 // The primary pass alone (depth, visible ids, parts, normals): 4x4 ray packets, tiles in parallel.

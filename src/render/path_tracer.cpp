@@ -92,7 +92,9 @@ SurfaceHit surfaceOf(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, cons
   const Vec3d nInterp = w * mesh.normals[tri[0]].cast<double>() + u * mesh.normals[tri[1]].cast<double>() + v * mesh.normals[tri[2]].cast<double>();
   s.ns = nInterp.squaredNorm() > 1e-20 ? (rot * nInterp).normalized() : s.ng;
   s.material = inst.partMaterials[rh.hit.geomID];
-  if (!mesh.uvs.empty()) s.uv = w * mesh.uvs[tri[0]].cast<double>() + u * mesh.uvs[tri[1]].cast<double>() + v * mesh.uvs[tri[2]].cast<double>();
+  if (!mesh.uvs.empty())
+    s.uv = (w * mesh.uvs[tri[0]].cast<double>() + u * mesh.uvs[tri[1]].cast<double>() + v * mesh.uvs[tri[2]].cast<double>())
+               .cwiseProduct(scene.materials[s.material].uvScale.cast<double>());
   if (const Texture* nm = tex.normalMap(s.material); nm && !mesh.uvs.empty()) {
     // Tangent frame from the triangle's UV parameterisation.
     const Vec3d p0 = mesh.positions[tri[0]].cast<double>(), p1 = mesh.positions[tri[1]].cast<double>(), p2 = mesh.positions[tri[2]].cast<double>();

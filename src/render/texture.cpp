@@ -39,7 +39,13 @@ TextureCache::TextureCache(const Scene& scene) {
     return it->second.get();
   };
   for (const Material& m : scene.materials) {
-    baseColor_.push_back(load(m.baseColorTexture, true));
+    const Texture* base = load(m.baseColorTexture, true);
+    if (!base && m.baseColorImage) {
+      auto it = inMemory_.find(m.baseColorImage.get());
+      if (it == inMemory_.end()) it = inMemory_.emplace(m.baseColorImage.get(), std::make_shared<Texture>(*m.baseColorImage)).first;
+      base = it->second.get();
+    }
+    baseColor_.push_back(base);
     normal_.push_back(load(m.normalTexture, false));
   }
 }

@@ -14,6 +14,7 @@ namespace binsynth {
 class Texture {
  public:
   Texture(const std::string& file, bool colour);
+  explicit Texture(ImageF linear) : img_(std::move(linear)) {}
   Vec3d lookup(const Vec2d& uv) const;
 
  private:
@@ -28,6 +29,7 @@ class TextureCache {
 
  private:
   std::map<std::string, std::shared_ptr<Texture>> byFile_;
+  std::map<const ImageF*, std::shared_ptr<Texture>> inMemory_;
   std::vector<const Texture*> baseColor_, normal_;
 };
 

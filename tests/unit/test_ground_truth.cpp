@@ -180,7 +180,8 @@ TEST(GroundTruth, FullyOccludedInstanceHasMinusOneBoxes) {
 TEST(GroundTruth, OnePassStatisticsEqualPerInstanceOnes) {
   const Scene s = clutterScene();
   const GroundTruth gt = render(s, true);
-  const std::vector<InstanceGtInfo> all = computeAllGtInfo(gt);
+  const std::vector<VisibleMask> visible = exactVisibleMasks(gt);
+  const std::vector<InstanceGtInfo> all = computeAllGtInfo(gt, visible);
   ASSERT_EQ(all.size(), s.instances.size());
   for (int i = 0; i < static_cast<int>(all.size()); ++i) {
     const InstanceGtInfo one = computeGtInfo(gt, i);
@@ -190,7 +191,7 @@ TEST(GroundTruth, OnePassStatisticsEqualPerInstanceOnes) {
     EXPECT_EQ(all[i].pxCountValid, one.pxCountValid);
     EXPECT_EQ(all[i].pxCountVisib, one.pxCountVisib);
     EXPECT_EQ(all[i].visibFract, one.visibFract);
-    EXPECT_EQ(visibleMaskImage(gt, i, all[i]).pixels, visibleMaskImage(gt, i).pixels);
+    EXPECT_EQ(visibleMaskImage(visible[i], gt.width, gt.height).pixels, visibleMaskImage(gt, i).pixels);
   }
 }
 

@@ -1,0 +1,101 @@
+#include "dataset/bop_scene_writer.h"
+
+#include <fmt/format.h>
+
+#include "core/atomic_file.h"
+#include "dataset/coco_rle.h"
+#include "dataset/encode.h"
+#include "dataset/gt_info.h"
+#include "image/image_io.h"
+
+namespace binsynth {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+json rowMajor(const Mat3d& m) {
+  json a = json::array();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) a.push_back(m(r, c));
+  return a;
+}
+json vec3(const Vec3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+// Amodal in-image box with COCO's +1 convention; {-1} when the mask is empty.
+std::array<int, 4> cocoBox(const AmodalMask& m, int width, int height) {
+  int x0 = width, y0 = height, x1 = -1, y1 = -1;
+  for (int y = std::max(0, m.y0); y < std::min(height, m.y0 + m.h); ++y)
+    for (int x = std::max(0, m.x0); x < std::min(width, m.x0 + m.w); ++x)
+      if (m.covered[static_cast<size_t>(y - m.y0) * m.w + (x - m.x0)]) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  if (x1 < 0) return {-1, -1, -1, -1};
+  return {x0, y0, x1 - x0 + 1, y1 - y0 + 1};
+}
+}  // namespace
+
+BopSceneWriter::BopSceneWriter(fs::path dir, int sceneIndex, const BopWriteOptions& options)
+    : dir_(std::move(dir)), sceneIndex_(sceneIndex), opts_(options) {
+  for (const char* sub : {"rgb", "depth", "mask", "mask_visib"}) ensureDirectory(dir_ / sub);
+  camera_ = json::object();
+  gt_ = json::object();
+  gtInfo_ = json::object();
+  coco_ = {{"info", {{"description", opts_.datasetName + " scene " + std::to_string(sceneIndex_)}, {"generator", "binsynth"}}},
+           {"licenses", json::array()}, {"categories", json::array()}, {"images", json::array()}, {"annotations", json::array()}};
+}
+
+bool BopSceneWriter::complete(const fs::path& dir) {
+  for (const char* f : {"scene_camera.json", "scene_gt.json", "scene_gt_info.json", "scene_gt_coco.json"})
+    if (!fs::is_regular_file(dir / f)) return false;
+  return true;
+}
+
+void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt, const ImageF& linearRgb) {
+  const PinholeIntrinsics& K = scene.camera.intrinsics;
+  const std::string im = fmt::format("{:06d}", imId);
+  const std::string ext = opts_.rgbFormat == "jpg" ? "jpg" : "png";
+  if (ext == "jpg") writeJpeg(dir_ / "rgb" / (im + ".jpg"), toSrgb8(linearRgb), opts_.jpegQuality);
+  else writePng(dir_ / "rgb" / (im + ".png"), toSrgb8(linearRgb));
+  writePng16(dir_ / "depth" / (im + ".png"), encodeDepth16(gt, opts_.depthScale));
+
+  const Rigid3d camFromWorld = scene.camera.camFromWorld();
+  camera_[std::to_string(imId)] = {{"cam_K", rowMajor(K.K())}, {"depth_scale", opts_.depthScale}, {"cam_R_w2c", rowMajor(camFromWorld.linear())},
+                                   {"cam_t_w2c", vec3(camFromWorld.translation())}};
+  coco_["images"].push_back({{"id", imId}, {"file_name", "rgb/" + im + "." + ext}, {"width", K.width}, {"height", K.height},
+                             {"date_captured", ""}, {"license", 1}, {"coco_url", ""}, {"flickr_url", ""}});
+  const std::vector<VisibleMask> visible = visibleMasks(gt, K, opts_.depthScale, opts_.visibility);
+  const std::vector<InstanceGtInfo> infos = computeAllGtInfo(gt, visible);
+  json gtList = json::array(), infoList = json::array();
+  int g = 0;
+  for (size_t inst = 0; inst < scene.instances.size(); ++inst) {
+    const Instance& instance = scene.instances[inst];
+    if (!instance.annotated) continue;
+    bool known = false;
+    for (const json& c : coco_["categories"]) known |= c["id"].get<int>() == instance.objId;
+    if (!known) coco_["categories"].push_back({{"id", instance.objId}, {"name", std::to_string(instance.objId)}, {"supercategory", opts_.datasetName}});
+    const Rigid3d camFromModel = camFromWorld * instance.worldFromModel;
+    gtList.push_back({{"obj_id", instance.objId}, {"cam_R_m2c", rowMajor(camFromModel.linear())}, {"cam_t_m2c", vec3(camFromModel.translation())}});
+    const InstanceGtInfo& info = infos[inst];
+    infoList.push_back({{"bbox_obj", info.bboxObj.array()}, {"bbox_visib", info.bboxVisib.array()}, {"px_count_all", info.pxCountAll},
+                        {"px_count_valid", info.pxCountValid}, {"px_count_visib", info.pxCountVisib}, {"visib_fract", info.visibFract}});
+    const ImageU8 visib = visibleMaskImage(visible[inst], gt.width, gt.height);
+    const std::string mname = fmt::format("{}_{:06d}.png", im, g++);
+    writePng(dir_ / "mask" / mname, amodalMaskImage(gt, static_cast<int>(inst)), 1);
+    writePng(dir_ / "mask_visib" / mname, visib, 1);
+    if (info.pxCountVisib > 0) {
+      coco_["annotations"].push_back({{"id", nextAnnotationId_++}, {"image_id", imId}, {"category_id", instance.objId}, {"iscrowd", 0},
+                                      {"area", info.pxCountVisib}, {"bbox", cocoBox(gt.amodal[inst], K.width, K.height)},
+                                      {"segmentation", {{"counts", encodeRle(visib)}, {"size", {K.height, K.width}}}},
+                                      {"width", K.width}, {"height", K.height}, {"ignore", info.visibFract < 0.1}});
+    }
+  }
+  gt_[std::to_string(imId)] = gtList;
+  gtInfo_[std::to_string(imId)] = infoList;
+}
+
+void BopSceneWriter::finish() {
+  writeTextFileAtomically(dir_ / "scene_camera.json", camera_.dump(2) + "\n");
+  writeTextFileAtomically(dir_ / "scene_gt.json", gt_.dump(2) + "\n");
+  writeTextFileAtomically(dir_ / "scene_gt_info.json", gtInfo_.dump(2) + "\n");
+  writeTextFileAtomically(dir_ / "scene_gt_coco.json", coco_.dump() + "\n");  // last: marks the scene complete
+}
+
+}  // namespace binsynth

@@ -1,0 +1,45 @@
+#pragma once
+// One BOP scene folder (train_pbr/{scene:06d}/): per view rgb, depth, mask, mask_visib, and the
+// scene's JSON files (scene_camera, scene_gt, scene_gt_info, scene_gt_coco). Images are written
+// as views arrive; the JSON files only by finish(), scene_gt_coco.json the very last, so a
+// folder with all four JSON files is a complete scene (what resuming relies on).
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "dataset/visibility.h"
+#include "image/image.h"
+#include "render/ground_truth.h"
+#include "scene/scene.h"
+
+namespace binsynth {
+
+struct BopWriteOptions {
+  std::string rgbFormat = "jpg";  // jpg (BOP PBR splits) or png
+  int jpegQuality = 95;
+  double depthScale = 0.1;        // mm per depth PNG unit
+  VisibilityRule visibility;
+  std::string datasetName = "binsynth";
+};
+
+class BopSceneWriter {
+ public:
+  BopSceneWriter(std::filesystem::path dir, int sceneIndex, const BopWriteOptions& options);
+  // Writes view `imId`'s images and records its annotations. Every annotated instance of the
+  // scene is listed in scene_gt, visible or not. `gt` needs amodal masks (with amodal depth
+  // for the bop19 rule).
+  void addView(int imId, const Scene& scene, const GroundTruth& gt, const ImageF& linearRgb);
+  void finish();
+
+  static bool complete(const std::filesystem::path& dir);  // all four JSON files present
+
+ private:
+  std::filesystem::path dir_;
+  int sceneIndex_;
+  BopWriteOptions opts_;
+  nlohmann::json camera_, gt_, gtInfo_, coco_;
+  int nextAnnotationId_ = 1;
+};
+
+}  // namespace binsynth

@@ -1,0 +1,113 @@
+#include "jobs/scene_randomizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+
+#include "assets/procedural_texture.h"
+#include "config/light_config.h"
+
+namespace binsynth {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+Vec3d rgbToHsv(const Vec3d& c) {
+  const double mx = c.maxCoeff(), mn = c.minCoeff(), d = mx - mn;
+  double h = 0;
+  if (d > 0) {
+    if (mx == c.x()) h = std::fmod((c.y() - c.z()) / d + 6, 6.0);
+    else if (mx == c.y()) h = (c.z() - c.x()) / d + 2;
+    else h = (c.x() - c.y()) / d + 4;
+  }
+  return {h * 60, mx > 0 ? d / mx : 0, mx};
+}
+
+Vec3d hsvToRgb(const Vec3d& hsv) {
+  const double h = std::fmod(std::fmod(hsv.x(), 360.0) + 360.0, 360.0) / 60, s = hsv.y(), v = hsv.z();
+  const int i = static_cast<int>(h) % 6;
+  const double f = h - std::floor(h), p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+  switch (i) {
+    case 0: return {v, t, p};
+    case 1: return {q, v, p};
+    case 2: return {p, v, t};
+    case 3: return {p, q, v};
+    case 4: return {t, p, v};
+    default: return {v, p, q};
+  }
+}
+}  // namespace
+
+Rigid3d sampleCamera(Rng& rng, const DatasetConfig& c) {
+  const double cosMax = std::cos(c.capAngleDeg * kPi / 180);
+  const double cosT = 1 - rng.uniform() * (1 - cosMax), sinT = std::sqrt(std::max(0.0, 1 - cosT * cosT));
+  const double phi = rng.uniform(0, 2 * kPi), h = rng.uniform(c.heightMin, c.heightMax);
+  const Vec3d eye(h * sinT / cosT * std::cos(phi), h * sinT / cosT * std::sin(phi), h);
+  const double jr = c.lookJitter * std::sqrt(rng.uniform()), ja = rng.uniform(0, 2 * kPi);
+  const Vec3d target(jr * std::cos(ja), jr * std::sin(ja), 0);
+  const double roll = rng.uniform(-c.rollMaxDeg, c.rollMaxDeg) * kPi / 180;
+  const Vec3d up(std::cos(roll), std::sin(roll), 0);
+  const Vec3d dir = (target - eye).normalized();
+  const Vec3d upPerp = (up - dir * dir.dot(up)).norm() > 1e-6 ? up : Vec3d(0, 1, 0);
+  return worldFromCamLookAt(eye, target, upPerp);
+}
+
+std::vector<Light> sampleLights(Rng& rng, const DatasetConfig& c) {
+  std::vector<Light> lights;
+  const int n = static_cast<int>(rng.uniformInt(c.lightCount.first, c.lightCount.second));
+  for (int i = 0; i < n; ++i) {
+    Light l;
+    l.type = LightType::Rect;
+    l.position = Vec3d(rng.uniform(-c.lightSpread, c.lightSpread), rng.uniform(-c.lightSpread, c.lightSpread),
+                       rng.uniform(c.lightHeightMin, c.lightHeightMax));
+    l.direction = (Vec3d::Zero() - l.position).normalized();
+    l.size = Vec2d(c.lightSize, c.lightSize);
+    Vec3d up(0, 1, 0);
+    if (std::abs(up.dot(l.direction)) > 0.999) up = Vec3d(1, 0, 0);
+    l.uAxis = up.cross(l.direction).normalized();
+    l.vAxis = l.direction.cross(l.uAxis);
+    l.intensity = rng.uniform(c.lightIntensityMin, c.lightIntensityMax);
+    l.color = blackbodyRgb(rng.uniform(c.temperatureMin, c.temperatureMax));
+    lights.push_back(l);
+  }
+  Light env;
+  env.type = LightType::Environment;
+  env.intensity = rng.uniform(c.envMin, c.envMax);
+  lights.push_back(env);
+  return lights;
+}
+
+Material jitterMaterial(Rng& rng, const Material& base, double albedo, double roughness) {
+  Material m = base;
+  const double a = rng.uniform(-albedo, albedo);
+  for (int k = 0; k < 3; ++k) m.baseColor[k] = static_cast<float>(std::clamp(base.baseColor[k] + a, 0.0, 1.0));
+  m.roughness = static_cast<float>(std::clamp(base.roughness + rng.uniform(-roughness, roughness), 0.02, 1.0));
+  return m;
+}
+
+Material drawBinMaterial(Rng& rng, const std::vector<Material>& presets, double hueJitterDeg, double valueJitter) {
+  Material m = presets.at(static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(presets.size()) - 1)));
+  if (hueJitterDeg > 0 || valueJitter > 0) {
+    Vec3d hsv = rgbToHsv(m.baseColor.cast<double>());
+    hsv.x() += rng.uniform(-hueJitterDeg, hueJitterDeg);
+    hsv.z() = std::clamp(hsv.z() * (1 + rng.uniform(-valueJitter, valueJitter)), 0.0, 1.0);
+    m.baseColor = hsvToRgb(hsv).cast<float>();
+  }
+  return m;
+}
+
+Material drawFloorMaterial(Rng& rng, const Material& base, const DatasetConfig& c, const Vec2d& planeSize) {
+  Material m = base;
+  if (c.floorTextures == DatasetConfig::FloorTextures::None) return m;
+  const double tile = rng.uniform(c.floorTileMm.first, c.floorTileMm.second);
+  m.uvScale = Vec2f(static_cast<float>(planeSize.x() / tile), static_cast<float>(planeSize.y() / tile));
+  m.baseColor = Vec3f::Ones();  // the texture is the colour
+  if (c.floorTextures == DatasetConfig::FloorTextures::Folder) {
+    m.baseColorTexture = c.floorTextureFiles.at(static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(c.floorTextureFiles.size()) - 1)));
+  } else {
+    m.baseColorImage = std::make_shared<const ImageF>(randomProceduralTexture(rng));
+  }
+  return m;
+}
+
+}  // namespace binsynth

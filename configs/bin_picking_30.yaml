@@ -6,6 +6,9 @@ name: bin_picking_30
 part: {mesh: ../scenes/models/plate.ply, units: mm, material: grey_abs, obj_id: 1}
 count: 30
 bin: {inner_size: [300, 200, 100], wall: 8, material: blue_bin}
+# Domain randomisation of the background: bin colour per scene (the blue test bin among others), textured floors.
+bin_appearance: {materials: [blue_bin, grey_bin, black_bin, red_bin], hue_jitter_deg: 8, value_jitter: 0.25}
+floor: {material: matte_floor, textures: procedural, tile_mm: [150, 600]}
 camera: {preset: realsense_d435_640x480, cap_angle_deg: 20, height_mm: [270, 330]}
 lights: {count: [1, 4], intensity: [3, 12], temperature_k: [3500, 6500], environment: [0.1, 0.4]}
 materials: {albedo_jitter: 0.05, roughness_jitter: 0.1}

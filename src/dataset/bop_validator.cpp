@@ -102,8 +102,9 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {
         const double depthScale = cm["depth_scale"];
         const int im = std::atoi(key.c_str());
         const std::string imName = fmt::format("{:06d}", im);
-        const fs::path rgb = sd / "rgb" / (imName + (pbr ? ".jpg" : ".png"));
-        if (!fs::is_regular_file(rgb)) c.add(rgb.string() + ": missing (PBR splits use .jpg, others .png)");
+        // BOP's PBR splits use .jpg and the others .png; either is a readable image.
+        const fs::path rgb = sd / "rgb" / (imName + (pbr ? ".jpg" : ".png")), rgbOther = sd / "rgb" / (imName + (pbr ? ".png" : ".jpg"));
+        if (!fs::is_regular_file(rgb) && !fs::is_regular_file(rgbOther)) c.add(rgb.string() + ": missing (PBR splits use .jpg, others .png)");
         ImageU16 depth;
         try {
           depth = readImageU16(sd / "depth" / (imName + ".png"));
@@ -182,15 +183,18 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {
             const bool a = alone.depth[p] > 0, b = mask.pixels[p] > 0;
             inter += a && b;
             uni += a || b;
-            if (visib.pixels[p] > 0 && depth.pixels[p] > 0) {
+            if (visib.pixels[p] > 0 && depth.pixels[p] > 0 && alone.depth[p] > 0) {
+              // At a visible pixel the scene surface is the model's, or (bop19 masks) another
+              // surface at most delta in front of it (15 mm, the largest delta BOP uses).
               ++depthChecked;
-              if (std::abs(depth.pixels[p] * depthScale - alone.depth[p]) > std::max(1.0, 2 * depthScale)) ++depthBad;
+              const double behind = depth.pixels[p] * depthScale - alone.depth[p];
+              if (behind > std::max(1.0, 2 * depthScale) || behind < -15.0 - std::max(1.0, 2 * depthScale)) ++depthBad;
             }
           }
           if (uni > 0 && double(inter) / double(uni) < 0.9)
             c.add(w + fmt::format(": mask and the posed model's silhouette disagree (IoU {:.2f}); wrong pose, units or mask?", double(inter) / double(uni)));
           if (depthChecked > 20 && depthBad > depthChecked / 10)
-            c.add(w + fmt::format(": depth at {} of {} visible pixels differs from the posed model by > {:.1f} mm (depth_scale or pose wrong?)",
+            c.add(w + fmt::format(": depth at {} of {} visible pixels lies behind the posed model by > {:.1f} mm or in front by > 15 mm (depth_scale or pose wrong?)",
                                   depthBad, depthChecked, std::max(1.0, 2 * depthScale)));
           if (haveInfo && info.contains(key) && g < info[key].size()) {
             const json& bb = info[key][g].value("bbox_obj", json());

@@ -137,6 +137,73 @@ for kind in ("mask", "mask_visib"):
 breakcopy missing_file 'os.remove(d + "/depth/000001.png")'
 expect_error 2 "not a folder" -- "$BINSYNTH" validate "$T/nowhere"
 
+# bop19 visible masks, bin appearance draws and floor textures (procedural and from a folder).
+mkdir -p "$T/textures"
+"$PY" - "$T/textures" <<'PYEOF'
+import sys, png
+d = sys.argv[1]
+for name, (a, b) in {"checker_a.png": ((200, 180, 150), (60, 50, 40)), "stripes_b.png": ((30, 90, 30), (220, 220, 220))}.items():
+    rows = [[c for x in range(32) for c in (a if (x // 8 + y // 8) % 2 else b)] for y in range(32)]
+    png.Writer(32, 32, greyscale=False).write(open(d + "/" + name, "wb"), rows)
+open(d + "/notes.txt", "w").write("not an image: ignored")
+PYEOF
+for floor in procedural "$T/textures"; do
+  tag=$(basename "$floor")
+  cat > "$T/look_$tag.yaml" <<YAML
+seed: 5
+scenes: 2
+views: 2
+part: {mesh: $SRC/scenes/models/channel.ply, units: mm, obj_id: 1}
+count: [10, 14]
+bin: {inner_size: [120, 90, 50], wall: 5}
+bin_appearance: {materials: [blue_bin, grey_bin, black_bin, red_bin], hue_jitter_deg: 10, value_jitter: 0.2}
+floor: {material: matte_floor, textures: $floor, tile_mm: [40, 80]}
+camera: {resolution: [160, 120], intrinsics: {fx: 150, fy: 150, cx: 79.5, cy: 59.5}, cap_angle_deg: 20, height_mm: [270, 330]}
+render: {spp: 2, max_bounces: 2}
+output: {rgb_format: png, visible_masks: bop19, bop19_delta_mm: 5}
+YAML
+  "$BINSYNTH" generate "$T/look_$tag.yaml" --out "$T/look_$tag" --cache "$T/cache" --progress log 2>"$T/look_$tag.log" \
+    || fail "look config ($tag) failed: $(tail -3 "$T/look_$tag.log")"
+  grep -q "scene 1 done" "$T/look_$tag.log" || fail "--progress log wrote no per-scene line"
+  "$BINSYNTH" validate "$T/look_$tag" > "$T/look_$tag.txt" || fail "validate rejects the bop19 dataset: $(cat "$T/look_$tag.txt")"
+done
+"$PY" - "$T/look_procedural" <<'PYEOF'
+import json, sys
+import numpy as np, png
+root = sys.argv[1]
+meta = json.load(open(root + "/binsynth_dataset.json"))
+assert meta["visible_mask_mode"] == "bop19" and "5 mm" in meta["visible_mask_rule"], meta
+def load(p):
+    w, h, rows, _ = png.Reader(filename=p).read()
+    return np.array([list(r) for r in rows])
+overlaps = 0
+for scene in ("000000", "000001"):
+    d = root + "/train_pbr/" + scene
+    sc = json.load(open(d + "/scene_camera.json")); si = json.load(open(d + "/scene_gt_info.json"))
+    for im in sc:
+        z = load(d + "/depth/%06d.png" % int(im)) * sc[im]["depth_scale"]
+        union = np.zeros(z.shape, dtype=int)
+        for g, gi in enumerate(si[im]):
+            m = load(d + "/mask/%06d_%06d.png" % (int(im), g)) > 0
+            v = load(d + "/mask_visib/%06d_%06d.png" % (int(im), g)) > 0
+            assert (v <= m).all(), "mask_visib within mask"
+            assert v.sum() == gi["px_count_visib"]
+            union += v
+        overlaps += (union > 1).sum()
+        # The floor is textured: the RGB around the bin is not one flat colour.
+        rgb = load(d + "/rgb/%06d.png" % int(im)).reshape(z.shape[0], z.shape[1], 3)
+        assert rgb.std() > 5
+assert overlaps > 0, "bop19 masks of touching parts should overlap somewhere"
+print("bop19 dataset: %d overlapping visible pixels (touching parts)" % overlaps)
+PYEOF
+# The two looks differ in their floors only: same piles, same masks.
+cmp -s "$T/look_procedural/train_pbr/000000/scene_gt.json" "$T/look_textures/train_pbr/000000/scene_gt.json" \
+  || fail "the floor texture changed the pile"
+cmp -s "$T/look_procedural/train_pbr/000000/rgb/000000.png" "$T/look_textures/train_pbr/000000/rgb/000000.png" \
+  && fail "procedural and folder floors rendered the same image"
+"$BINSYNTH" generate "$T/look_procedural.yaml" --out "$T/look_bar" --cache "$T/cache" --progress bar --only-scene 0 2>"$T/bar.log"
+grep -q "ETA" "$T/bar.log" && grep -q $'\r' "$T/bar.log" || fail "--progress bar drew no bar"
+
 bad() {  # name, yaml, fragment
   printf '%s\n' "$2" > "$T/$1.yaml"
   expect_error 2 "$3" -- "$BINSYNTH" generate "$T/$1.yaml" --out "$T/out_$1" --cache "$T/cache"
@@ -158,5 +225,24 @@ count: 5" "nothere.ply: mesh file not found"
 bad lights "$base
 count: 5
 lights: {intensity: [5, 1]}" "lights.intensity"
+bad floor_folder "$base
+count: 5
+floor: {textures: $T/no_such_folder}" "floor.textures"
+mkdir -p "$T/empty_textures"
+bad floor_empty "$base
+count: 5
+floor: {textures: $T/empty_textures}" "holds no images"
+bad visib_mode "$base
+count: 5
+output: {visible_masks: bop18}" "visible_masks must be exact"
+bad delta_without_bop19 "$base
+count: 5
+output: {bop19_delta_mm: 5}" "bop19_delta_mm needs visible_masks: bop19"
+bad hue "$base
+count: 5
+bin_appearance: {hue_jitter_deg: 400}" "hue_jitter_deg"
+bad bin_preset "$base
+count: 5
+bin_appearance: {materials: [no_such_bin]}" "no_such_bin"
 expect_error 2 "--shard" -- "$BINSYNTH" generate "$cfg" --out "$T/x" --shard 3/2
 echo "dataset cli: ok"

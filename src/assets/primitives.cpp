@@ -86,4 +86,42 @@ TriangleMesh makeSphere(double radius, int rings, int segments) {
   return m;
 }
 
+TriangleMesh makeCylinder(double radius, double height, int segments) {
+  TriangleMesh m;
+  const float hz = static_cast<float>(height / 2);
+  auto ring = [&](float z, bool side, const Vec3f& capNormal) {
+    const uint32_t first = static_cast<uint32_t>(m.positions.size());
+    for (int s = 0; s < segments; ++s) {
+      const double phi = 2 * M_PI * s / segments;
+      const Vec3f radial(static_cast<float>(std::cos(phi)), static_cast<float>(std::sin(phi)), 0.0f);
+      m.positions.push_back(Vec3f(static_cast<float>(radius) * radial.x(), static_cast<float>(radius) * radial.y(), z));
+      m.normals.push_back(side ? radial : capNormal);
+      m.uvs.emplace_back(float(s) / segments, z > 0 ? 1.0f : 0.0f);
+    }
+    return first;
+  };
+  const uint32_t n = static_cast<uint32_t>(segments);
+  // Side: its own rings so that the side normals stay smooth and the caps flat.
+  const uint32_t b = ring(-hz, true, {}), t = ring(hz, true, {});
+  for (uint32_t s = 0; s < n; ++s) {
+    const uint32_t s1 = (s + 1) % n;
+    m.triangles.push_back({b + s, b + s1, t + s1});  // counter-clockwise seen from outside
+    m.triangles.push_back({b + s, t + s1, t + s});
+  }
+  for (const bool top : {false, true}) {
+    const Vec3f normal(0, 0, top ? 1.0f : -1.0f);
+    const uint32_t r = ring(top ? hz : -hz, false, normal);
+    const uint32_t c = static_cast<uint32_t>(m.positions.size());
+    m.positions.push_back(Vec3f(0, 0, top ? hz : -hz));
+    m.normals.push_back(normal);
+    m.uvs.emplace_back(0.5f, 0.5f);
+    for (uint32_t s = 0; s < n; ++s) {
+      const uint32_t s1 = (s + 1) % n;
+      if (top) m.triangles.push_back({c, r + s, r + s1});
+      else m.triangles.push_back({c, r + s1, r + s});
+    }
+  }
+  return m;
+}
+
 }  // namespace binsynth

@@ -12,6 +12,8 @@ TriangleMesh makePlane(double sizeX, double sizeY);
 TriangleMesh makeBin(const Vec3d& innerSize, double wall);
 
 void appendMesh(TriangleMesh& dst, const TriangleMesh& src);
+// Closed cylinder along z centred at the origin: smooth side, flat caps.
+TriangleMesh makeCylinder(double radius, double height, int segments = 32);
 // UV sphere of the given radius, smooth normals; rings x segments quads.
 TriangleMesh makeSphere(double radius, int rings = 32, int segments = 64);
 

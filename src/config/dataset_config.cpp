@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "config/camera_config.h"
+#include "config/mesh_config.h"
 #include "config/render_config.h"
 
 namespace binsynth {
@@ -28,7 +29,7 @@ static std::pair<double, double> range(const YamlNode& n, double lo, double hi) 
 
 DatasetConfig parseDatasetConfig(const std::string& file) {
   const YamlNode root = YamlNode::loadFile(file);
-  root.allowOnly({"seed", "scenes", "views", "name", "part", "count", "bin", "bin_appearance", "floor_material", "floor", "drop", "simulation",
+  root.allowOnly({"seed", "scenes", "views", "name", "part", "count", "bin", "bin_appearance", "floor_material", "floor", "distractors", "drop", "simulation",
                   "decomposition", "camera", "lights", "materials", "render", "output"});
   DatasetConfig c;
   c.seed = static_cast<uint64_t>(root.getInt("seed", 1));
@@ -60,6 +61,41 @@ DatasetConfig parseDatasetConfig(const std::string& file) {
       c.binValueJitter = v->asDouble();
       if (!(c.binValueJitter >= 0 && c.binValueJitter < 1)) v->fail("value_jitter must be in [0, 1)");
     }
+  }
+  if (auto d = root.optional("distractors")) {
+    d->allowOnly({"count", "shapes", "size_mm", "meshes", "materials"}, " for distractors");
+    DistractorConfig& dc = c.distractors;
+    if (auto v = d->optional("count")) {
+      const auto r = v->isScalar() ? std::pair<double, double>{v->asDouble(), v->asDouble()} : range(*v, 0, 1000);
+      if (r.first < 0 || r.second > 1000) v->fail("count must be in [0, 1000]");
+      dc.count = {static_cast<int>(r.first), static_cast<int>(r.second)};
+      if (dc.count.first != r.first || dc.count.second != r.second) v->fail("count must be whole numbers");
+    }
+    if (auto v = d->optional("shapes")) {
+      v->expectSequence();
+      dc.shapes.clear();
+      for (size_t i = 0; i < v->size(); ++i) {
+        const std::string shape = v->at(i).asString();
+        if (shape != "box" && shape != "cylinder" && shape != "sphere") v->at(i).fail("unknown shape '" + shape + "' (box, cylinder, sphere)");
+        dc.shapes.push_back(shape);
+      }
+    }
+    if (auto v = d->optional("size_mm")) dc.sizeMm = range(*v, 1, 1000);
+    if (auto v = d->optional("meshes")) {
+      v->expectSequence();
+      for (size_t i = 0; i < v->size(); ++i) {
+        const YamlNode m = v->at(i);
+        m.allowOnly({"mesh", "units", "repair"}, " for a distractor mesh");
+        dc.meshes.push_back(loadMeshNode(m, "mesh"));
+      }
+    }
+    if (auto v = d->optional("materials")) {
+      v->expectSequence();
+      if (v->size() == 0) v->fail("materials needs at least one preset name");
+      dc.materials.clear();
+      for (size_t i = 0; i < v->size(); ++i) dc.materials.push_back(v->at(i).asString());
+    }
+    if (dc.any() && dc.shapes.empty() && dc.meshes.empty()) d->fail("distractors need shapes or meshes to draw from");
   }
   if (auto f = root.optional("floor")) {
     f->allowOnly({"material", "textures", "tile_mm"}, " for floor");

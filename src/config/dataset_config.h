@@ -10,6 +10,18 @@
 
 namespace binsynth {
 
+// Objects that are not the part, dropped into the bin with it (not annotated). Each scene draws
+// a count, then per object a primitive (random proportions, largest side in sizeMm) or one of
+// the user meshes, and a material preset (jittered).
+struct DistractorConfig {
+  std::pair<int, int> count{0, 0};
+  std::vector<std::string> shapes{"box", "cylinder", "sphere"};
+  std::pair<double, double> sizeMm{10, 40};
+  std::vector<std::shared_ptr<const Model>> meshes;
+  std::vector<std::string> materials{"cardboard", "brushed_steel", "grey_bin", "black_bin", "matte_floor"};
+  bool any() const { return count.second > 0; }
+};
+
 struct DatasetConfig {
   uint64_t seed = 1;
   int scenes = 1, views = 5;
@@ -29,6 +41,7 @@ struct DatasetConfig {
   std::pair<double, double> floorTileMm{200, 600};
   DropSpec drop;
   DecompositionParams decomposition;
+  DistractorConfig distractors;
   // Camera.
   PinholeIntrinsics intrinsics{640, 480, 615.0, 615.0, 319.5, 239.5};
   double capAngleDeg = 20, heightMin = 270, heightMax = 330, lookJitter = 15, rollMaxDeg = 180;

@@ -13,6 +13,7 @@
 #include "core/rng.h"
 #include "dataset/bop_model_writer.h"
 #include "dataset/bop_scene_writer.h"
+#include "jobs/distractors.h"
 #include "jobs/pile_scene.h"
 #include "jobs/progress.h"
 #include "jobs/scene_randomizer.h"
@@ -46,6 +47,9 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
   std::vector<Material> binPresets;
   for (const std::string& name : cfg.binMaterials.empty() ? std::vector<std::string>{cfg.binMaterial} : cfg.binMaterials)
     binPresets.push_back(library.preset(name, here));
+  std::vector<Material> distractorPresets;
+  if (cfg.distractors.any())
+    for (const std::string& name : cfg.distractors.materials) distractorPresets.push_back(library.preset(name, here));
   PartPhysics phys;
   phys.geometry = cfg.part.collisionMesh ? collisionFromComponents(*cfg.part.collisionMesh)
                                          : buildCollisionGeometry(*cfg.part.model, cfg.part.collision, cfg.decomposition, opts.cacheDir);
@@ -95,15 +99,31 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
     DropSpec spec = cfg.drop;
     spec.count = static_cast<int>(countRng.uniformInt(cfg.count.first, cfg.count.second));
     spec.seed = deriveSeed(cfg.seed, k, "drop");
-    const DropResult drop = dropParts(phys, cfg.bin, spec);
+    Rng distractorRng(deriveSeed(cfg.seed, k, "distractors"));
+    const std::vector<Distractor> distractors = drawDistractors(distractorRng, cfg.distractors, distractorPresets);
+    std::vector<DropKind> kinds{{phys, spec.count}};
+    for (const Distractor& d : distractors) kinds.push_back({d.physics, 1});
+    const DropResult drop = dropMixed(kinds, cfg.bin, spec);
+    std::vector<Rigid3d> partPoses;
+    for (size_t i = 0; i < drop.worldFromModel.size(); ++i)
+      if (drop.kind[i] == 0) partPoses.push_back(drop.worldFromModel[i]);
     st.physics += since(t0);
-    if (!drop.removed.empty()) spdlog::warn("scene {}: {} of {} parts removed after settling (see the log above)", k, drop.removed.size(), spec.count);
+    if (!drop.removed.empty())
+      spdlog::warn("scene {}: {} of {} bodies removed after settling (see the log above)", k, drop.removed.size(), spec.count + distractors.size());
     // Scene: pile, bin and floor appearance, jittered part materials, lights.
     Rng binRng(deriveSeed(cfg.seed, k, "bin-appearance"));
     const Material binMat = drawBinMaterial(binRng, binPresets, cfg.binHueJitterDeg, cfg.binValueJitter);
     Rng floorRng(deriveSeed(cfg.seed, k, "floor"));
     const Material floor = drawFloorMaterial(floorRng, floorMat, cfg, floorPlaneSize(cfg.bin));
-    Scene scene = buildPileScene(cfg.part, cfg.bin, drop.worldFromModel, {partMat, binMat, floor}, PinholeCamera{K, Rigid3d::Identity()});
+    Scene scene = buildPileScene(cfg.part, cfg.bin, partPoses, {partMat, binMat, floor}, PinholeCamera{K, Rigid3d::Identity()});
+    for (size_t i = 0; i < drop.worldFromModel.size(); ++i) {
+      if (drop.kind[i] == 0) continue;
+      const Distractor& d = distractors[drop.kind[i] - 1];
+      scene.models.push_back(d.model);
+      const int mat = scene.addMaterial(d.material);
+      scene.addInstance("distractor" + std::to_string(drop.kind[i] - 1), static_cast<int>(scene.models.size()) - 1, drop.worldFromModel[i], mat)
+          .annotated = false;
+    }
     Rng matRng(deriveSeed(cfg.seed, k, "materials"));
     for (Instance& inst : scene.instances)
       if (inst.annotated)
@@ -140,7 +160,7 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
     writer.finish();
     st.encodeWrite += since(t0);
     ++st.scenes;
-    progress.sceneDone(k, static_cast<int>(drop.worldFromModel.size()));
+    progress.sceneDone(k, static_cast<int>(partPoses.size()));
   }
   // Dataset-level COCO over every complete scene folder present (all shards that share DIR).
   json all = {{"info", {{"description", cfg.name}, {"generator", "binsynth"}}}, {"licenses", json::array()}, {"images", json::array()},

@@ -1,5 +1,7 @@
 #include "jobs/progress.h"
 
+#include "core/memory_usage.h"
+
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -54,8 +56,9 @@ void Progress::sceneDone(int sceneIndex, int parts) {
     drawBar();
     return;
   }
-  spdlog::info("scene {} done ({}/{} of this run, {} parts, {} views): {} elapsed, ETA {}", sceneIndex, scenesDone_, scenes_, parts, views_,
-               clock(elapsed()), clock(eta()));
+  const MemoryUsage mem = currentMemoryUsage();
+  spdlog::info("scene {} done ({}/{} of this run, {} parts, {} views): {} elapsed, ETA {}, memory {:.0f} MiB (peak {:.0f} MiB)", sceneIndex,
+               scenesDone_, scenes_, parts, views_, clock(elapsed()), clock(eta()), mem.residentMiB, mem.peakMiB);
 }
 
 }  // namespace binsynth

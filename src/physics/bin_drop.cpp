@@ -112,20 +112,31 @@ int binCapacity(const PartPhysics& part, const BinSpec& bin) {
   return v > 0 ? static_cast<int>(0.35 * bin.innerSize.prod() / v) : 0;
 }
 
-DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec& spec) {
+DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec& spec) { return dropMixed({{part, spec.count}}, bin, spec); }
+
+DropResult dropMixed(const std::vector<DropKind>& kinds, const BinSpec& bin, const DropSpec& spec) {
   const auto wall0 = std::chrono::steady_clock::now();
   const SimulationParams& sim = spec.sim;
-  if (part.geometry.pieces.empty()) throw InputError("the part has no collision geometry");
-  const PartBody pb = principalFrame(part.geometry, part.density);
-  const double cell = 2 * pb.radius + 1.0;  // spawn spacing: bounding spheres never overlap
+  if (kinds.empty()) throw InputError("nothing to drop");
+  std::vector<PartBody> bodiesOf;
+  double maxRadius = 0, volume = 0;
+  int total = 0;
+  for (const DropKind& k : kinds) {
+    if (k.physics.geometry.pieces.empty()) throw InputError("the part has no collision geometry");
+    bodiesOf.push_back(principalFrame(k.physics.geometry, k.physics.density));
+    maxRadius = std::max(maxRadius, bodiesOf.back().radius);
+    for (const auto& p : k.physics.geometry.pieces) volume += k.count * p.volume;
+    total += k.count;
+  }
+  const double cell = 2 * maxRadius + 1.0;  // spawn spacing: bounding spheres never overlap
   const int nx = static_cast<int>(std::floor(bin.innerSize.x() / cell)), ny = static_cast<int>(std::floor(bin.innerSize.y() / cell));
   if (nx < 1 || ny < 1)
     throw InputError(fmt::format("the part (bounding sphere {:.1f} mm across) is larger than the bin's inner size {:.0f} x {:.0f} mm",
-                                 2 * pb.radius, bin.innerSize.x(), bin.innerSize.y()));
-  const int capacity = binCapacity(part, bin);
-  if (spec.count > capacity)
+                                 2 * maxRadius, bin.innerSize.x(), bin.innerSize.y()));
+  const int capacity = volume > 0 ? static_cast<int>(total * 0.35 * bin.innerSize.prod() / volume) : 0;
+  if (total > capacity)
     throw InputError(fmt::format("{} parts do not fit in a {:.0f} x {:.0f} x {:.0f} mm bin (about {} fit); lower the count or enlarge the bin",
-                                 spec.count, bin.innerSize.x(), bin.innerSize.y(), bin.innerSize.z(), capacity));
+                                 total, bin.innerSize.x(), bin.innerSize.y(), bin.innerSize.z(), capacity));
 
   World w;
   w.world.setGravity(btVector3(0, 0, btScalar(-kGravity)));
@@ -168,29 +179,42 @@ DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec
     w.shapes.push_back(std::move(binShape));
   }
 
-  // One shared part shape: convex pieces in the body (principal) frame, cm.
-  auto partShape = std::make_unique<btCompoundShape>();
-  const Rigid3d bodyFromModel = pb.modelFromBody.inverse(Eigen::Isometry);
-  for (const auto& piece : part.geometry.pieces) {
-    auto hull = std::make_unique<btConvexHullShape>();
-    for (const auto& p : piece.points) hull->addPoint(toBt((bodyFromModel * p) * kUnitPerMm), false);
-    hull->recalcLocalAabb();
-    hull->setMargin(btScalar(margin));
-    // Polyhedral contact clipping: a face resting on a face gets a full contact manifold in one
-    // step instead of one GJK point per step, which is what makes flat parts rock and never rest.
-    hull->initializePolyhedralFeatures();
-    btTransform t;
-    t.setIdentity();
-    partShape->addChildShape(t, hull.get());
-    w.shapes.push_back(std::move(hull));
+  // One shared shape per kind: convex pieces in the body (principal) frame, cm.
+  std::vector<btCompoundShape*> shapeOf;
+  std::vector<btVector3> inertiaOf;
+  std::vector<Rigid3d> bodyFromModelOf;
+  for (size_t k = 0; k < kinds.size(); ++k) {
+    auto partShape = std::make_unique<btCompoundShape>();
+    const Rigid3d bodyFromModel = bodiesOf[k].modelFromBody.inverse(Eigen::Isometry);
+    for (const auto& piece : kinds[k].physics.geometry.pieces) {
+      auto hull = std::make_unique<btConvexHullShape>();
+      for (const auto& p : piece.points) hull->addPoint(toBt((bodyFromModel * p) * kUnitPerMm), false);
+      hull->recalcLocalAabb();
+      hull->setMargin(btScalar(margin));
+      // Polyhedral contact clipping: a face resting on a face gets a full contact manifold in one
+      // step instead of one GJK point per step, which is what makes flat parts rock and never rest.
+      hull->initializePolyhedralFeatures();
+      btTransform t;
+      t.setIdentity();
+      partShape->addChildShape(t, hull.get());
+      w.shapes.push_back(std::move(hull));
+    }
+    shapeOf.push_back(partShape.get());
+    w.shapes.push_back(std::move(partShape));
+    inertiaOf.push_back(toBt(bodiesOf[k].inertia));
+    bodyFromModelOf.push_back(bodyFromModel);
   }
-  btCompoundShape* sharedPart = partShape.get();
-  w.shapes.push_back(std::move(partShape));
-  const btVector3 inertia = toBt(pb.inertia);
 
   Rng rng(spec.seed);
+  // Spawn order of the kinds: shuffled when there are several (one kind draws nothing here, so
+  // dropParts keeps its draws).
+  std::vector<int> kindOrder;
+  for (size_t k = 0; k < kinds.size(); ++k) kindOrder.insert(kindOrder.end(), kinds[k].count, static_cast<int>(k));
+  if (kinds.size() > 1)
+    for (int i = static_cast<int>(kindOrder.size()) - 1; i > 0; --i) std::swap(kindOrder[i], kindOrder[rng.uniformInt(0, i)]);
   DropResult result;
   std::vector<btRigidBody*> parts;
+  std::vector<int> partKind;
   const int waveSize = spec.waveSize > 0 ? spec.waveSize : nx * ny;
   const double dt = sim.timeStep;
   const double maxSpeed = sim.maxSpeed * kUnitPerMm;
@@ -271,7 +295,7 @@ DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec
       if (frozen[i]) continue;
       btVector3 lo, hi;
       b->getAabb(lo, hi);
-      const bool buried = double(hi.z()) / kUnitPerMm <= top - 2 * pb.radius;
+      const bool buried = double(hi.z()) / kUnitPerMm <= top - 2 * bodiesOf[partKind[i]].radius;
       const bool still = result.settled || (windowT > 0 && stillSince(i, windowT));
       if (!(buried || (sim.freeze == FreezeMode::Settled && still))) continue;
       if (deepContact.count(b)) continue;
@@ -286,14 +310,14 @@ DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec
   };
 
   int spawned = 0;
-  while (spawned < spec.count) {
+  while (spawned < total) {
     if (result.waves > 0) freezeParts();
-    const int n = std::min(waveSize, spec.count - spawned);
+    const int n = std::min(waveSize, total - spawned);
     // Grid cells in random order; as many layers as the wave needs.
     std::vector<int> cells(nx * ny);
     for (int i = 0; i < nx * ny; ++i) cells[i] = i;
     for (int i = nx * ny - 1; i > 0; --i) std::swap(cells[i], cells[rng.uniformInt(0, i)]);
-    const double z0 = pileTop() + spec.dropGap + pb.radius;
+    const double z0 = pileTop() + spec.dropGap + maxRadius;
     const double slackX = (bin.innerSize.x() - nx * cell) / nx, slackY = (bin.innerSize.y() - ny * cell) / ny;
     for (int k = 0; k < n; ++k) {
       const int layer = k / (nx * ny), c = cells[k % (nx * ny)];
@@ -301,9 +325,12 @@ DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec
       const Vec3d pos(-bin.innerSize.x() / 2 + (ix + 0.5) * (cell + slackX) + rng.uniform(-0.5, 0.5) * slackX,
                       -bin.innerSize.y() / 2 + (iy + 0.5) * (cell + slackY) + rng.uniform(-0.5, 0.5) * slackY, z0 + layer * cell);
       const Eigen::Quaterniond q = randomRotation(rng);
+      const int kind = kindOrder[spawned + k];
+      const PartBody& pb = bodiesOf[kind];
+      const PartPhysics& part = kinds[kind].physics;
       btTransform start(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())), toBt(pos * kUnitPerMm));
       auto motion = std::make_unique<btDefaultMotionState>(start);
-      btRigidBody::btRigidBodyConstructionInfo ci(btScalar(pb.mass), motion.get(), sharedPart, inertia);
+      btRigidBody::btRigidBodyConstructionInfo ci(btScalar(pb.mass), motion.get(), shapeOf[kind], inertiaOf[kind]);
       ci.m_friction = btScalar(part.friction);
       ci.m_rollingFriction = btScalar(0.0);
       ci.m_restitution = btScalar(part.restitution);
@@ -317,6 +344,7 @@ DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec
       body->setCcdSweptSphereRadius(btScalar(0.8 * pb.minHalfExtent * kUnitPerMm));
       w.world.addRigidBody(body.get());
       parts.push_back(body.get());
+      partKind.push_back(kind);
       frozen.push_back(false);
       w.motions.push_back(std::move(motion));
       w.bodies.push_back(std::move(body));
@@ -329,7 +357,6 @@ DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec
   if (!result.settled && result.simulatedSeconds < sim.maxTime) result.settled = settle(sim.maxTime - result.simulatedSeconds);
 
   // Report and remove what did not end up as a resting part inside the bin.
-  const Rigid3d modelFromBodyInv = bodyFromModel;
   for (int i = 0; i < static_cast<int>(parts.size()); ++i) {
     btRigidBody* b = parts[i];
     const btTransform t = b->getWorldTransform();
@@ -344,19 +371,22 @@ DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec
       result.removed.push_back({i, reason});
       continue;
     }
-    result.worldFromModel.push_back(fromBt(t) * modelFromBodyInv);
+    result.worldFromModel.push_back(fromBt(t) * bodyFromModelOf[partKind[i]]);
     result.spawnIndex.push_back(i);
+    result.kind.push_back(partKind[i]);
   }
   // Interpenetration beyond the limit (measured independently of the solver) is never written:
   // the offending part (the later-spawned one of a pair) is removed and reported.
   {
-    const PenetrationReport first = measurePenetration(part.geometry, result.worldFromModel, bin, sim.maxPenetration);
+    std::vector<const CollisionGeometry*> geometryOf;
+    for (int k : result.kind) geometryOf.push_back(&kinds[k].physics.geometry);
+    const PenetrationReport first = measurePenetration(geometryOf, result.worldFromModel, bin, sim.maxPenetration);
     std::vector<bool> drop(result.worldFromModel.size(), false);
     for (size_t i = 0; i < first.partBin.size(); ++i) drop[i] = first.partBin[i] > sim.maxPenetration;
     for (const auto& [i, j, d] : first.overlaps)
       if (!drop[i] && !drop[j]) drop[j] = true;
     std::vector<Rigid3d> keptPoses;
-    std::vector<int> keptIndex;
+    std::vector<int> keptIndex, keptKind;
     for (size_t i = 0; i < drop.size(); ++i) {
       if (drop[i]) {
         result.removed.push_back({result.spawnIndex[i], fmt::format("interpenetrating (over {:.2f} mm)", sim.maxPenetration)});
@@ -364,11 +394,15 @@ DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec
       }
       keptPoses.push_back(result.worldFromModel[i]);
       keptIndex.push_back(result.spawnIndex[i]);
+      keptKind.push_back(result.kind[i]);
     }
     result.worldFromModel.swap(keptPoses);
     result.spawnIndex.swap(keptIndex);
+    result.kind.swap(keptKind);
   }
-  const PenetrationReport pen = measurePenetration(part.geometry, result.worldFromModel, bin, sim.maxPenetration);
+  std::vector<const CollisionGeometry*> geometryOf;
+  for (int k : result.kind) geometryOf.push_back(&kinds[k].physics.geometry);
+  const PenetrationReport pen = measurePenetration(geometryOf, result.worldFromModel, bin, sim.maxPenetration);
   result.maxPenetrationParts = pen.maxPartPart;
   result.maxPenetrationBin = pen.maxPartBin;
   result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

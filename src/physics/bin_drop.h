@@ -67,6 +67,7 @@ struct RemovedPart {
 struct DropResult {
   std::vector<Rigid3d> worldFromModel;  // settled parts (mm), in spawn order of the kept parts
   std::vector<int> spawnIndex;          // spawn index of each kept part
+  std::vector<int> kind;                // dropMixed: kind index of each kept part (0 for dropParts)
   std::vector<RemovedPart> removed;
   bool settled = false;                 // the last settle test passed before maxTime
   int waves = 0;
@@ -79,6 +80,15 @@ struct DropResult {
 
 // Throws InputError for impossible requests (part larger than the bin, more parts than fit).
 DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec& spec);
+
+// Several kinds of bodies in one pile (the parts plus distractor objects): `count` of each,
+// spawned in an order shuffled from spec.seed; spec.count is ignored. With one kind this is
+// dropParts exactly (same draws, same poses).
+struct DropKind {
+  PartPhysics physics;
+  int count = 0;
+};
+DropResult dropMixed(const std::vector<DropKind>& kinds, const BinSpec& bin, const DropSpec& spec);
 
 // Upper estimate of how many parts fit in the bin (random loose packing, 35% of the volume).
 int binCapacity(const PartPhysics& part, const BinSpec& bin);

@@ -6,6 +6,7 @@
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpa2.h>
 
 #include <algorithm>
+#include <map>
 #include <memory>
 
 #include "physics/bin_boxes.h"
@@ -26,29 +27,48 @@ static double overlap(const btConvexShape* a, const btTransform& ta, const btCon
   return res.distance < 0 ? -double(res.distance) : 0.0;
 }
 
-PenetrationReport measurePenetration(const CollisionGeometry& geometry, const std::vector<Rigid3d>& worldFromModel, const BinSpec& bin,
-                                     double reportAbove) {
-  // Measurement shapes in mm with zero margin: the true hull surfaces.
+namespace {
+// Measurement shapes of one geometry in mm with zero margin: the true hull surfaces.
+struct HullSet {
   std::vector<std::unique_ptr<btConvexHullShape>> hulls;
   std::vector<Vec3d> centers;
   std::vector<double> radii;
-  double partRadius = 0;
-  for (const auto& piece : geometry.pieces) {
-    auto h = std::make_unique<btConvexHullShape>();
-    Vec3d c = Vec3d::Zero();
-    for (const auto& p : piece.points) c += p;
-    c /= double(piece.points.size());
-    double r = 0;
-    for (const auto& p : piece.points) {
-      h->addPoint(btVector3(btScalar(p.x()), btScalar(p.y()), btScalar(p.z())), false);
-      r = std::max(r, (p - c).norm());
-      partRadius = std::max(partRadius, p.norm());
+  double radius = 0;  // about the model origin
+  explicit HullSet(const CollisionGeometry& geometry) {
+    for (const auto& piece : geometry.pieces) {
+      auto h = std::make_unique<btConvexHullShape>();
+      Vec3d c = Vec3d::Zero();
+      for (const auto& p : piece.points) c += p;
+      c /= double(piece.points.size());
+      double r = 0;
+      for (const auto& p : piece.points) {
+        h->addPoint(btVector3(btScalar(p.x()), btScalar(p.y()), btScalar(p.z())), false);
+        r = std::max(r, (p - c).norm());
+        radius = std::max(radius, p.norm());
+      }
+      h->recalcLocalAabb();
+      h->setMargin(0);
+      hulls.push_back(std::move(h));
+      centers.push_back(c);
+      radii.push_back(r);
     }
-    h->recalcLocalAabb();
-    h->setMargin(0);
-    hulls.push_back(std::move(h));
-    centers.push_back(c);
-    radii.push_back(r);
+  }
+};
+}  // namespace
+
+PenetrationReport measurePenetration(const CollisionGeometry& geometry, const std::vector<Rigid3d>& worldFromModel, const BinSpec& bin,
+                                     double reportAbove) {
+  return measurePenetration(std::vector<const CollisionGeometry*>(worldFromModel.size(), &geometry), worldFromModel, bin, reportAbove);
+}
+
+PenetrationReport measurePenetration(const std::vector<const CollisionGeometry*>& geometryOf, const std::vector<Rigid3d>& worldFromModel,
+                                     const BinSpec& bin, double reportAbove) {
+  std::map<const CollisionGeometry*, std::unique_ptr<HullSet>> sets;
+  std::vector<const HullSet*> setOf;
+  for (const CollisionGeometry* g : geometryOf) {
+    auto& slot = sets[g];
+    if (!slot) slot = std::make_unique<HullSet>(*g);
+    setOf.push_back(slot.get());
   }
   // The bin as convex pieces with bounding spheres: its five boxes, or every triangle of a user
   // bin mesh (a triangle is convex; its EPA depth against a hull is the overlap).
@@ -87,14 +107,16 @@ PenetrationReport measurePenetration(const CollisionGeometry& geometry, const st
   std::vector<btTransform> tr(n);
   for (size_t i = 0; i < n; ++i) tr[i] = toBt(worldFromModel[i]);
   for (size_t i = 0; i < n; ++i) {
+    const HullSet& hi = *setOf[i];
     for (size_t j = i + 1; j < n; ++j) {
-      if ((worldFromModel[i].translation() - worldFromModel[j].translation()).norm() > 2 * partRadius) continue;
-      for (size_t a = 0; a < hulls.size(); ++a)
-        for (size_t b = 0; b < hulls.size(); ++b) {
-          const Vec3d ca = worldFromModel[i] * centers[a], cb = worldFromModel[j] * centers[b];
-          if ((ca - cb).norm() > radii[a] + radii[b]) continue;
+      const HullSet& hj = *setOf[j];
+      if ((worldFromModel[i].translation() - worldFromModel[j].translation()).norm() > hi.radius + hj.radius) continue;
+      for (size_t a = 0; a < hi.hulls.size(); ++a)
+        for (size_t b = 0; b < hj.hulls.size(); ++b) {
+          const Vec3d ca = worldFromModel[i] * hi.centers[a], cb = worldFromModel[j] * hj.centers[b];
+          if ((ca - cb).norm() > hi.radii[a] + hj.radii[b]) continue;
           ++rep.pairsTested;
-          const double d = overlap(hulls[a].get(), tr[i], hulls[b].get(), tr[j]);
+          const double d = overlap(hi.hulls[a].get(), tr[i], hj.hulls[b].get(), tr[j]);
           if (d > reportAbove) rep.overlaps.emplace_back(int(i), int(j), d);
           if (d > rep.maxPartPart) {
             rep.maxPartPart = d;
@@ -103,11 +125,11 @@ PenetrationReport measurePenetration(const CollisionGeometry& geometry, const st
           }
         }
     }
-    for (size_t a = 0; a < hulls.size(); ++a)
+    for (size_t a = 0; a < hi.hulls.size(); ++a)
       for (size_t b = 0; b < boxes.size(); ++b) {
-        if ((worldFromModel[i] * centers[a] - binCenters[b]).norm() > radii[a] + binRadii[b]) continue;
+        if ((worldFromModel[i] * hi.centers[a] - binCenters[b]).norm() > hi.radii[a] + binRadii[b]) continue;
         ++rep.pairsTested;
-        const double d = overlap(hulls[a].get(), tr[i], boxes[b].get(), boxTr[b]);
+        const double d = overlap(hi.hulls[a].get(), tr[i], boxes[b].get(), boxTr[b]);
         rep.partBin[i] = std::max(rep.partBin[i], d);
         if (d > rep.maxPartBin) {
           rep.maxPartBin = d;

@@ -20,5 +20,8 @@ struct PenetrationReport {
 
 PenetrationReport measurePenetration(const CollisionGeometry& geometry, const std::vector<Rigid3d>& worldFromModel, const BinSpec& bin,
                                      double reportAbove = 0.5);
+// Bodies of different shapes: geometryOf[i] is body i's collision geometry.
+PenetrationReport measurePenetration(const std::vector<const CollisionGeometry*>& geometryOf, const std::vector<Rigid3d>& worldFromModel,
+                                     const BinSpec& bin, double reportAbove = 0.5);
 
 }  // namespace binsynth

@@ -158,6 +158,7 @@ count: [10, 14]
 bin: {inner_size: [120, 90, 50], wall: 5}
 bin_appearance: {materials: [blue_bin, grey_bin, black_bin, red_bin], hue_jitter_deg: 10, value_jitter: 0.2}
 floor: {material: matte_floor, textures: $floor, tile_mm: [40, 80]}
+distractors: {count: [2, 3], size_mm: [10, 25], materials: [cardboard, brushed_steel]}
 camera: {resolution: [160, 120], intrinsics: {fx: 150, fy: 150, cx: 79.5, cy: 59.5}, cap_angle_deg: 20, height_mm: [270, 330]}
 render: {spp: 2, max_bounces: 2}
 output: {rgb_format: png, visible_masks: bop19, bop19_delta_mm: 5}
@@ -238,6 +239,12 @@ output: {visible_masks: bop18}" "visible_masks must be exact"
 bad delta_without_bop19 "$base
 count: 5
 output: {bop19_delta_mm: 5}" "bop19_delta_mm needs visible_masks: bop19"
+bad distractor_shape "$base
+count: 5
+distractors: {count: 2, shapes: [cube]}" "unknown shape 'cube'"
+bad distractor_material "$base
+count: 5
+distractors: {count: 2, materials: [no_such_material]}" "no_such_material"
 bad hue "$base
 count: 5
 bin_appearance: {hue_jitter_deg: 400}" "hue_jitter_deg"

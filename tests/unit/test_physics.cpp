@@ -196,3 +196,67 @@ TEST(Physics, UserBinMeshHoldsThePileLikeTheBoxBin) {
 }
 
 }  // namespace binsynth
+
+namespace binsynth {
+
+TEST(Physics, MixedKindsShareOnePileWithoutPenetration) {
+  // Parts plus distractor-like bodies of other shapes and sizes in one drop.
+  const PartPhysics part = channelPhysics();
+  Model cyl;
+  cyl.source = "cylinder";
+  cyl.parts.push_back({makeCylinder(12, 30), -1});
+  PartPhysics bigBox, cylinder;
+  bigBox.geometry = buildCollisionGeometry(boxModel({45, 30, 12}), CollisionMethod::Hull, {}, {});
+  cylinder.geometry = buildCollisionGeometry(cyl, CollisionMethod::Hull, {}, {});
+  BinSpec bin;
+  bin.innerSize = {200, 150, 80};
+  DropSpec spec;
+  spec.seed = 4;
+  const std::vector<DropKind> kinds{{part, 25}, {bigBox, 2}, {cylinder, 3}};
+  const DropResult r = dropMixed(kinds, bin, spec);
+  ASSERT_EQ(r.kind.size(), r.worldFromModel.size());
+  std::vector<int> perKind(3, 0);
+  std::vector<const CollisionGeometry*> geometryOf;
+  for (int k : r.kind) {
+    ASSERT_GE(k, 0);
+    ASSERT_LT(k, 3);
+    ++perKind[k];
+    geometryOf.push_back(&kinds[k].physics.geometry);
+  }
+  EXPECT_EQ(perKind[0] + perKind[1] + perKind[2] + static_cast<int>(r.removed.size()), 30);
+  EXPECT_GE(perKind[0], 24);
+  EXPECT_EQ(perKind[1], 2);
+  EXPECT_EQ(perKind[2], 3);
+  EXPECT_TRUE(r.settled);
+  // Re-measured with each body's own geometry.
+  const PenetrationReport rep = measurePenetration(geometryOf, r.worldFromModel, bin);
+  EXPECT_LE(rep.maxPartPart, 0.5);
+  EXPECT_LE(rep.maxPartBin, 0.5);
+  EXPECT_DOUBLE_EQ(rep.maxPartPart, r.maxPenetrationParts);
+  // Same seed, same pile.
+  const DropResult again = dropMixed(kinds, bin, spec);
+  EXPECT_EQ(again.kind, r.kind);
+  for (size_t i = 0; i < r.worldFromModel.size(); ++i) EXPECT_TRUE(again.worldFromModel[i].isApprox(r.worldFromModel[i], 0));
+}
+
+TEST(Physics, CylinderPrimitiveIsClosedAndOutwardFacing) {
+  const int n = 64;
+  const TriangleMesh m = makeCylinder(10, 20, n);
+  // The inscribed polygon's area times the height; positive = triangles face outwards.
+  const double expected = 0.5 * n * 100 * std::sin(2 * M_PI / n) * 20;
+  EXPECT_NEAR(meshVolume(m), expected, 1e-3 * expected);
+  EXPECT_NEAR(meshVolume(weldVertices(m)), expected, 1e-3 * expected);
+}
+
+TEST(Physics, OneKindMixedDropIsTheSingleKindDrop) {
+  const PartPhysics p = channelPhysics();
+  BinSpec bin;
+  DropSpec spec;
+  spec.count = 20;
+  spec.seed = 9;
+  const DropResult a = dropParts(p, bin, spec), b = dropMixed({{p, 20}}, bin, spec);
+  ASSERT_EQ(a.worldFromModel.size(), b.worldFromModel.size());
+  for (size_t i = 0; i < a.worldFromModel.size(); ++i) EXPECT_TRUE(a.worldFromModel[i].isApprox(b.worldFromModel[i], 0));
+}
+
+}  // namespace binsynth

@@ -134,7 +134,7 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
     EmbreeDevice device;
     const EmbreeScene es(device, scene);  // watertight: ground truth
     const EmbreeScene shadingBvh(device, scene, BvhPrecision::Fast);
-    const LightSet lights(scene.lights);
+    const LightSet lights(scene.lights, pileSceneRadius(cfg.bin));
     const TextureCache textures(scene);
     st.bvh += since(t0);
     BopSceneWriter writer(split / fmt::format("{:06d}", k), k, wo);

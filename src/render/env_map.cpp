@@ -31,8 +31,10 @@ void EnvironmentMap::build() {
   conditional_.assign(H, std::vector<double>(W + 1, 0.0));
   marginal_.assign(H + 1, 0.0);
   rowWeight_.assign(H, 0.0);
+  double solidAngleWeight = 0;
   for (int y = 0; y < H; ++y) {
     const double sinTheta = std::sin(kPi * (y + 0.5) / H);
+    solidAngleWeight += W * sinTheta;
     for (int x = 0; x < W; ++x) {
       const Vec3d c(img_.at(x, y, 0), img_.at(x, y, 1), img_.at(x, y, 2));
       conditional_[y][x + 1] = conditional_[y][x] + luminance(c) * sinTheta + 1e-12;
@@ -41,6 +43,7 @@ void EnvironmentMap::build() {
     marginal_[y + 1] = marginal_[y] + rowWeight_[y];
   }
   total_ = marginal_[H];
+  averageLuminance_ = solidAngleWeight > 0 ? total_ / solidAngleWeight : 0;
 }
 
 Vec2d EnvironmentMap::toUv(const Vec3d& d) const {

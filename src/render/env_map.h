@@ -20,6 +20,7 @@ class EnvironmentMap {
   // Direction with density pdf (solid angle) proportional to the map's luminance.
   Vec3d sample(const Vec2d& u, double& pdf) const;
   double pdf(const Vec3d& dirWorld) const;
+  double averageLuminance() const { return averageLuminance_; }  // over the sphere (solid angle)
 
  private:
   void build();
@@ -31,6 +32,7 @@ class EnvironmentMap {
   std::vector<std::vector<double>> conditional_;  // CDF over columns per row, W + 1
   std::vector<double> rowWeight_;
   double total_ = 0;
+  double averageLuminance_ = 0;
 };
 
 }  // namespace binsynth

@@ -30,7 +30,7 @@ bool raySphere(const Vec3d& o, const Vec3d& d, const Vec3d& c, double r, double&
 }
 }  // namespace
 
-LightSet::LightSet(const std::vector<Light>& lights) : lights_(lights) {
+LightSet::LightSet(const std::vector<Light>& lights, double sceneRadiusMm, LightSelection selection) : lights_(lights) {
   for (size_t i = 0; i < lights_.size(); ++i) {
     emission_.push_back(lights_[i].color.cast<double>() * lights_[i].intensity);
     if (lights_[i].type == LightType::Environment) {
@@ -39,13 +39,41 @@ LightSet::LightSet(const std::vector<Light>& lights) : lights_(lights) {
       if (!lights_[i].envMap.empty()) envMap_ = std::make_unique<EnvironmentMap>(lights_[i].envMap, lights_[i].envRotationDeg);
     }
   }
+  // Estimated power (relative; lengths in metres, as the point lights' falloff).
+  const size_t n = lights_.size();
+  std::vector<double> power(n, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    const Light& l = lights_[i];
+    const double lum = luminance(emission_[i]);
+    switch (l.type) {
+      case LightType::Point: power[i] = 4 * kPi * lum; break;
+      case LightType::Spot: power[i] = 2 * kPi * (1 - std::cos(l.spotAngleDeg * kPi / 180)) * lum; break;
+      case LightType::Rect: power[i] = kPi * lum * l.size.x() * l.size.y() * 1e-6; break;
+      case LightType::Sphere: power[i] = kPi * lum * 4 * kPi * l.radius * l.radius * 1e-6; break;
+      case LightType::Environment: {
+        const double r = sceneRadiusMm * 1e-3, avg = envMap_ && static_cast<int>(i) == envIndex_ ? envMap_->averageLuminance() * l.intensity : lum;
+        power[i] = kPi * avg * kPi * r * r;
+        break;
+      }
+    }
+    if (!(power[i] >= 0) || !std::isfinite(power[i])) power[i] = 0;
+  }
+  double total = 0;
+  for (double p : power) total += p;
+  pick_.resize(n);
+  pickCdf_.assign(n + 1, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    pick_[i] = selection == LightSelection::Power && total > 0 ? 0.9 * power[i] / total + 0.1 / n : 1.0 / n;
+    pickCdf_[i + 1] = pickCdf_[i] + pick_[i];
+  }
 }
 
 LightSample LightSet::sample(const Vec3d& x, double uPick, const Vec2d& u) const {
   LightSample s;
   const int n = static_cast<int>(lights_.size());
-  const int i = std::min(n - 1, static_cast<int>(uPick * n));
-  const double pick = 1.0 / n;
+  int i = 0;
+  while (i < n - 1 && uPick >= pickCdf_[i + 1]) ++i;  // a handful of lights: linear search
+  const double pick = pick_[i];
   const Light& l = lights_[i];
   switch (l.type) {
     case LightType::Point:
@@ -133,7 +161,7 @@ bool LightSet::intersect(const Vec3d& o, const Vec3d& d, double tmax, LightHit& 
 
 double LightSet::pdf(int index, const Vec3d& x, const Vec3d& d, double t) const {
   const Light& l = lights_[index];
-  const double pick = 1.0 / lights_.size();
+  const double pick = pick_[index];
   if (l.type == LightType::Rect) {
     const double cosL = -d.dot(l.direction);
     return cosL > 0 ? pick * t * t / (l.size.x() * l.size.y() * cosL) : 0;
@@ -153,7 +181,7 @@ Vec3d LightSet::environment(const Vec3d& d) const {
 
 double LightSet::environmentPdf(const Vec3d& d) const {
   if (envIndex_ < 0) return 0;
-  const double pick = 1.0 / lights_.size();
+  const double pick = pick_[envIndex_];
   return pick * (envMap_ ? envMap_->pdf(d) : 1 / (4 * kPi));
 }
 

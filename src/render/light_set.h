@@ -25,9 +25,15 @@ struct LightHit {
   int light = -1;
 };
 
+// Next-event estimation picks a light with probability proportional to its estimated power
+// (90 %) mixed with uniform (10 %, so that no light starves when the estimate misleads, e.g. a
+// far light). The environment's power is taken over a disc of sceneRadius (mm).
+enum class LightSelection { Power, Uniform };
+
 class LightSet {
  public:
-  explicit LightSet(const std::vector<Light>& lights);  // loads environment maps
+  // Loads environment maps.
+  explicit LightSet(const std::vector<Light>& lights, double sceneRadiusMm = 500, LightSelection selection = LightSelection::Power);
 
   bool empty() const { return lights_.empty(); }
   size_t size() const { return lights_.size(); }
@@ -41,10 +47,12 @@ class LightSet {
   Vec3d environment(const Vec3d& d) const;
   double environmentPdf(const Vec3d& d) const;
   bool hasEnvironment() const { return envIndex_ >= 0; }
+  double pickProbability(int index) const { return pick_.at(index); }
 
  private:
   std::vector<Light> lights_;
   std::vector<Vec3d> emission_;  // colour x intensity
+  std::vector<double> pick_, pickCdf_;  // light choice probabilities and their running sum
   int envIndex_ = -1;
   std::unique_ptr<EnvironmentMap> envMap_;
 };

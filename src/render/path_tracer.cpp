@@ -235,7 +235,12 @@ Vec3d tracePath(const EmbreeScene& es, const LightSet& lights, const TextureCach
         if (fAll.maxCoeff() > 0) {
           ++rays;
           const Vec3d so = offsetOrigin(s.p, s.ng, ls.wi);
-          if (!occluded(es, so, ls.wi, ls.dist)) {
+          // Emitters (rect, sphere) are opaque to light behind them, as for BSDF-sampled rays
+          // (which stop at the first emitter): otherwise light behind a lamp, e.g. the sky
+          // behind a rect light, would be counted by NEE alone, a bias.
+          LightHit blocker;
+          const bool emitterInTheWay = lights.intersect(so, ls.wi, std::isfinite(ls.dist) ? ls.dist * (1 - 1e-4) : kInf, blocker);
+          if (!emitterInTheWay && !occluded(es, so, ls.wi, ls.dist)) {
             Vec3d f = fAll;
             if (!ls.delta && cont.any()) {
               const Vec3d fCont = fLobes.of(cont);

@@ -227,6 +227,46 @@ TEST(PathTracer, AreaLightNeeAndBsdfSamplingAgree) {
   }
 }
 
+TEST(PathTracer, ImageDoesNotDependOnTheLightSelection) {
+  // A Lambert floor under a large rect light that hides much of a bright sky. The light choice
+  // probabilities (power-based vs uniform) change only the noise; a bias (e.g. NEE counting sky
+  // behind the lamp, which BSDF-sampled rays cannot see) changes the mean.
+  Scene s = emptySceneAtOrigin(smallIntrinsics(32, 24, 40));
+  s.camera.worldFromCam = worldFromCamLookAt(Vec3d(0, 0, 60), Vec3d::Zero(), Vec3d(0, 1, 0));
+  s.materials[0] = lambert(0.8);
+  const int plane = addModel(s, makePlane(400, 400));
+  s.addInstance("floor", plane, Rigid3d::Identity(), 0);
+  Light rect;
+  rect.type = LightType::Rect;
+  rect.position = Vec3d(0, 0, 80);
+  rect.direction = Vec3d(0, 0, -1);
+  rect.size = Vec2d(200, 200);
+  rect.uAxis = Vec3d(1, 0, 0);
+  rect.vAxis = Vec3d(0, -1, 0);
+  rect.intensity = 0.5;
+  Light env;
+  env.type = LightType::Environment;
+  env.intensity = 2.0;
+  s.lights = {rect, env};
+  EmbreeDevice dev;
+  EmbreeScene es(dev, s);
+  const TextureCache tex(s);
+  PathTracerSettings st;
+  st.spp = 256;
+  st.maxBounces = 1;
+  double mean[2] = {0, 0};
+  int i = 0;
+  for (LightSelection sel : {LightSelection::Power, LightSelection::Uniform}) {
+    const LightSet lights(s.lights, 300, sel);
+    const ImageF img = renderPathTraced(es, lights, tex, st);
+    for (float v : img.pixels) mean[i] += v;
+    mean[i] /= img.pixels.size();
+    ++i;
+  }
+  EXPECT_GT(mean[0], 0.05);
+  EXPECT_NEAR(mean[0] / mean[1], 1.0, 0.01);
+}
+
 TEST(PathTracer, SameImageOnOneAndTwoThreads) {
   Scene s = emptySceneAtOrigin(smallIntrinsics(40, 30, 40));
   const int sphere = addModel(s, makeSphere(30));

@@ -50,7 +50,5 @@ TextureCache::TextureCache(const Scene& scene) {
   }
 }
 
-const Texture* TextureCache::baseColor(int material) const { return baseColor_.at(material); }
-const Texture* TextureCache::normalMap(int material) const { return normal_.at(material); }
 
 }  // namespace binsynth

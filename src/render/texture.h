@@ -24,8 +24,8 @@ class Texture {
 class TextureCache {
  public:
   explicit TextureCache(const Scene& scene);  // loads every texture the materials name
-  const Texture* baseColor(int material) const;
-  const Texture* normalMap(int material) const;
+  const Texture* baseColor(int material) const { return baseColor_[static_cast<size_t>(material)]; }
+  const Texture* normalMap(int material) const { return normal_[static_cast<size_t>(material)]; }
 
  private:
   std::map<std::string, std::shared_ptr<Texture>> byFile_;

@@ -9,7 +9,8 @@ static int boundedInt(const YamlNode& n, int lo, int hi) {
 }
 
 PathTracerSettings parseRenderSettings(const YamlNode& node, PathTracerSettings s) {
-  node.allowOnly({"spp", "max_bounces", "diffuse_bounces", "glossy_bounces", "roulette_depth", "filter", "filter_width", "exposure"},
+  node.allowOnly({"spp", "max_bounces", "diffuse_bounces", "glossy_bounces", "roulette_depth", "filter", "filter_width", "exposure",
+                  "noise_threshold", "adaptive_min_samples"},
                  " for render");
   if (auto v = node.optional("spp")) s.spp = boundedInt(*v, 1, 1 << 20);
   if (auto v = node.optional("max_bounces")) s.maxBounces = boundedInt(*v, 0, 1024);
@@ -28,6 +29,11 @@ PathTracerSettings parseRenderSettings(const YamlNode& node, PathTracerSettings 
     if (!(s.filterWidth > 0 && s.filterWidth <= 8)) v->fail("filter_width must be in (0, 8] pixels");
   }
   if (auto v = node.optional("exposure")) s.exposure = v->asDouble();
+  if (auto v = node.optional("noise_threshold")) {
+    s.noiseThreshold = v->asDouble();
+    if (!(s.noiseThreshold >= 0 && s.noiseThreshold < 10)) v->fail("noise_threshold must be in [0, 10) (0 = off; Cycles' default 0.01)");
+  }
+  if (auto v = node.optional("adaptive_min_samples")) s.adaptiveMinSamples = boundedInt(*v, 0, 1 << 20);
   return s;
 }
 

@@ -290,19 +290,24 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
   const FilterSampler filter(st.filter, st.filterWidth);
   const Mat3d rot = scene.camera.worldFromCam.linear();
   const Vec3d org = scene.camera.worldFromCam.translation();
-  const double scale = std::pow(2.0, st.exposure) / std::max(1, st.spp);
+  const double exposureScale = std::pow(2.0, st.exposure);
+  const bool adaptive = st.noiseThreshold > 0;
+  const int minSamples = st.adaptiveMinSamples > 0 ? st.adaptiveMinSamples : std::max(4, static_cast<int>(std::lround(std::sqrt(double(st.spp)))));
   constexpr int kTile = 16;
   const int tilesX = (ww + kTile - 1) / kTile, tilesY = (wh + kTile - 1) / kTile;
-  tbb::enumerable_thread_specific<int64_t> rayCount(0);
+  tbb::enumerable_thread_specific<int64_t> rayCount(0), sampleCount(0);
   tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& r) {
     setTracingFloatMode();
     int64_t& rays = rayCount.local();
+    int64_t& samplesTaken = sampleCount.local();
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     alignas(64) RTCRayHit16 packet;
     Valid16 valid;
-    std::array<Vec3d, 16> sum, dirs;
+    std::array<Vec3d, 16> sum, sumEven, dirs;
+    std::array<int, 16> taken;
+    std::array<bool, 16> inside, active;
     for (int tile = r.begin(); tile != r.end(); ++tile) {
       const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
       // Camera rays of a 4x4 pixel block (one sample each) go to Embree as one coherent packet;
@@ -310,12 +315,19 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
       for (int by = ty0; by < std::min(ty0 + kTile, wh); by += 4)
         for (int bx = tx0; bx < std::min(tx0 + kTile, ww); bx += 4) {
           sum.fill(Vec3d::Zero());
-          for (int s = st.firstSample; s < st.firstSample + st.spp; ++s) {
+          sumEven.fill(Vec3d::Zero());
+          taken.fill(0);
+          int remaining = 0;
+          for (int j = 0; j < 16; ++j) {
+            const int lx = bx + (j & 3), ly = by + (j >> 2);
+            inside[j] = active[j] = lx < std::min(tx0 + kTile, ww) && ly < std::min(ty0 + kTile, wh);
+            remaining += active[j];
+          }
+          for (int s = st.firstSample; s < st.firstSample + st.spp && remaining > 0; ++s) {
             std::array<PixelSampler, 16> samplers;
             for (int j = 0; j < 16; ++j) {
-              const int lx = bx + (j & 3), ly = by + (j >> 2);
-              valid.v[j] = (lx < std::min(tx0 + kTile, ww) && ly < std::min(ty0 + kTile, wh)) ? -1 : 0;
-              const int x = wx0 + lx, y = wy0 + ly;
+              valid.v[j] = active[j] ? -1 : 0;
+              const int x = wx0 + bx + (j & 3), y = wy0 + by + (j >> 2);
               const uint32_t pixel = static_cast<uint32_t>(y) * static_cast<uint32_t>(W) + static_cast<uint32_t>(x);
               samplers[j] = PixelSampler(st.seed, pixel, static_cast<uint32_t>(s));
               const Vec2d uf = samplers[j].next2D();
@@ -324,24 +336,40 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
               setPacketLane(packet, j, org, dirs[j]);
             }
             rtcIntersect16(valid.v, es.top(), &ctx, &packet);
+            const int n = s - st.firstSample + 1;
+            const bool check = adaptive && n >= minSamples && n % 4 == 0;
             for (int j = 0; j < 16; ++j) {
               if (!valid.v[j]) continue;
               const RTCRayHit hit = packetLane(packet, j);
               Vec3d Lr = tracePath(es, lights, tex, st, org, dirs[j], samplers[j], rays, &hit);
               if (!Lr.allFinite()) Lr = Vec3d::Zero();  // a NaN sample must not poison the pixel
               sum[j] += Lr;
+              if ((n - 1) % 2 == 0) sumEven[j] += Lr;
+              ++taken[j];
+              if (check) {
+                // Cycles' per-pixel error: the full mean against the even-sample mean.
+                const Vec3d I = sum[j] / n, A = sumEven[j] * (2.0 / n);
+                const double error = (I - A).cwiseAbs().sum() / (1e-4 + std::sqrt(std::max(0.0, I.sum())));
+                if (error < st.noiseThreshold) {
+                  active[j] = false;
+                  --remaining;
+                }
+              }
             }
           }
           for (int j = 0; j < 16; ++j) {
-            if (!valid.v[j]) continue;
+            if (!inside[j]) continue;
+            samplesTaken += taken[j];
+            const double scale = exposureScale / std::max(1, taken[j]);
             for (int c = 0; c < 3; ++c) img.at(bx + (j & 3), by + (j >> 2), c) = static_cast<float>(sum[j][c] * scale);
           }
         }
     }
   });
   if (stats) {
-    stats->rays = 0;
+    stats->rays = stats->samples = 0;
     for (int64_t r : rayCount) stats->rays += r;
+    for (int64_t n : sampleCount) stats->samples += n;
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   return img;

@@ -25,6 +25,12 @@ struct PathTracerSettings {
   double exposure = 0;        // stops: the image is scaled by 2^exposure
   uint64_t seed = 0;
   int firstSample = 0;        // render samples [firstSample, firstSample + spp) (progressive/reference)
+  // Adaptive sampling (Cycles' rule): a pixel stops once the means of all its samples and of
+  // its even-numbered samples agree, |I - A|_1 / (1e-4 + sqrt(|I|_1)) < noiseThreshold, checked
+  // every 4 samples from adaptiveMinSamples on (0 = max(4, sqrt(spp))). 0 = off: spp everywhere.
+  // The decision uses the pixel's own samples only, so images stay thread-count independent.
+  double noiseThreshold = 0;
+  int adaptiveMinSamples = 0;
   // Optional window of the image (pixels [x0, x0 + w) x [y0, y0 + h)); w = 0: the whole image.
   // Pixels are the same as in a full render: a window is a crop, not a different camera.
   int windowX0 = 0, windowY0 = 0, windowW = 0, windowH = 0;
@@ -32,6 +38,7 @@ struct PathTracerSettings {
 
 struct PathTracerStats {
   int64_t rays = 0;  // every ray cast: camera, continuation and shadow rays
+  int64_t samples = 0;  // camera samples taken (spp x pixels without adaptive sampling)
   double seconds = 0;
 };
 

@@ -286,3 +286,46 @@ TEST(PathTracer, SameImageOnOneAndTwoThreads) {
 }
 
 }  // namespace binsynth
+
+namespace binsynth {
+
+TEST(PathTracer, AdaptiveSamplingStopsConvergedPixelsWithoutBias) {
+  // A sphere under a point light in a dim sky: sky pixels converge at once, lit ones later.
+  Scene s = emptySceneAtOrigin(smallIntrinsics(40, 30, 40));
+  s.materials[0] = lambert(0.6);
+  const int sphere = addModel(s, makeSphere(30));
+  s.addInstance("a", sphere, pose({0, 0, 200}), 0);
+  Light env;
+  env.type = LightType::Environment;
+  env.intensity = 0.3;
+  Light pt;
+  pt.position = Vec3d(100, -100, 0);
+  s.lights = {env, pt};
+  EmbreeDevice dev;
+  EmbreeScene es(dev, s);
+  const LightSet lights(s.lights);
+  const TextureCache tex(s);
+  PathTracerSettings fixed;
+  fixed.spp = 256;
+  PathTracerSettings adaptive = fixed;
+  adaptive.noiseThreshold = 0.01;
+  PathTracerStats fs, as;
+  const ImageF a = renderPathTraced(es, lights, tex, fixed, &fs);
+  ImageF b, c;
+  tbb::task_arena(1).execute([&] { b = renderPathTraced(es, lights, tex, adaptive, &as); });
+  tbb::task_arena(2).execute([&] { c = renderPathTraced(es, lights, tex, adaptive); });
+  EXPECT_EQ(b.pixels, c.pixels);                       // thread-count independent
+  EXPECT_EQ(fs.samples, int64_t(40) * 30 * 256);       // fixed: every pixel gets spp
+  EXPECT_LT(as.samples, fs.samples * 3 / 4);           // converged pixels stopped early
+  EXPECT_GE(as.samples, int64_t(40) * 30 * 16);        // never below the minimum (sqrt(256))
+  double ma = 0, mb = 0, worst = 0, brightest = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) {
+    ma += a.pixels[i], mb += b.pixels[i];
+    worst = std::max(worst, double(std::abs(a.pixels[i] - b.pixels[i])));
+    brightest = std::max(brightest, double(a.pixels[i]));
+  }
+  EXPECT_NEAR(mb / ma, 1.0, 0.01);
+  EXPECT_LT(worst, 0.1 * brightest) << "brightest " << brightest;  // remaining noise only
+}
+
+}  // namespace binsynth

@@ -1,6 +1,7 @@
 #include "dataset/bop_scene_writer.h"
 
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
 #include "core/atomic_file.h"
 #include "dataset/coco_rle.h"
@@ -63,27 +64,39 @@ void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt
                              {"date_captured", ""}, {"license", 1}, {"coco_url", ""}, {"flickr_url", ""}});
   const std::vector<VisibleMask> visible = visibleMasks(gt, K, opts_.depthScale, opts_.visibility);
   const std::vector<InstanceGtInfo> infos = computeAllGtInfo(gt, visible);
-  json gtList = json::array(), infoList = json::array();
-  int g = 0;
+  std::vector<int> annotated;
   for (size_t inst = 0; inst < scene.instances.size(); ++inst) {
     const Instance& instance = scene.instances[inst];
     if (!instance.annotated) continue;
+    annotated.push_back(static_cast<int>(inst));
     bool known = false;
     for (const json& c : coco_["categories"]) known |= c["id"].get<int>() == instance.objId;
     if (!known) coco_["categories"].push_back({{"id", instance.objId}, {"name", std::to_string(instance.objId)}, {"supercategory", opts_.datasetName}});
+  }
+  // Mask files and RLE strings per instance in parallel (300 parts = 600 PNGs per image); the
+  // JSON entries are then assembled in gt order, so the bytes do not depend on the threads.
+  std::vector<std::vector<uint32_t>> rle(annotated.size());
+  tbb::parallel_for(size_t(0), annotated.size(), [&](size_t g) {
+    const int inst = annotated[g];
+    const ImageU8 visib = visibleMaskImage(visible[inst], gt.width, gt.height);
+    const std::string mname = fmt::format("{}_{:06d}.png", im, g);
+    writePng(dir_ / "mask" / mname, amodalMaskImage(gt, inst), 1);
+    writePng(dir_ / "mask_visib" / mname, visib, 1);
+    if (infos[inst].pxCountVisib > 0) rle[g] = encodeRle(visib);
+  });
+  json gtList = json::array(), infoList = json::array();
+  for (size_t g = 0; g < annotated.size(); ++g) {
+    const int inst = annotated[g];
+    const Instance& instance = scene.instances[inst];
     const Rigid3d camFromModel = camFromWorld * instance.worldFromModel;
     gtList.push_back({{"obj_id", instance.objId}, {"cam_R_m2c", rowMajor(camFromModel.linear())}, {"cam_t_m2c", vec3(camFromModel.translation())}});
     const InstanceGtInfo& info = infos[inst];
     infoList.push_back({{"bbox_obj", info.bboxObj.array()}, {"bbox_visib", info.bboxVisib.array()}, {"px_count_all", info.pxCountAll},
                         {"px_count_valid", info.pxCountValid}, {"px_count_visib", info.pxCountVisib}, {"visib_fract", info.visibFract}});
-    const ImageU8 visib = visibleMaskImage(visible[inst], gt.width, gt.height);
-    const std::string mname = fmt::format("{}_{:06d}.png", im, g++);
-    writePng(dir_ / "mask" / mname, amodalMaskImage(gt, static_cast<int>(inst)), 1);
-    writePng(dir_ / "mask_visib" / mname, visib, 1);
     if (info.pxCountVisib > 0) {
       coco_["annotations"].push_back({{"id", nextAnnotationId_++}, {"image_id", imId}, {"category_id", instance.objId}, {"iscrowd", 0},
                                       {"area", info.pxCountVisib}, {"bbox", cocoBox(gt.amodal[inst], K.width, K.height)},
-                                      {"segmentation", {{"counts", encodeRle(visib)}, {"size", {K.height, K.width}}}},
+                                      {"segmentation", {{"counts", rle[g]}, {"size", {K.height, K.width}}}},
                                       {"width", K.width}, {"height", K.height}, {"ignore", info.visibFract < 0.1}});
     }
   }

@@ -4,6 +4,7 @@
 // top level, instID[0] = scene instance index.
 #include <embree3/rtcore.h>
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -82,6 +83,23 @@ inline void initRayHit(RTCRayHit& rh, const float org[3], const float dir[3], fl
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+}
+
+// Fills lane j of a 16-wide packet the same way (tnear 0, tfar infinity).
+inline void initRayHitLane(RTCRayHit16& p, int j, const float org[3], const float dir[3]) {
+  p.ray.org_x[j] = org[0];
+  p.ray.org_y[j] = org[1];
+  p.ray.org_z[j] = org[2];
+  p.ray.dir_x[j] = dir[0];
+  p.ray.dir_y[j] = dir[1];
+  p.ray.dir_z[j] = dir[2];
+  p.ray.tnear[j] = 0.0f;
+  p.ray.tfar[j] = std::numeric_limits<float>::infinity();
+  p.ray.time[j] = 0.0f;
+  p.ray.mask[j] = 0xFFFFFFFFu;
+  p.ray.id[j] = 0;
+  p.ray.flags[j] = 0;
+  p.hit.geomID[j] = p.hit.primID[j] = p.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
 }
 
 }  // namespace binsynth

@@ -70,21 +70,7 @@ void tracePrimary(const EmbreeScene& es, GroundTruth& gt) {
             valid.v[j] = (x < W && y < H) ? -1 : 0;
             float d[3];
             cam.dir(x, y, d);
-            rh.ray.org_x[j] = cam.org[0];
-            rh.ray.org_y[j] = cam.org[1];
-            rh.ray.org_z[j] = cam.org[2];
-            rh.ray.dir_x[j] = d[0];
-            rh.ray.dir_y[j] = d[1];
-            rh.ray.dir_z[j] = d[2];
-            rh.ray.tnear[j] = 0.0f;
-            rh.ray.tfar[j] = std::numeric_limits<float>::infinity();
-            rh.ray.time[j] = 0.0f;
-            rh.ray.mask[j] = 0xFFFFFFFFu;
-            rh.ray.id[j] = 0;
-            rh.ray.flags[j] = 0;
-            rh.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
-            rh.hit.primID[j] = RTC_INVALID_GEOMETRY_ID;
-            rh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+            initRayHitLane(rh, j, cam.org, d);
           }
           rtcIntersect16(valid.v, es.top(), &ctx, &rh);
           for (int j = 0; j < 16; ++j) {
@@ -175,19 +161,8 @@ static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, const Grou
         active += valid.v[j] != 0;
         needDepth |= options.amodalDepth && valid.v[j] && inImage(x, y);
         const Vec3d d = rot * k.camRayThrough(x, y);
-        ray.org_x[j] = org[0];
-        ray.org_y[j] = org[1];
-        ray.org_z[j] = org[2];
-        ray.dir_x[j] = float(d.x());
-        ray.dir_y[j] = float(d.y());
-        ray.dir_z[j] = float(d.z());
-        ray.tnear[j] = 0.0f;
-        ray.tfar[j] = std::numeric_limits<float>::infinity();
-        ray.time[j] = 0.0f;
-        ray.mask[j] = 0xFFFFFFFFu;
-        ray.id[j] = 0;
-        ray.flags[j] = 0;
-        rh.hit.geomID[j] = rh.hit.primID[j] = rh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+        const float dir[3] = {float(d.x()), float(d.y()), float(d.z())};
+        initRayHitLane(rh, j, org, dir);
       }
       if (active == 0) continue;
       traced += active;

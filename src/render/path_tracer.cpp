@@ -56,15 +56,8 @@ bool occluded(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, double tmax
 }
 
 void setPacketLane(RTCRayHit16& p, int j, const Vec3d& o, const Vec3d& d) {
-  p.ray.org_x[j] = float(o.x()), p.ray.org_y[j] = float(o.y()), p.ray.org_z[j] = float(o.z());
-  p.ray.dir_x[j] = float(d.x()), p.ray.dir_y[j] = float(d.y()), p.ray.dir_z[j] = float(d.z());
-  p.ray.tnear[j] = 0.0f;
-  p.ray.tfar[j] = std::numeric_limits<float>::infinity();
-  p.ray.time[j] = 0.0f;
-  p.ray.mask[j] = 0xFFFFFFFFu;
-  p.ray.id[j] = 0;
-  p.ray.flags[j] = 0;
-  p.hit.geomID[j] = p.hit.primID[j] = p.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+  const float org[3] = {float(o.x()), float(o.y()), float(o.z())}, dir[3] = {float(d.x()), float(d.y()), float(d.z())};
+  initRayHitLane(p, j, org, dir);
 }
 
 // Lane j of a packet as a single-ray hit.

@@ -267,16 +267,22 @@ TEST(PathTracer, ImageDoesNotDependOnTheLightSelection) {
   EXPECT_NEAR(mean[0] / mean[1], 1.0, 0.01);
 }
 
-TEST(PathTracer, SameImageOnOneAndTwoThreads) {
+// A sphere lit by a point light in a constant sky.
+static Scene sphereUnderPointLight(double skyIntensity) {
   Scene s = emptySceneAtOrigin(smallIntrinsics(40, 30, 40));
   const int sphere = addModel(s, makeSphere(30));
   s.addInstance("a", sphere, pose({0, 0, 200}), 0);
   Light env;
   env.type = LightType::Environment;
-  env.intensity = 0.5;
+  env.intensity = skyIntensity;
   Light pt;
   pt.position = Vec3d(100, -100, 0);
   s.lights = {env, pt};
+  return s;
+}
+
+TEST(PathTracer, SameImageOnOneAndTwoThreads) {
+  const Scene s = sphereUnderPointLight(0.5);
   PathTracerSettings st;
   st.spp = 8;
   Rendered a, b;
@@ -285,22 +291,10 @@ TEST(PathTracer, SameImageOnOneAndTwoThreads) {
   EXPECT_EQ(a.img.pixels, b.img.pixels);
 }
 
-}  // namespace binsynth
-
-namespace binsynth {
-
 TEST(PathTracer, AdaptiveSamplingStopsConvergedPixelsWithoutBias) {
   // A sphere under a point light in a dim sky: sky pixels converge at once, lit ones later.
-  Scene s = emptySceneAtOrigin(smallIntrinsics(40, 30, 40));
+  Scene s = sphereUnderPointLight(0.3);
   s.materials[0] = lambert(0.6);
-  const int sphere = addModel(s, makeSphere(30));
-  s.addInstance("a", sphere, pose({0, 0, 200}), 0);
-  Light env;
-  env.type = LightType::Environment;
-  env.intensity = 0.3;
-  Light pt;
-  pt.position = Vec3d(100, -100, 0);
-  s.lights = {env, pt};
   EmbreeDevice dev;
   EmbreeScene es(dev, s);
   const LightSet lights(s.lights);

@@ -5,6 +5,7 @@
 
 #include "config/camera_config.h"
 #include "config/mesh_config.h"
+#include "image/image_io.h"
 #include "config/render_config.h"
 
 namespace binsynth {
@@ -117,6 +118,9 @@ DatasetConfig parseDatasetConfig(const std::string& file) {
             c.floorTextureFiles.push_back(fs::absolute(e.path()).lexically_normal().string());
         }
         if (c.floorTextureFiles.empty()) t->fail("folder '" + dir.string() + "' holds no images (png, jpg, exr, hdr, tif)");
+        // Every texture is checked now, not when a scene draws it halfway through the job.
+        for (const std::string& f : c.floorTextureFiles)
+          if (const std::string why = imageHeaderProblem(f); !why.empty()) t->fail(f + ": " + why + " (fix or remove it from the folder)");
         std::sort(c.floorTextureFiles.begin(), c.floorTextureFiles.end());  // the draw must not depend on directory order
         c.floorTextures = DatasetConfig::FloorTextures::Folder;
       }

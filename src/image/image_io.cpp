@@ -55,6 +55,13 @@ static Image<T> readAs(const fs::path& file, TypeDesc type, bool exactType = fal
   return img;
 }
 
+std::string imageHeaderProblem(const fs::path& file) {
+  auto in = ImageInput::open(file.string());
+  if (!in) return "cannot read image: " + OIIO::geterror();
+  if (in->spec().width <= 0 || in->spec().height <= 0) return "empty image";
+  return {};
+}
+
 ImageF readImageFloat(const fs::path& file) { return readAs<float>(file, TypeDesc::FLOAT); }
 ImageU8 readImageU8(const fs::path& file) { return readAs<uint8_t>(file, TypeDesc::UINT8, true); }
 ImageU16 readImageU16(const fs::path& file) { return readAs<uint16_t>(file, TypeDesc::UINT16, true); }

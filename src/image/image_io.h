@@ -2,6 +2,7 @@
 // Image files through OpenImageIO. Every write is atomic (hidden temporary name, then rename),
 // so an interrupted run never leaves a truncated image under its final name.
 #include <filesystem>
+#include <string>
 
 #include "image/image.h"
 
@@ -12,6 +13,9 @@ void writePng(const std::filesystem::path& file, const ImageU8& image, int compr
 void writePng16(const std::filesystem::path& file, const ImageU16& image);
 void writeJpeg(const std::filesystem::path& file, const ImageU8& image, int quality = 95);
 void writeExr(const std::filesystem::path& file, const ImageF& image);  // float32, zip compression
+
+// Opens the file's header only: empty when it is a readable image, else why not.
+std::string imageHeaderProblem(const std::filesystem::path& file);
 
 // Reads any format OpenImageIO knows as float; 8/16-bit values are scaled to [0, 1].
 ImageF readImageFloat(const std::filesystem::path& file);

@@ -233,6 +233,11 @@ mkdir -p "$T/empty_textures"
 bad floor_empty "$base
 count: 5
 floor: {textures: $T/empty_textures}" "holds no images"
+mkdir -p "$T/broken_textures"
+printf 'not a png' > "$T/broken_textures/broken.png"
+bad floor_broken "$base
+count: 5
+floor: {textures: $T/broken_textures}" "broken.png: cannot read image"
 bad visib_mode "$base
 count: 5
 output: {visible_masks: bop18}" "visible_masks must be exact"

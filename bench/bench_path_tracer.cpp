@@ -26,14 +26,7 @@ using namespace binsynth;
 namespace {
 
 void addLights(Scene& s) {
-  Light rect;
-  rect.type = LightType::Rect;
-  rect.position = Vec3d(60, -40, 700);
-  rect.direction = Vec3d(0, 0, -1);
-  rect.size = Vec2d(300, 300);
-  rect.uAxis = Vec3d(1, 0, 0);
-  rect.vAxis = Vec3d(0, -1, 0);
-  rect.intensity = 6;
+  const Light rect = downwardRectLight(Vec3d(60, -40, 700), Vec2d(300, 300), 6);
   Light env;
   env.type = LightType::Environment;
   env.intensity = 0.3;

@@ -18,12 +18,7 @@ inline const char* pileRenderDescription() { return "BVH + ground truth + path t
 inline double timePileRender(const PartConfig& part, const BinSpec& bin, const std::vector<Rigid3d>& poses) {
   Material m;
   Scene scene = buildPileScene(part, bin, poses, {m, m, m}, overheadCamera(bin, 640, 480, 300));
-  Light rect;
-  rect.type = LightType::Rect;
-  rect.position = Vec3d(50, -50, 700);
-  rect.direction = Vec3d(0, 0, -1);
-  rect.size = Vec2d(200, 200);
-  rect.intensity = 8;
+  const Light rect = downwardRectLight(Vec3d(50, -50, 700), Vec2d(200, 200), 8);
   Light env;
   env.type = LightType::Environment;
   env.intensity = 0.2;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/hsv.h"
 #include "core/math.h"
 
 namespace binsynth {
@@ -22,11 +23,8 @@ namespace {
 
 // A colour of random hue with saturation and value in the given ranges (linear RGB).
 Vec3d randomColour(Rng& rng, double sMin, double sMax, double vMin, double vMax) {
-  const double h = rng.uniform() * 6, s = rng.uniform(sMin, sMax), v = rng.uniform(vMin, vMax);
-  const int i = static_cast<int>(h) % 6;
-  const double f = h - std::floor(h), p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-  const Vec3d rgb = i == 0 ? Vec3d(v, t, p) : i == 1 ? Vec3d(q, v, p) : i == 2 ? Vec3d(p, v, t) : i == 3 ? Vec3d(p, q, v) : i == 4 ? Vec3d(t, p, v) : Vec3d(v, p, q);
-  return rgb.array().pow(2.2).matrix();  // HSV taken as sRGB-like, stored linear
+  const double h = rng.uniform() * 360, s = rng.uniform(sMin, sMax), v = rng.uniform(vMin, vMax);
+  return hsvToRgb(Vec3d(h, s, v)).array().pow(2.2).matrix();  // HSV taken as sRGB-like, stored linear
 }
 
 // Tileable value noise: a periodic lattice of random values, smoothly interpolated.

@@ -47,7 +47,6 @@ class LightSet {
   Vec3d environment(const Vec3d& d) const;
   double environmentPdf(const Vec3d& d) const;
   bool hasEnvironment() const { return envIndex_ >= 0; }
-  double pickProbability(int index) const { return pick_.at(index); }
 
  private:
   std::vector<Light> lights_;

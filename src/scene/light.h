@@ -27,4 +27,7 @@ struct Light {
   double envRotationDeg = 0;    // turn of the map about world +z
 };
 
+// A horizontal rect light centred at `position`, emitting downwards (-z), sides along x and y.
+Light downwardRectLight(const Vec3d& position, const Vec2d& size, double intensity);
+
 }  // namespace binsynth

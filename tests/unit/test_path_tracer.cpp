@@ -188,15 +188,7 @@ TEST(PathTracer, LambertPlaneUnderPointLightMatchesClosedForm) {
 TEST(PathTracer, AreaLightNeeAndBsdfSamplingAgree) {
   // Direct light at a point under a rect light, estimated by light sampling only and by BSDF
   // sampling only (rays that hit the emitter); both are unbiased, so they must agree.
-  Light rect;
-  rect.type = LightType::Rect;
-  rect.position = Vec3d(30, 10, 200);
-  rect.direction = Vec3d(0, 0, -1);
-  rect.size = Vec2d(150, 80);
-  rect.uAxis = Vec3d(1, 0, 0);
-  rect.vAxis = Vec3d(0, -1, 0);
-  rect.intensity = 2.0;
-  const LightSet lights({rect});
+  const LightSet lights({downwardRectLight(Vec3d(30, 10, 200), Vec2d(150, 80), 2.0)});
   for (double rough : {0.3, 1.0}) {
     const PrincipledBsdf bsdf(Vec3d(0.5, 0.6, 0.7), rough, 0.0, 1.5, 1.0);
     const Vec3d x(0, 0, 0), wo = Vec3d(0.5, 0.2, 0.8).normalized();  // local frame = world, n = +z
@@ -236,14 +228,7 @@ TEST(PathTracer, ImageDoesNotDependOnTheLightSelection) {
   s.materials[0] = lambert(0.8);
   const int plane = addModel(s, makePlane(400, 400));
   s.addInstance("floor", plane, Rigid3d::Identity(), 0);
-  Light rect;
-  rect.type = LightType::Rect;
-  rect.position = Vec3d(0, 0, 80);
-  rect.direction = Vec3d(0, 0, -1);
-  rect.size = Vec2d(200, 200);
-  rect.uAxis = Vec3d(1, 0, 0);
-  rect.vAxis = Vec3d(0, -1, 0);
-  rect.intensity = 0.5;
+  const Light rect = downwardRectLight(Vec3d(0, 0, 80), Vec2d(200, 200), 0.5);
   Light env;
   env.type = LightType::Environment;
   env.intensity = 2.0;

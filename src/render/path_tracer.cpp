@@ -42,17 +42,15 @@ bool intersect(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, RTCRayHit&
   return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
 }
 
-bool occluded(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, double tmax) {
-  RTCRay ray;
-  ray.org_x = float(o.x()), ray.org_y = float(o.y()), ray.org_z = float(o.z());
-  ray.dir_x = float(d.x()), ray.dir_y = float(d.y()), ray.dir_z = float(d.z());
-  ray.tnear = 0.0f;
-  ray.tfar = std::isfinite(tmax) ? float(tmax * (1 - 1e-4)) : std::numeric_limits<float>::infinity();  // stop short of the light
-  ray.time = 0, ray.mask = 0xFFFFFFFFu, ray.id = 0, ray.flags = 0;
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  rtcOccluded1(es.top(), &ctx, &ray);
-  return ray.tfar == -std::numeric_limits<float>::infinity();
+// A shadow ray towards a light sample at distance tmax stops just short of it.
+float shadowTfar(double tmax) { return std::isfinite(tmax) ? float(tmax * (1 - 1e-4)) : std::numeric_limits<float>::infinity(); }
+
+void setShadowLane(RTCRay16& p, int j, const Vec3d& o, const Vec3d& d, double tmax) {
+  p.org_x[j] = float(o.x()), p.org_y[j] = float(o.y()), p.org_z[j] = float(o.z());
+  p.dir_x[j] = float(d.x()), p.dir_y[j] = float(d.y()), p.dir_z[j] = float(d.z());
+  p.tnear[j] = 0.0f;
+  p.tfar[j] = shadowTfar(tmax);
+  p.time[j] = 0, p.mask[j] = 0xFFFFFFFFu, p.id[j] = 0, p.flags[j] = 0;
 }
 
 void setPacketLane(RTCRayHit16& p, int j, const Vec3d& o, const Vec3d& d) {
@@ -170,106 +168,194 @@ const char* pixelFilterName(PixelFilter f) {
   return "?";
 }
 
-Vec3d tracePath(const EmbreeScene& es, const LightSet& lights, const TextureCache& tex, const PathTracerSettings& st, const Vec3d& org,
-                const Vec3d& dir0, PixelSampler& sampler, int64_t& rays, const RTCRayHit* cameraHit) {
-  const Scene& scene = es.scene();
+namespace {
+
+// What stays the same along all paths of an image.
+struct TraceContext {
+  const EmbreeScene& es;
+  const LightSet& lights;
+  const TextureCache& tex;
+  const PathTracerSettings& st;
+};
+
+// A path between two vertices: where its next ray goes and what it carries.
+struct PathState {
   Vec3d L = Vec3d::Zero(), beta = Vec3d::Ones();
-  Vec3d o = org, d = dir0.normalized();
+  Vec3d o = Vec3d::Zero(), d = Vec3d::UnitZ();  // the ray to trace next (d unit length)
   bool specularChain = true;  // camera ray or a path that can only be continued by BSDF sampling
   double prevPdf = 0;         // BSDF pdf of the direction that led here
-  Vec3d prevP = org;
-  int diffuseBounces = 0, glossyBounces = 0;
-  for (int depth = 0;; ++depth) {
-    RTCRayHit rh;
-    ++rays;
-    bool hitSurface;
-    if (depth == 0 && cameraHit) {
-      rh = *cameraHit;
-      hitSurface = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-    } else {
-      hitSurface = intersect(es, o, d, rh);
-    }
-    const double tSurf = hitSurface ? double(rh.ray.tfar) : kInf;
-    LightHit lh;
-    if (lights.intersect(o, d, tSurf, lh)) {
-      const double w = specularChain ? 1.0 : powerHeuristic(prevPdf, lights.pdf(lh.light, prevP, d, lh.t));
-      L += beta.cwiseProduct(lh.Le) * w;
-      break;
-    }
-    if (!hitSurface) {
-      if (lights.hasEnvironment()) {
-        const double w = specularChain ? 1.0 : powerHeuristic(prevPdf, lights.environmentPdf(d));
-        L += beta.cwiseProduct(lights.environment(d)) * w;
-      }
-      break;
-    }
-    const SurfaceHit s = surfaceOf(es, o, d, rh, tex);
-    const PrincipledBsdf bsdf = bsdfAt(scene, tex, s);
-    const Frame frame(s.ns);
-    const Vec3d wo = frame.toLocal(-d);
-    if (wo.z() <= 0) break;
-    // Lobes the path may still continue through (total and per-lobe bounce limits, as Cycles
-    // counts them). Direct light reaches the eye through every lobe; only lobes that can
-    // continue compete with light sampling in MIS, the others are light-sampled alone.
-    PrincipledBsdf::Lobes cont;
-    cont.diffuse = depth < st.maxBounces && diffuseBounces < st.maxDiffuseBounces;
-    cont.glossy = depth < st.maxBounces && glossyBounces < st.maxGlossyBounces;
+  Vec3d prevP = Vec3d::Zero();
+  int depth = 0, diffuseBounces = 0, glossyBounces = 0;
+  bool done = false;
+  PathState() = default;
+  PathState(const Vec3d& org, const Vec3d& dir) : o(org), d(dir), prevP(org) {}
+};
 
-    // Next-event estimation.
-    const Vec2d uPick = sampler.next2D();
-    const Vec2d uLight = sampler.next2D();
-    if (!lights.empty()) {
-      const LightSample ls = lights.sample(s.p, uPick.x(), uLight);
-      if (ls.pdf > 0 && ls.Li.maxCoeff() > 0 && ls.wi.dot(s.ng) > 0) {
-        const Vec3d wi = frame.toLocal(ls.wi);
-        const double cosI = std::abs(wi.z());
-        const BsdfValue fLobes = bsdf.evalLobes(wo, wi);
-        const Vec3d fAll = fLobes.sum();
-        if (fAll.maxCoeff() > 0) {
-          ++rays;
-          const Vec3d so = offsetOrigin(s.p, s.ng, ls.wi);
-          // Emitters (rect, sphere) are opaque to light behind them, as for BSDF-sampled rays
-          // (which stop at the first emitter): otherwise light behind a lamp, e.g. the sky
-          // behind a rect light, would be counted by NEE alone, a bias.
-          LightHit blocker;
-          const bool emitterInTheWay = lights.intersect(so, ls.wi, std::isfinite(ls.dist) ? ls.dist * (1 - 1e-4) : kInf, blocker);
-          if (!emitterInTheWay && !occluded(es, so, ls.wi, ls.dist)) {
-            Vec3d f = fAll;
-            if (!ls.delta && cont.any()) {
-              const Vec3d fCont = fLobes.of(cont);
-              f = (fAll - fCont) + fCont * powerHeuristic(ls.pdf, bsdf.pdf(wo, wi, cont));
-            }
-            L += beta.cwiseProduct(f).cwiseProduct(ls.Li) * (cosI / ls.pdf);
+// A light sample's shadow ray and what it adds to L when unoccluded.
+struct ShadowRay {
+  bool cast = false;
+  Vec3d o = Vec3d::Zero(), d = Vec3d::Zero();
+  double tmax = kInf;  // distance to the light sample (the ray stops just short of it)
+  Vec3d contribution = Vec3d::Zero();
+};
+
+// One path vertex: given the hit `rh` of the path's ray (geomID invalid for a miss), adds what
+// that ray sees of the emitters, shades the surface and returns its next-event shadow ray, and
+// moves the path on to its continuation ray (or marks it done). The caller traces both rays,
+// one at a time or a packet of paths at once: the result does not depend on which.
+ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& rh, PixelSampler& sampler) {
+  const PathTracerSettings& st = c.st;
+  const LightSet& lights = c.lights;
+  ShadowRay shadow;
+  path.done = true;
+  const bool hitSurface = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+  const double tSurf = hitSurface ? double(rh.ray.tfar) : kInf;
+  LightHit lh;
+  if (lights.intersect(path.o, path.d, tSurf, lh)) {
+    const double w = path.specularChain ? 1.0 : powerHeuristic(path.prevPdf, lights.pdf(lh.light, path.prevP, path.d, lh.t));
+    path.L += path.beta.cwiseProduct(lh.Le) * w;
+    return shadow;
+  }
+  if (!hitSurface) {
+    if (lights.hasEnvironment()) {
+      const double w = path.specularChain ? 1.0 : powerHeuristic(path.prevPdf, lights.environmentPdf(path.d));
+      path.L += path.beta.cwiseProduct(lights.environment(path.d)) * w;
+    }
+    return shadow;
+  }
+  const int depth = path.depth;
+  const SurfaceHit s = surfaceOf(c.es, path.o, path.d, rh, c.tex);
+  const PrincipledBsdf bsdf = bsdfAt(c.es.scene(), c.tex, s);
+  const Frame frame(s.ns);
+  const Vec3d wo = frame.toLocal(-path.d);
+  if (wo.z() <= 0) return shadow;
+  // Lobes the path may still continue through (total and per-lobe bounce limits, as Cycles
+  // counts them). Direct light reaches the eye through every lobe; only lobes that can
+  // continue compete with light sampling in MIS, the others are light-sampled alone.
+  PrincipledBsdf::Lobes cont;
+  cont.diffuse = depth < st.maxBounces && path.diffuseBounces < st.maxDiffuseBounces;
+  cont.glossy = depth < st.maxBounces && path.glossyBounces < st.maxGlossyBounces;
+
+  // Russian roulette as Cycles plays it: from surface hit `rouletteDepth` on, continue with
+  // probability sqrt(max throughput) (sqrt: terminate later than the plain throughput would),
+  // deciding before this vertex's light sample so that a dead path casts no more rays.
+  const Vec2d uPick = sampler.next2D();  // x: light choice, y: roulette
+  if (depth >= st.rouletteDepth) {
+    const double pContinue = std::min(1.0, std::sqrt(path.beta.maxCoeff()));
+    if (uPick.y() >= pContinue) return shadow;
+    path.beta /= pContinue;
+  }
+
+  // Next-event estimation.
+  const Vec2d uLight = sampler.next2D();
+  if (!lights.empty()) {
+    const LightSample ls = lights.sample(s.p, uPick.x(), uLight);
+    if (ls.pdf > 0 && ls.Li.maxCoeff() > 0 && ls.wi.dot(s.ng) > 0) {
+      const Vec3d wi = frame.toLocal(ls.wi);
+      const double cosI = std::abs(wi.z());
+      const BsdfValue fLobes = bsdf.evalLobes(wo, wi);
+      const Vec3d fAll = fLobes.sum();
+      if (fAll.maxCoeff() > 0) {
+        const Vec3d so = offsetOrigin(s.p, s.ng, ls.wi);
+        // Emitters (rect, sphere) are opaque to light behind them, as for BSDF-sampled rays
+        // (which stop at the first emitter): otherwise light behind a lamp, e.g. the sky
+        // behind a rect light, would be counted by NEE alone, a bias.
+        LightHit blocker;
+        if (!lights.intersect(so, ls.wi, std::isfinite(ls.dist) ? ls.dist * (1 - 1e-4) : kInf, blocker)) {
+          Vec3d f = fAll;
+          if (!ls.delta && cont.any()) {
+            const Vec3d fCont = fLobes.of(cont);
+            f = (fAll - fCont) + fCont * powerHeuristic(ls.pdf, bsdf.pdf(wo, wi, cont));
           }
+          shadow.cast = true;
+          shadow.o = so;
+          shadow.d = ls.wi;
+          shadow.tmax = ls.dist;
+          shadow.contribution = path.beta.cwiseProduct(f).cwiseProduct(ls.Li) * (cosI / ls.pdf);
         }
       }
     }
-    if (!cont.any()) break;
-
-    // Continue by sampling the lobes that may continue.
-    const Vec2d uBsdf = sampler.next2D();
-    const Vec2d uDir = sampler.next2D();
-    const BsdfSample bs = bsdf.sample(wo, uBsdf.x(), uDir, cont);
-    if (bs.lobe == Lobe::None) break;
-    if (bs.lobe == Lobe::Diffuse) ++diffuseBounces;
-    if (bs.lobe == Lobe::Glossy) ++glossyBounces;
-    const Vec3d wiWorld = frame.toWorld(bs.wi);
-    if (wiWorld.dot(s.ng) <= 0) break;  // shading normal points below the geometry
-    beta = beta.cwiseProduct(bs.f) * (std::abs(bs.wi.z()) / bs.pdf);
-    if (!beta.allFinite() || beta.maxCoeff() <= 0) break;
-    if (depth + 1 >= st.rouletteDepth) {
-      const double q = std::max(0.05, 1 - beta.maxCoeff());
-      if (uBsdf.y() < q) break;
-      beta /= 1 - q;
-    }
-    specularChain = false;
-    prevPdf = bs.pdf;
-    prevP = s.p;
-    o = offsetOrigin(s.p, s.ng, wiWorld);
-    d = wiWorld;
   }
-  return L;
+  if (!cont.any()) return shadow;
+
+  // Continue by sampling the lobes that may continue.
+  const Vec2d uBsdf = sampler.next2D();
+  const Vec2d uDir = sampler.next2D();
+  const BsdfSample bs = bsdf.sample(wo, uBsdf.x(), uDir, cont);
+  if (bs.lobe == Lobe::None) return shadow;
+  const Vec3d wiWorld = frame.toWorld(bs.wi);
+  if (wiWorld.dot(s.ng) <= 0) return shadow;  // shading normal points below the geometry
+  const Vec3d beta = path.beta.cwiseProduct(bs.f) * (std::abs(bs.wi.z()) / bs.pdf);
+  if (!beta.allFinite() || beta.maxCoeff() <= 0) return shadow;
+  path.beta = beta;
+  if (bs.lobe == Lobe::Diffuse) ++path.diffuseBounces;
+  if (bs.lobe == Lobe::Glossy) ++path.glossyBounces;
+  path.specularChain = false;
+  path.prevPdf = bs.pdf;
+  path.prevP = s.p;
+  path.o = offsetOrigin(s.p, s.ng, wiWorld);
+  path.d = wiWorld;
+  ++path.depth;
+  path.done = false;
+  return shadow;
 }
+
+// A shadow ray traced alone.
+bool occluded(const EmbreeScene& es, const ShadowRay& shadow) {
+  RTCRay ray;
+  ray.org_x = float(shadow.o.x()), ray.org_y = float(shadow.o.y()), ray.org_z = float(shadow.o.z());
+  ray.dir_x = float(shadow.d.x()), ray.dir_y = float(shadow.d.y()), ray.dir_z = float(shadow.d.z());
+  ray.tnear = 0.0f;
+  ray.tfar = shadowTfar(shadow.tmax);
+  ray.time = 0, ray.mask = 0xFFFFFFFFu, ray.id = 0, ray.flags = 0;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  rtcOccluded1(es.top(), &ctx, &ray);
+  return ray.tfar == -std::numeric_limits<float>::infinity();
+}
+
+// The paths of one camera packet (16 lanes, the `valid` ones). The camera hits' shadow rays
+// start near each other and mostly go to the same light: they go to Embree as one packet (2.9x
+// the single-ray rate here). After that each path goes on alone: packets of its incoherent
+// closest-hit rays were 1.4x slower than single rays, and a lockstep of all vertices' shadow
+// packets 10-20 % slower overall. A lane's result is the same as if it were traced alone.
+void traceLanes(const TraceContext& c, const RTCRayHit16& cameraHits, const Valid16& valid, std::array<PathState, 16>& paths,
+                std::array<PixelSampler, 16>& samplers, RTCIntersectContext& shadowCtx, int64_t& rays) {
+  alignas(64) RTCRay16 shadowPacket;
+  Valid16 shadowValid;
+  std::array<ShadowRay, 16> shadows;
+  int shadowCount = 0;
+  for (int j = 0; j < 16; ++j) {
+    shadows[j] = ShadowRay{};
+    if (valid.v[j]) {
+      ++rays;
+      shadows[j] = shadeVertex(c, paths[j], packetLane(cameraHits, j), samplers[j]);
+    }
+    // Lanes without a shadow ray get a harmless one too: Embree's packet traversal reads them.
+    shadowValid.v[j] = shadows[j].cast ? -1 : 0;
+    setShadowLane(shadowPacket, j, shadows[j].o, shadows[j].cast ? shadows[j].d : Vec3d::UnitZ(), shadows[j].cast ? shadows[j].tmax : 0.0);
+    shadowCount += shadows[j].cast;
+  }
+  rays += shadowCount;
+  if (shadowCount > 0) rtcOccluded16(shadowValid.v, c.es.top(), &shadowCtx, &shadowPacket);
+  for (int j = 0; j < 16; ++j) {
+    if (!valid.v[j]) continue;
+    PathState& path = paths[j];
+    if (shadowValid.v[j] && shadowPacket.tfar[j] != -std::numeric_limits<float>::infinity()) path.L += shadows[j].contribution;
+    while (!path.done) {
+      RTCRayHit rh;
+      intersect(c.es, path.o, path.d, rh);
+      ++rays;
+      const ShadowRay shadow = shadeVertex(c, path, rh, samplers[j]);
+      if (shadow.cast) {
+        ++rays;
+        if (!occluded(c.es, shadow)) path.L += shadow.contribution;
+      }
+    }
+  }
+}
+
+}  // namespace
 
 ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const TextureCache& tex, const PathTracerSettings& st,
                         PathTracerStats* stats) {
@@ -281,6 +367,7 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
   const int ww = st.windowW > 0 ? st.windowW : k.width, wh = st.windowW > 0 ? st.windowH : k.height;
   ImageF img(ww, wh, 3, 0.0f);
   const FilterSampler filter(st.filter, st.filterWidth);
+  const TraceContext c{es, lights, tex, st};
   const Mat3d rot = scene.camera.worldFromCam.linear();
   const Vec3d org = scene.camera.worldFromCam.translation();
   const double exposureScale = std::pow(2.0, st.exposure);
@@ -296,8 +383,13 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    // Shadow packets go without the coherent flag: with it, Embree 3.13.5's rtcOccluded16 hung
+    // on these scenes; without it they ran 2.9x faster than single rays (engine-notes bench).
+    RTCIntersectContext shadowCtx;
+    rtcInitIntersectContext(&shadowCtx);
     alignas(64) RTCRayHit16 packet;
     Valid16 valid;
+    std::array<PathState, 16> paths;
     std::array<Vec3d, 16> sum, sumEven, dirs;
     std::array<int, 16> taken;
     std::array<bool, 16> inside, active;
@@ -329,12 +421,14 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
               setPacketLane(packet, j, org, dirs[j]);
             }
             rtcIntersect16(valid.v, es.top(), &ctx, &packet);
+            for (int j = 0; j < 16; ++j)
+              if (valid.v[j]) paths[j] = PathState(org, dirs[j]);
+            traceLanes(c, packet, valid, paths, samplers, shadowCtx, rays);
             const int n = s - st.firstSample + 1;
             const bool check = adaptive && n >= minSamples && n % 4 == 0;
             for (int j = 0; j < 16; ++j) {
               if (!valid.v[j]) continue;
-              const RTCRayHit hit = packetLane(packet, j);
-              Vec3d Lr = tracePath(es, lights, tex, st, org, dirs[j], samplers[j], rays, &hit);
+              Vec3d Lr = paths[j].L;
               if (!Lr.allFinite()) Lr = Vec3d::Zero();  // a NaN sample must not poison the pixel
               sum[j] += Lr;
               if ((n - 1) % 2 == 0) sumEven[j] += Lr;

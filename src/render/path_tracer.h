@@ -19,7 +19,7 @@ struct PathTracerSettings {
   int maxBounces = 8;         // surface interactions after the camera ray
   int maxDiffuseBounces = 8;  // Cycles-style per-lobe limits
   int maxGlossyBounces = 8;
-  int rouletteDepth = 3;      // Russian roulette from this bounce on
+  int rouletteDepth = 1;      // Russian roulette from this surface hit on (0 = the camera ray's); Cycles: 1
   PixelFilter filter = PixelFilter::BlackmanHarris;
   double filterWidth = 1.5;   // pixels (Cycles' default Blackman-Harris width)
   double exposure = 0;        // stops: the image is scaled by 2^exposure
@@ -44,12 +44,6 @@ struct PathTracerStats {
 
 ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const TextureCache& textures, const PathTracerSettings& settings,
                         PathTracerStats* stats = nullptr);
-
-// Radiance along one camera ray (dirWorld unit length). `cameraHit`, if given, is that ray's
-// already traced hit (camera rays are traced in packets).
-Vec3d tracePath(const EmbreeScene& es, const LightSet& lights, const TextureCache& textures, const PathTracerSettings& settings,
-                const Vec3d& orgWorld, const Vec3d& dirWorld, class PixelSampler& sampler, int64_t& rays,
-                const RTCRayHit* cameraHit = nullptr);
 
 const char* pixelFilterName(PixelFilter f);
 

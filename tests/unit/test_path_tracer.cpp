@@ -276,6 +276,25 @@ TEST(PathTracer, SameImageOnOneAndTwoThreads) {
   EXPECT_EQ(a.img.pixels, b.img.pixels);
 }
 
+TEST(PathTracer, AWindowIsACropOfTheFullImage) {
+  // Camera rays and their shadow rays are traced as 4x4-pixel packets; a window shifted by
+  // (13, 10) groups other pixels into packets. Every pixel must still be the same, bit for bit.
+  const Scene s = sphereUnderPointLight(0.5);
+  PathTracerSettings st;
+  st.spp = 4;
+  const Rendered full = renderScene(s, st);
+  st.windowX0 = 13, st.windowY0 = 10, st.windowW = 13, st.windowH = 9;  // around the sphere
+  const Rendered win = renderScene(s, st);
+  ASSERT_EQ(win.img.width, 13);
+  int onSphere = 0;
+  for (int y = 0; y < 9; ++y)
+    for (int x = 0; x < 13; ++x) {
+      for (int c = 0; c < 3; ++c) ASSERT_EQ(win.img.at(x, y, c), full.img.at(x + 13, y + 10, c)) << x << "," << y;
+      onSphere += full.gt.depth[full.gt.index(x + 13, y + 10)] > 0;
+    }
+  EXPECT_GT(onSphere, 20);
+}
+
 TEST(PathTracer, AdaptiveSamplingStopsConvergedPixelsWithoutBias) {
   // A sphere under a point light in a dim sky: sky pixels converge at once, lit ones later.
   Scene s = sphereUnderPointLight(0.3);

@@ -181,6 +181,23 @@ int main(int argc, char** argv) {
     std::printf("light part: %d parts x %zu triangles, 640x480, 64 spp, max 3 bounces, 0 glossy: %.2f s median of 3 (%.2f Mrays/s); "
                 "target < 12 s, BlenderProc/Cycles ~25 s\n",
                 spec.parts, part->triangleCount(), t[1], stats.rays / stats.seconds / 1e6);
+    // Adaptive sampling (Cycles' threshold 0.01, as BlenderProc renders) against fixed sampling:
+    // time and PSNR on a centre window against an independent reference.
+    PathTracerSettings ref = st;
+    ref.spp = refSpp / 4;
+    ref.seed = 12345;
+    ref.windowX0 = 160, ref.windowY0 = 120, ref.windowW = 320, ref.windowH = 240;
+    const ImageF refImg = renderPathTraced(es, lights, tex, ref);
+    PathTracerSettings win = ref;
+    win.seed = 0;
+    for (double threshold : {0.0, 0.01}) {
+      win.spp = 64;
+      win.noiseThreshold = threshold;
+      PathTracerStats ws;
+      const ImageF w = renderPathTraced(es, lights, tex, win, &ws);
+      std::printf("light part, 320x240 centre window, 64 spp, noise threshold %.2f: %.2f s, %.1f samples/pixel, PSNR %.2f dB vs %d spp\n",
+                  threshold, ws.seconds, double(ws.samples) / (320 * 240), diffImages(w, refImg, 1.0, 1.0, nullptr, 1.0).psnr, ref.spp);
+    }
   }
   return 0;
 }

@@ -12,4 +12,6 @@ floor: {material: matte_floor, textures: procedural, tile_mm: [150, 600]}
 camera: {preset: realsense_d435_640x480, cap_angle_deg: 20, height_mm: [270, 330]}
 lights: {count: [1, 4], intensity: [3, 12], temperature_k: [3500, 6500], environment: [0.1, 0.4]}
 materials: {albedo_jitter: 0.05, roughness_jitter: 0.1}
-render: {spp: 50, max_bounces: 3, glossy_bounces: 1}   # add noise_threshold: 0.01 for BlenderProc-like adaptive sampling (faster, noisier)
+# BlenderProc's render settings (Cycles: 50 samples, adaptive threshold 0.01, max 3 bounces, no glossy
+# bounces). noise_threshold: 0 samples every pixel 50 times; glossy_bounces: 1 adds glossy interreflections.
+render: {spp: 50, noise_threshold: 0.01, max_bounces: 3, glossy_bounces: 0}

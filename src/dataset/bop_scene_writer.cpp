@@ -80,8 +80,8 @@ void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt
     const int inst = annotated[g];
     const ImageU8 visib = visibleMaskImage(visible[inst], gt.width, gt.height);
     const std::string mname = fmt::format("{}_{:06d}.png", im, g);
-    writePng(dir_ / "mask" / mname, amodalMaskImage(gt, inst), 1);
-    writePng(dir_ / "mask_visib" / mname, visib, 1);
+    writeMaskPng(dir_ / "mask" / mname, amodalMaskImage(gt, inst));
+    writeMaskPng(dir_ / "mask_visib" / mname, visib);
     if (infos[inst].pxCountVisib > 0) rle[g] = encodeRle(visib);
   });
   json gtList = json::array(), infoList = json::array();

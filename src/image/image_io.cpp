@@ -35,6 +35,10 @@ static void writeWith(const fs::path& file, const char* format, const Image<T>& 
 void writePng(const fs::path& file, const ImageU8& image, int compressionLevel) {
   writeWith(file, "png", image, TypeDesc::UINT8, {{"png:compressionLevel", compressionLevel}}, nullptr);
 }
+void writeMaskPng(const fs::path& file, const ImageU8& mask) {
+  constexpr int kPngFilterNone = 0x08;  // libpng's PNG_FILTER_NONE
+  writeWith(file, "png", mask, TypeDesc::UINT8, {{"png:compressionLevel", 1}, {"png:filter", kPngFilterNone}}, nullptr);
+}
 void writePng16(const fs::path& file, const ImageU16& image) { writeWith(file, "png", image, TypeDesc::UINT16, {{"png:compressionLevel", 6}}, nullptr); }
 void writeJpeg(const fs::path& file, const ImageU8& image, int quality) {
   writeWith(file, "jpeg", image, TypeDesc::UINT8, {{"CompressionQuality", quality}}, nullptr);

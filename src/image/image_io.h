@@ -11,6 +11,9 @@ namespace binsynth {
 // compressionLevel: zlib level 0-9; binary masks compress well at 1, which is ~3x faster than 6.
 void writePng(const std::filesystem::path& file, const ImageU8& image, int compressionLevel = 6);
 void writePng16(const std::filesystem::path& file, const ImageU16& image);
+// Binary 0/255 masks: fast deflate and no row filters (their long runs compress well as they
+// are; libpng's per-row filter search was most of the time of writing 300 masks per image).
+void writeMaskPng(const std::filesystem::path& file, const ImageU8& mask);
 void writeJpeg(const std::filesystem::path& file, const ImageU8& image, int quality = 95);
 void writeExr(const std::filesystem::path& file, const ImageF& image);  // float32, zip compression
 

@@ -12,9 +12,11 @@ double dielectricFresnel(double cosThetaI, double eta) {
   const double sin2T = (1 - cosThetaI * cosThetaI) / (eta * eta);
   if (sin2T >= 1) return 1.0;
   const double cosT = std::sqrt(1 - sin2T);
-  const double rs = (cosThetaI - eta * cosT) / (cosThetaI + eta * cosT);
-  const double rp = (eta * cosThetaI - cosT) / (eta * cosThetaI + cosT);
-  return 0.5 * (rs * rs + rp * rp);
+  // rs = a / b, rp = c / d, over one division: this runs several times per path vertex.
+  const double a = cosThetaI - eta * cosT, b = cosThetaI + eta * cosT;
+  const double c = eta * cosThetaI - cosT, d = eta * cosThetaI + cosT;
+  const double bd = b * d;
+  return bd > 0 ? 0.5 * ((a * d) * (a * d) + (c * b) * (c * b)) / (bd * bd) : 1.0;
 }
 
 PrincipledBsdf::PrincipledBsdf(const Vec3d& baseColor, double roughness, double metallic, double ior, double specular)
@@ -70,7 +72,7 @@ BsdfValue PrincipledBsdf::evalLobes(const Vec3d& wo, const Vec3d& wi, Lobes lobe
   BsdfValue f;
   if (wo.z() <= 0 || wi.z() <= 0) return f;
   if (lobes.glossy) {
-    const Vec3d h = (wo + wi).normalized();
+    const Vec3d h = unit(wo + wi);
     const double G = 1.0 / (1.0 + outgoing(wo).lambda + lambda(wi, alpha_));  // height-correlated
     f.glossy = fresnel(wi.dot(h)) * (ggxD(h) * G / (4 * wo.z() * wi.z()));
   }
@@ -86,7 +88,7 @@ BsdfValue PrincipledBsdf::evalLobes(const Vec3d& wo, const Vec3d& wi, Lobes lobe
 Vec3d PrincipledBsdf::sampleVisibleNormal(const Vec3d& wo, const Vec2d& u) const {
   // Stretch, sample the projected hemisphere, unstretch (Heitz 2018, "Sampling the GGX
   // distribution of visible normals").
-  const Vec3d vh = Vec3d(alpha_ * wo.x(), alpha_ * wo.y(), wo.z()).normalized();
+  const Vec3d vh = unit(Vec3d(alpha_ * wo.x(), alpha_ * wo.y(), wo.z()));
   const double lensq = vh.x() * vh.x() + vh.y() * vh.y();
   const Vec3d t1 = lensq > 0 ? Vec3d(-vh.y(), vh.x(), 0) / std::sqrt(lensq) : Vec3d(1, 0, 0);
   const Vec3d t2 = vh.cross(t1);
@@ -96,7 +98,7 @@ Vec3d PrincipledBsdf::sampleVisibleNormal(const Vec3d& wo, const Vec2d& u) const
   const double s = 0.5 * (1 + vh.z());
   p2 = (1 - s) * std::sqrt(std::max(0.0, 1 - p1 * p1)) + s * p2;
   const Vec3d nh = p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0, 1 - p1 * p1 - p2 * p2)) * vh;
-  return Vec3d(alpha_ * nh.x(), alpha_ * nh.y(), std::max(1e-9, nh.z())).normalized();
+  return unit(Vec3d(alpha_ * nh.x(), alpha_ * nh.y(), std::max(1e-9, nh.z())));
 }
 
 double PrincipledBsdf::visibleNormalPdf(const Vec3d& wo, const Vec3d& h) const {
@@ -116,7 +118,7 @@ double PrincipledBsdf::pdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes) const 
   const double pg = glossyPick(specularProbability(wo), lobes);
   double p = 0;
   if (pg > 0) {
-    const Vec3d h = (wo + wi).normalized();
+    const Vec3d h = unit(wo + wi);
     p += pg * visibleNormalPdf(wo, h) / (4 * wo.dot(h));
   }
   if (pg < 1) p += (1 - pg) * wi.z() / kPi;

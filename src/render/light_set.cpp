@@ -80,7 +80,7 @@ LightSample LightSet::sample(const Vec3d& x, double uPick, const Vec2d& u) const
     case LightType::Spot: {
       const Vec3d toL = l.position - x;
       s.dist = toL.norm();
-      s.wi = toL / s.dist;
+      s.wi = toL * (1.0 / s.dist);
       const double rm = s.dist * 1e-3;
       double fall = 1.0;
       if (l.type == LightType::Spot) fall = spotFalloff(l, -s.wi);
@@ -93,7 +93,7 @@ LightSample LightSet::sample(const Vec3d& x, double uPick, const Vec2d& u) const
       const Vec3d p = l.position + (u.x() - 0.5) * l.size.x() * l.uAxis + (u.y() - 0.5) * l.size.y() * l.vAxis;
       const Vec3d toL = p - x;
       s.dist = toL.norm();
-      s.wi = toL / s.dist;
+      s.wi = toL * (1.0 / s.dist);
       const double cosL = -s.wi.dot(l.direction);
       if (cosL <= 0) return LightSample{};  // behind the emitting side
       s.Li = emission_[i];

@@ -10,6 +10,7 @@
 #include <limits>
 #include <vector>
 
+#include "render/adaptive_sampling.h"
 #include "render/bsdf.h"
 #include "render/sampler.h"
 #include "render/sampling.h"
@@ -79,9 +80,9 @@ SurfaceHit surfaceOf(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, cons
   const Mat3d& rot = inst.worldFromModel.linear();
   SurfaceHit s;
   s.p = o + double(rh.ray.tfar) * d;
-  s.ng = (rot * Vec3d(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z)).normalized();
+  s.ng = unit(rot * Vec3d(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
   const Vec3d nInterp = w * mesh.normals[tri[0]].cast<double>() + u * mesh.normals[tri[1]].cast<double>() + v * mesh.normals[tri[2]].cast<double>();
-  s.ns = nInterp.squaredNorm() > 1e-20 ? (rot * nInterp).normalized() : s.ng;
+  s.ns = nInterp.squaredNorm() > 1e-20 ? unit(rot * nInterp) : s.ng;
   s.material = inst.partMaterials[rh.hit.geomID];
   if (!mesh.uvs.empty())
     s.uv = (w * mesh.uvs[tri[0]].cast<double>() + u * mesh.uvs[tri[1]].cast<double>() + v * mesh.uvs[tri[2]].cast<double>())
@@ -365,98 +366,109 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
   const int W = k.width;
   const int wx0 = st.windowW > 0 ? st.windowX0 : 0, wy0 = st.windowW > 0 ? st.windowY0 : 0;
   const int ww = st.windowW > 0 ? st.windowW : k.width, wh = st.windowW > 0 ? st.windowH : k.height;
-  ImageF img(ww, wh, 3, 0.0f);
   const FilterSampler filter(st.filter, st.filterWidth);
   const TraceContext c{es, lights, tex, st};
   const Mat3d rot = scene.camera.worldFromCam.linear();
   const Vec3d org = scene.camera.worldFromCam.translation();
-  const double exposureScale = std::pow(2.0, st.exposure);
-  const bool adaptive = st.noiseThreshold > 0;
   const int minSamples = st.adaptiveMinSamples > 0 ? st.adaptiveMinSamples : std::max(4, static_cast<int>(std::lround(std::sqrt(double(st.spp)))));
+  // Sampling runs in rounds that end at the adaptive checkpoints (one round without them).
+  std::vector<int> roundEnds = st.noiseThreshold > 0 ? adaptiveCheckpoints(st.spp, minSamples) : std::vector<int>{};
+  roundEnds.push_back(st.spp);
+  struct PixelSum {
+    Vec3d all = Vec3d::Zero(), even = Vec3d::Zero();  // sums of all and of even-numbered samples
+    int taken = 0;
+  };
+  const size_t pixelCount = size_t(ww) * wh;
+  std::vector<PixelSum> sums(pixelCount);
+  std::vector<uint8_t> toSample(pixelCount, 1);
   constexpr int kTile = 16;
   const int tilesX = (ww + kTile - 1) / kTile, tilesY = (wh + kTile - 1) / kTile;
-  tbb::enumerable_thread_specific<int64_t> rayCount(0), sampleCount(0);
-  tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& r) {
-    setTracingFloatMode();
-    int64_t& rays = rayCount.local();
-    int64_t& samplesTaken = sampleCount.local();
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    // Shadow packets go without the coherent flag: with it, Embree 3.13.5's rtcOccluded16 hung
-    // on these scenes; without it they ran 2.9x faster than single rays (engine-notes bench).
-    RTCIntersectContext shadowCtx;
-    rtcInitIntersectContext(&shadowCtx);
-    alignas(64) RTCRayHit16 packet;
-    Valid16 valid;
-    std::array<PathState, 16> paths;
-    std::array<Vec3d, 16> sum, sumEven, dirs;
-    std::array<int, 16> taken;
-    std::array<bool, 16> inside, active;
-    for (int tile = r.begin(); tile != r.end(); ++tile) {
-      const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
-      // Camera rays of a 4x4 pixel block (one sample each) go to Embree as one coherent packet;
-      // each path then continues on its own. Every pixel's samples are summed in sample order.
-      for (int by = ty0; by < std::min(ty0 + kTile, wh); by += 4)
-        for (int bx = tx0; bx < std::min(tx0 + kTile, ww); bx += 4) {
-          sum.fill(Vec3d::Zero());
-          sumEven.fill(Vec3d::Zero());
-          taken.fill(0);
-          int remaining = 0;
-          for (int j = 0; j < 16; ++j) {
-            const int lx = bx + (j & 3), ly = by + (j >> 2);
-            inside[j] = active[j] = lx < std::min(tx0 + kTile, ww) && ly < std::min(ty0 + kTile, wh);
-            remaining += active[j];
-          }
-          for (int s = st.firstSample; s < st.firstSample + st.spp && remaining > 0; ++s) {
-            std::array<PixelSampler, 16> samplers;
+  tbb::enumerable_thread_specific<int64_t> rayCount(0);
+  int roundBegin = 0;
+  for (size_t round = 0; round < roundEnds.size(); ++round) {
+    const int roundEnd = roundEnds[round];
+    tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& r) {
+      setTracingFloatMode();
+      int64_t& rays = rayCount.local();
+      RTCIntersectContext ctx;
+      rtcInitIntersectContext(&ctx);
+      ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      // Shadow packets go without the coherent flag: with it, Embree 3.13.5's rtcOccluded16
+      // hung on these scenes; without it they ran 2.9x faster than single rays.
+      RTCIntersectContext shadowCtx;
+      rtcInitIntersectContext(&shadowCtx);
+      alignas(64) RTCRayHit16 packet;
+      Valid16 valid;
+      std::array<PathState, 16> paths;
+      std::array<Vec3d, 16> dirs;
+      std::array<size_t, 16> index;
+      std::array<PixelSampler, 16> samplers;
+      for (int tile = r.begin(); tile != r.end(); ++tile) {
+        const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
+        // Camera rays of a 4x4 pixel block (one sample each) go to Embree as one coherent
+        // packet. Every pixel's samples are summed in sample order.
+        for (int by = ty0; by < std::min(ty0 + kTile, wh); by += 4)
+          for (int bx = tx0; bx < std::min(tx0 + kTile, ww); bx += 4) {
+            int lanes = 0;
             for (int j = 0; j < 16; ++j) {
-              valid.v[j] = active[j] ? -1 : 0;
-              const int x = wx0 + bx + (j & 3), y = wy0 + by + (j >> 2);
-              const uint32_t pixel = static_cast<uint32_t>(y) * static_cast<uint32_t>(W) + static_cast<uint32_t>(x);
-              samplers[j] = PixelSampler(st.seed, pixel, static_cast<uint32_t>(s));
-              const Vec2d uf = samplers[j].next2D();
-              const double px = x + filter.warp1(uf.x()), py = y + filter.warp1(uf.y());
-              dirs[j] = (rot * k.camRayThrough(px, py)).normalized();
-              setPacketLane(packet, j, org, dirs[j]);
+              const int lx = bx + (j & 3), ly = by + (j >> 2);
+              const bool inside = lx < std::min(tx0 + kTile, ww) && ly < std::min(ty0 + kTile, wh);
+              index[j] = inside ? size_t(ly) * ww + lx : 0;
+              valid.v[j] = inside && toSample[index[j]] ? -1 : 0;
+              lanes += valid.v[j] != 0;
             }
-            rtcIntersect16(valid.v, es.top(), &ctx, &packet);
-            for (int j = 0; j < 16; ++j)
-              if (valid.v[j]) paths[j] = PathState(org, dirs[j]);
-            traceLanes(c, packet, valid, paths, samplers, shadowCtx, rays);
-            const int n = s - st.firstSample + 1;
-            const bool check = adaptive && n >= minSamples && n % 4 == 0;
-            for (int j = 0; j < 16; ++j) {
-              if (!valid.v[j]) continue;
-              Vec3d Lr = paths[j].L;
-              if (!Lr.allFinite()) Lr = Vec3d::Zero();  // a NaN sample must not poison the pixel
-              sum[j] += Lr;
-              if ((n - 1) % 2 == 0) sumEven[j] += Lr;
-              ++taken[j];
-              if (check) {
-                // Cycles' per-pixel error: the full mean against the even-sample mean.
-                const Vec3d I = sum[j] / n, A = sumEven[j] * (2.0 / n);
-                const double error = (I - A).cwiseAbs().sum() / (1e-4 + std::sqrt(std::max(0.0, I.sum())));
-                if (error < st.noiseThreshold) {
-                  active[j] = false;
-                  --remaining;
-                }
+            if (lanes == 0) continue;
+            for (int n = roundBegin; n < roundEnd; ++n) {
+              const int s = st.firstSample + n;
+              for (int j = 0; j < 16; ++j) {
+                const int x = wx0 + bx + (j & 3), y = wy0 + by + (j >> 2);
+                const uint32_t pixel = static_cast<uint32_t>(y) * static_cast<uint32_t>(W) + static_cast<uint32_t>(x);
+                samplers[j] = PixelSampler(st.seed, pixel, static_cast<uint32_t>(s));
+                const Vec2d uf = samplers[j].next2D();
+                const double px = x + filter.warp1(uf.x()), py = y + filter.warp1(uf.y());
+                dirs[j] = unit(rot * k.camRayThrough(px, py));
+                setPacketLane(packet, j, org, dirs[j]);
+              }
+              rtcIntersect16(valid.v, es.top(), &ctx, &packet);
+              for (int j = 0; j < 16; ++j)
+                if (valid.v[j]) paths[j] = PathState(org, dirs[j]);
+              traceLanes(c, packet, valid, paths, samplers, shadowCtx, rays);
+              for (int j = 0; j < 16; ++j) {
+                if (!valid.v[j]) continue;
+                Vec3d L = paths[j].L;
+                if (!L.allFinite()) L = Vec3d::Zero();  // a NaN sample must not poison the pixel
+                PixelSum& ps = sums[index[j]];
+                ps.all += L;
+                if (n % 2 == 0) ps.even += L;
+                ++ps.taken;
               }
             }
           }
-          for (int j = 0; j < 16; ++j) {
-            if (!inside[j]) continue;
-            samplesTaken += taken[j];
-            const double scale = exposureScale / std::max(1, taken[j]);
-            for (int c = 0; c < 3; ++c) img.at(bx + (j & 3), by + (j >> 2), c) = static_cast<float>(sum[j][c] * scale);
-          }
-        }
+      }
+    });
+    if (round + 1 < roundEnds.size()) {
+      std::vector<uint8_t> converged(pixelCount);
+      tbb::parallel_for(size_t(0), pixelCount, [&](size_t p) {
+        converged[p] = !toSample[p] || adaptiveError(sums[p].all, sums[p].even, sums[p].taken) < st.noiseThreshold;
+      });
+      toSample = pixelsToSample(converged, ww, wh);
     }
-  });
+    roundBegin = roundEnd;
+  }
+  ImageF img(ww, wh, 3, 0.0f);
+  const double exposureScale = std::pow(2.0, st.exposure);
+  int64_t samplesTaken = 0;
+  for (int y = 0; y < wh; ++y)
+    for (int x = 0; x < ww; ++x) {
+      const PixelSum& ps = sums[size_t(y) * ww + x];
+      samplesTaken += ps.taken;
+      const double scale = exposureScale / std::max(1, ps.taken);
+      for (int ch = 0; ch < 3; ++ch) img.at(x, y, ch) = static_cast<float>(ps.all[ch] * scale);
+    }
   if (stats) {
-    stats->rays = stats->samples = 0;
+    stats->rays = 0;
     for (int64_t r : rayCount) stats->rays += r;
-    for (int64_t n : sampleCount) stats->samples += n;
+    stats->samples = samplesTaken;
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   return img;

@@ -25,10 +25,11 @@ struct PathTracerSettings {
   double exposure = 0;        // stops: the image is scaled by 2^exposure
   uint64_t seed = 0;
   int firstSample = 0;        // render samples [firstSample, firstSample + spp) (progressive/reference)
-  // Adaptive sampling (Cycles' rule): a pixel stops once the means of all its samples and of
-  // its even-numbered samples agree, |I - A|_1 / (1e-4 + sqrt(|I|_1)) < noiseThreshold, checked
-  // every 4 samples from adaptiveMinSamples on (0 = max(4, sqrt(spp))). 0 = off: spp everywhere.
-  // The decision uses the pixel's own samples only, so images stay thread-count independent.
+  // Adaptive sampling (Cycles' rule, render/adaptive_sampling.h): a pixel stops once the means
+  // of all its samples and of its even-numbered samples agree, |I - A|_1 / (1e-4 + sqrt(|I|_1))
+  // < noiseThreshold, and no pixel of its 3x3 neighbourhood is still unconverged; checked over
+  // the whole image every 4 samples from adaptiveMinSamples on (0 = max(4, sqrt(spp))).
+  // 0 = off: spp everywhere. Thread-count independent.
   double noiseThreshold = 0;
   int adaptiveMinSamples = 0;
   // Optional window of the image (pixels [x0, x0 + w) x [y0, y0 + h)); w = 0: the whole image.

@@ -37,6 +37,10 @@ inline Vec3d sampleUniformCone(const Vec2d& u, double cosMax) {
   return {s * std::cos(phi), s * std::sin(phi), c};
 }
 
+// v / |v| with one division instead of three (Eigen's normalized() divides each component):
+// the shading code normalises several vectors per path vertex.
+inline Vec3d unit(const Vec3d& v) { return v * (1.0 / std::sqrt(v.squaredNorm())); }
+
 inline double powerHeuristic(double a, double b) {
   const double a2 = a * a, b2 = b * b;
   return a2 + b2 > 0 ? a2 / (a2 + b2) : 0.0;

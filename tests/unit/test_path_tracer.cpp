@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "render/adaptive_sampling.h"
 #include "render/bsdf.h"
 #include "render/ground_truth.h"
 #include "render/light_set.h"
@@ -293,6 +294,23 @@ TEST(PathTracer, AWindowIsACropOfTheFullImage) {
       onSphere += full.gt.depth[full.gt.index(x + 13, y + 10)] > 0;
     }
   EXPECT_GT(onSphere, 20);
+}
+
+TEST(PathTracer, AdaptiveSamplingKeepsTheNeighboursOfUnconvergedPixels) {
+  // 5x4 image, all converged but (0, 0) and (3, 2): those and their 3x3 neighbours go on.
+  std::vector<uint8_t> converged(20, 1);
+  converged[0] = converged[2 * 5 + 3] = 0;
+  const std::vector<uint8_t> active = pixelsToSample(converged, 5, 4);
+  const std::vector<uint8_t> expected = {1, 1, 0, 0, 0,  //
+                                         1, 1, 1, 1, 1,  //
+                                         0, 0, 1, 1, 1,  //
+                                         0, 0, 1, 1, 1};
+  EXPECT_EQ(active, expected);
+  EXPECT_EQ(adaptiveCheckpoints(50, 7), (std::vector<int>{8, 12, 16, 20, 24, 28, 32, 36, 40, 44, 48}));
+  EXPECT_EQ(adaptiveCheckpoints(16, 1), (std::vector<int>{4, 8, 12}));
+  // Cycles' error: identical even and odd halves have none.
+  EXPECT_EQ(adaptiveError(Vec3d(4, 4, 4), Vec3d(2, 2, 2), 4), 0.0);
+  EXPECT_GT(adaptiveError(Vec3d(4, 4, 4), Vec3d(4, 4, 4), 4), 0.5);
 }
 
 TEST(PathTracer, AdaptiveSamplingStopsConvergedPixelsWithoutBias) {

@@ -418,9 +418,13 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
               lanes += valid.v[j] != 0;
             }
             if (lanes == 0) continue;
+            // Lanes not sampled this round (outside the image, converged) keep a harmless ray.
+            for (int j = 0; j < 16; ++j)
+              if (!valid.v[j]) setPacketLane(packet, j, org, Vec3d::UnitZ());
             for (int n = roundBegin; n < roundEnd; ++n) {
               const int s = st.firstSample + n;
               for (int j = 0; j < 16; ++j) {
+                if (!valid.v[j]) continue;
                 const int x = wx0 + bx + (j & 3), y = wy0 + by + (j >> 2);
                 const uint32_t pixel = static_cast<uint32_t>(y) * static_cast<uint32_t>(W) + static_cast<uint32_t>(x);
                 samplers[j] = PixelSampler(st.seed, pixel, static_cast<uint32_t>(s));

@@ -374,12 +374,12 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
   // Sampling runs in rounds that end at the adaptive checkpoints (one round without them).
   std::vector<int> roundEnds = st.noiseThreshold > 0 ? adaptiveCheckpoints(st.spp, minSamples) : std::vector<int>{};
   roundEnds.push_back(st.spp);
-  struct PixelSum {
-    Vec3d all = Vec3d::Zero(), even = Vec3d::Zero();  // sums of all and of even-numbered samples
-    int taken = 0;
-  };
+  // Per pixel: the sum of its samples, of its even-numbered ones (adaptive sampling only) and
+  // how many it took.
+  const bool adaptive = roundEnds.size() > 1;
   const size_t pixelCount = size_t(ww) * wh;
-  std::vector<PixelSum> sums(pixelCount);
+  std::vector<Vec3d> sumAll(pixelCount, Vec3d::Zero()), sumEven(adaptive ? pixelCount : 0, Vec3d::Zero());
+  std::vector<int> taken(pixelCount, 0);
   std::vector<uint8_t> toSample(pixelCount, 1);
   constexpr int kTile = 16;
   const int tilesX = (ww + kTile - 1) / kTile, tilesY = (wh + kTile - 1) / kTile;
@@ -441,10 +441,10 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
                 if (!valid.v[j]) continue;
                 Vec3d L = paths[j].L;
                 if (!L.allFinite()) L = Vec3d::Zero();  // a NaN sample must not poison the pixel
-                PixelSum& ps = sums[index[j]];
-                ps.all += L;
-                if (n % 2 == 0) ps.even += L;
-                ++ps.taken;
+                const size_t p = index[j];
+                sumAll[p] += L;
+                if (adaptive && n % 2 == 0) sumEven[p] += L;
+                ++taken[p];
               }
             }
           }
@@ -453,7 +453,7 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
     if (round + 1 < roundEnds.size()) {
       std::vector<uint8_t> converged(pixelCount);
       tbb::parallel_for(size_t(0), pixelCount, [&](size_t p) {
-        converged[p] = !toSample[p] || adaptiveError(sums[p].all, sums[p].even, sums[p].taken) < st.noiseThreshold;
+        converged[p] = !toSample[p] || adaptiveError(sumAll[p], sumEven[p], taken[p]) < st.noiseThreshold;
       });
       toSample = pixelsToSample(converged, ww, wh);
     }
@@ -464,10 +464,10 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
   int64_t samplesTaken = 0;
   for (int y = 0; y < wh; ++y)
     for (int x = 0; x < ww; ++x) {
-      const PixelSum& ps = sums[size_t(y) * ww + x];
-      samplesTaken += ps.taken;
-      const double scale = exposureScale / std::max(1, ps.taken);
-      for (int ch = 0; ch < 3; ++ch) img.at(x, y, ch) = static_cast<float>(ps.all[ch] * scale);
+      const size_t p = size_t(y) * ww + x;
+      samplesTaken += taken[p];
+      const double scale = exposureScale / std::max(1, taken[p]);
+      for (int ch = 0; ch < 3; ++ch) img.at(x, y, ch) = static_cast<float>(sumAll[p][ch] * scale);
     }
   if (stats) {
     stats->rays = 0;

@@ -11,6 +11,7 @@ double adaptiveError(const Vec3d& sum, const Vec3d& sumEven, int samples) {
 }
 
 std::vector<int> adaptiveCheckpoints(int spp, int minSamples) {
+  if (minSamples <= 0) minSamples = std::max(4, static_cast<int>(std::lround(std::sqrt(double(spp)))));
   std::vector<int> checks;
   for (int n = std::max(4, (minSamples + 3) / 4 * 4); n < spp; n += 4) checks.push_back(n);
   return checks;

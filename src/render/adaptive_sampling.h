@@ -15,7 +15,7 @@ namespace binsynth {
 double adaptiveError(const Vec3d& sum, const Vec3d& sumEven, int samples);
 
 // Sample counts after which the convergence check runs: every multiple of 4 from minSamples
-// on, below spp.
+// on (0: Cycles' default, max(4, sqrt(spp))), below spp.
 std::vector<int> adaptiveCheckpoints(int spp, int minSamples);
 
 // Pixels still to sample (1) given which have converged (1), w x h row-major: the unconverged

@@ -43,16 +43,9 @@ bool intersect(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, RTCRayHit&
   return rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
 }
 
-// A shadow ray towards a light sample at distance tmax stops just short of it.
-float shadowTfar(double tmax) { return std::isfinite(tmax) ? float(tmax * (1 - 1e-4)) : std::numeric_limits<float>::infinity(); }
-
-void setShadowLane(RTCRay16& p, int j, const Vec3d& o, const Vec3d& d, double tmax) {
-  p.org_x[j] = float(o.x()), p.org_y[j] = float(o.y()), p.org_z[j] = float(o.z());
-  p.dir_x[j] = float(d.x()), p.dir_y[j] = float(d.y()), p.dir_z[j] = float(d.z());
-  p.tnear[j] = 0.0f;
-  p.tfar[j] = shadowTfar(tmax);
-  p.time[j] = 0, p.mask[j] = 0xFFFFFFFFu, p.id[j] = 0, p.flags[j] = 0;
-}
+// Rays towards a light sample at distance `dist` (shadow rays, the emitter blocking test) stop
+// just short of it.
+double shortOfLight(double dist) { return std::isfinite(dist) ? dist * (1 - 1e-4) : kInf; }
 
 void setPacketLane(RTCRayHit16& p, int j, const Vec3d& o, const Vec3d& d) {
   const float org[3] = {float(o.x()), float(o.y()), float(o.z())}, dir[3] = {float(d.x()), float(d.y()), float(d.z())};
@@ -262,7 +255,7 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
         // (which stop at the first emitter): otherwise light behind a lamp, e.g. the sky
         // behind a rect light, would be counted by NEE alone, a bias.
         LightHit blocker;
-        if (!lights.intersect(so, ls.wi, std::isfinite(ls.dist) ? ls.dist * (1 - 1e-4) : kInf, blocker)) {
+        if (!lights.intersect(so, ls.wi, shortOfLight(ls.dist), blocker)) {
           Vec3d f = fAll;
           if (!ls.delta && cont.any()) {
             const Vec3d fCont = fLobes.of(cont);
@@ -301,14 +294,27 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
   return shadow;
 }
 
-// A shadow ray traced alone.
-bool occluded(const EmbreeScene& es, const ShadowRay& shadow) {
+// The Embree ray of a shadow ray (mask, flags and ids as Embree requires).
+RTCRay embreeRay(const ShadowRay& shadow) {
   RTCRay ray;
   ray.org_x = float(shadow.o.x()), ray.org_y = float(shadow.o.y()), ray.org_z = float(shadow.o.z());
   ray.dir_x = float(shadow.d.x()), ray.dir_y = float(shadow.d.y()), ray.dir_z = float(shadow.d.z());
   ray.tnear = 0.0f;
-  ray.tfar = shadowTfar(shadow.tmax);
+  ray.tfar = float(shortOfLight(shadow.tmax));
   ray.time = 0, ray.mask = 0xFFFFFFFFu, ray.id = 0, ray.flags = 0;
+  return ray;
+}
+
+void setPacketLane(RTCRay16& p, int j, const RTCRay& r) {
+  p.org_x[j] = r.org_x, p.org_y[j] = r.org_y, p.org_z[j] = r.org_z;
+  p.dir_x[j] = r.dir_x, p.dir_y[j] = r.dir_y, p.dir_z[j] = r.dir_z;
+  p.tnear[j] = r.tnear, p.tfar[j] = r.tfar;
+  p.time[j] = r.time, p.mask[j] = r.mask, p.id[j] = r.id, p.flags[j] = r.flags;
+}
+
+// A shadow ray traced alone.
+bool occluded(const EmbreeScene& es, const ShadowRay& shadow) {
+  RTCRay ray = embreeRay(shadow);
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   rtcOccluded1(es.top(), &ctx, &ray);
@@ -325,6 +331,9 @@ void traceLanes(const TraceContext& c, const RTCRayHit16& cameraHits, const Vali
   alignas(64) RTCRay16 shadowPacket;
   Valid16 shadowValid;
   std::array<ShadowRay, 16> shadows;
+  ShadowRay harmless;  // for lanes without a shadow ray: Embree's packet traversal reads them too
+  harmless.d = Vec3d::UnitZ();
+  harmless.tmax = 0;
   int shadowCount = 0;
   for (int j = 0; j < 16; ++j) {
     shadows[j] = ShadowRay{};
@@ -332,9 +341,8 @@ void traceLanes(const TraceContext& c, const RTCRayHit16& cameraHits, const Vali
       ++rays;
       shadows[j] = shadeVertex(c, paths[j], packetLane(cameraHits, j), samplers[j]);
     }
-    // Lanes without a shadow ray get a harmless one too: Embree's packet traversal reads them.
     shadowValid.v[j] = shadows[j].cast ? -1 : 0;
-    setShadowLane(shadowPacket, j, shadows[j].o, shadows[j].cast ? shadows[j].d : Vec3d::UnitZ(), shadows[j].cast ? shadows[j].tmax : 0.0);
+    setPacketLane(shadowPacket, j, embreeRay(shadows[j].cast ? shadows[j] : harmless));
     shadowCount += shadows[j].cast;
   }
   rays += shadowCount;
@@ -370,9 +378,8 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
   const TraceContext c{es, lights, tex, st};
   const Mat3d rot = scene.camera.worldFromCam.linear();
   const Vec3d org = scene.camera.worldFromCam.translation();
-  const int minSamples = st.adaptiveMinSamples > 0 ? st.adaptiveMinSamples : std::max(4, static_cast<int>(std::lround(std::sqrt(double(st.spp)))));
   // Sampling runs in rounds that end at the adaptive checkpoints (one round without them).
-  std::vector<int> roundEnds = st.noiseThreshold > 0 ? adaptiveCheckpoints(st.spp, minSamples) : std::vector<int>{};
+  std::vector<int> roundEnds = st.noiseThreshold > 0 ? adaptiveCheckpoints(st.spp, st.adaptiveMinSamples) : std::vector<int>{};
   roundEnds.push_back(st.spp);
   // Per pixel: the sum of its samples, of its even-numbered ones (adaptive sampling only) and
   // how many it took.

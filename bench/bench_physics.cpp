@@ -1,6 +1,7 @@
-// Bin physics: settle 30, 300 and 1000 parts; wall and simulated seconds, steps/s, penetration,
-// removed parts; and, in the same run, the time to render one 640x480 image of each pile.
-// Usage: bench_physics PART.ply [--seeds K]
+// Bin physics: settle 30, 300 and 1000 parts; decomposition time and coverage, wall and
+// simulated seconds, steps/s, render-mesh penetration (max and p99 over close pairs), removed
+// parts; and, in the same run, the time to render one 640x480 image of each pile.
+// Usage: bench_physics PART.ply [--seeds K] [--no-render] [--counts 1|2|3] [--max-excess MM] [--max-vertices N]
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -32,42 +33,58 @@ int main(int argc, char** argv) {
     return 2;
   }
   int seeds = 3;
-  if (std::getenv("BENCH_DEBUG")) spdlog::set_level(spdlog::level::debug);
-  for (int i = 2; i + 1 < argc; i += 2)
-    if (std::string(argv[i]) == "--seeds") seeds = std::atoi(argv[i + 1]);
+  bool renderToo = true;
+  DecompositionParams params;
+  int counts = 3;  // 30, 300, 1000: how many of them
+  spdlog::set_level(std::getenv("BENCH_DEBUG") ? spdlog::level::debug : spdlog::level::warn);
+  for (int i = 2; i < argc; ++i) {
+    if (std::string(argv[i]) == "--seeds" && i + 1 < argc) seeds = std::atoi(argv[++i]);
+    if (std::string(argv[i]) == "--no-render") renderToo = false;
+    if (std::string(argv[i]) == "--max-excess" && i + 1 < argc) params.patches.maxExcess = std::atof(argv[++i]);
+    if (std::string(argv[i]) == "--max-vertices" && i + 1 < argc) params.patches.maxHullVertices = std::atoi(argv[++i]);
+    if (std::string(argv[i]) == "--counts" && i + 1 < argc) counts = std::atoi(argv[++i]);
+  }
   PartConfig part;
   part.model = std::make_shared<const Model>(loadModel(argv[1], {}));
   PartPhysics phys;
   const auto t0 = std::chrono::steady_clock::now();
-  phys.geometry = buildCollisionGeometry(*part.model, CollisionMethod::Auto, {}, {});
-  const double decompSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("part %s: %zu triangles, collision %s with %zu pieces (computed in %.3f s, cached on disk in normal runs)\n", argv[1],
-              part.model->triangleCount(), phys.geometry.method.c_str(), phys.geometry.pieces.size(), decompSeconds);
-  std::printf("%6s %8s %10s %10s %8s %9s %10s %9s %9s %9s %s\n", "parts", "bin_mm", "wall_s", "sim_s", "steps", "steps/s", "pen_pp_mm",
-              "pen_bin", "removed", "render_s", "physics/render");
+  phys.surface = makePartSurface(*part.model);
+  const double surfaceSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  phys.geometry = buildCollisionGeometry(*part.model, *phys.surface, CollisionMethod::Auto, params, {});
+  const CollisionGeometry& g = phys.geometry;
+  std::printf("part %s: %zu triangles, mesh/hull volume %.2f, collision %s with %zu pieces in %.3f s (+ %.3f s surface BVH and %zu samples; "
+              "cached on disk in normal runs); surface outside the pieces: %.4f %% beyond %.1f mm, worst %.4f mm\n",
+              argv[1], part.model->triangleCount(), g.meshVolume / g.hullVolume, g.method.c_str(), g.pieces.size(), g.seconds, surfaceSeconds,
+              phys.surface->samples.size(), 100.0 * g.coverage.outsideShare(), g.coverage.tolerance, g.coverage.worst);
+  std::printf("%6s %8s %10s %8s %10s %8s %9s %10s %10s %9s %9s %9s %s\n", "parts", "bin_mm", "wall_s", "check_s", "sim_s", "steps", "steps/s", "pen_max_mm",
+              "pen_p99_mm", "pen_bin", "removed", "render_s", "physics/render");
   struct Case { int n; Vec3d bin; };
-  for (const Case& c : {Case{30, {200, 150, 80}}, Case{300, {400, 300, 120}}, Case{1000, {400, 300, 200}}}) {
+  const std::vector<Case> cases{Case{30, {200, 150, 80}}, Case{300, {400, 300, 120}}, Case{1000, {400, 300, 200}}};
+  for (const Case& c : std::vector<Case>(cases.begin(), cases.begin() + std::clamp(counts, 1, 3))) {
     BinSpec bin;
     bin.innerSize = c.bin;
-    std::vector<double> wall, simT, steps, penPP, penBin, removed, render;
+    std::vector<double> wall, check, simT, steps, penPP, penP99, penBin, removed, render;
     for (int s = 0; s < seeds; ++s) {
       DropSpec spec;
       spec.count = c.n;
       spec.seed = 1000 + s;
       const DropResult r = dropParts(phys, bin, spec);
       wall.push_back(r.wallSeconds);
+      check.push_back(r.checkSeconds);
       simT.push_back(r.simulatedSeconds);
       steps.push_back(double(r.steps));
       penPP.push_back(r.maxPenetrationParts);
+      penP99.push_back(r.p99PenetrationParts);
       penBin.push_back(r.maxPenetrationBin);
       removed.push_back(double(r.removed.size()));
-      if (s == 0) render.push_back(timePileRender(part, bin, r.worldFromModel));  // one image per size: it is the slow part
+      if (s == 0 && renderToo) render.push_back(timePileRender(part, bin, r.worldFromModel));  // one image per size: it is the slow part
     }
-    const double w = median(wall), rs = median(render);
-    std::printf("%6d %8.0f %10.3f %10.2f %8.0f %9.0f %10.3f %9.3f %9.0f %9.3f %.2f\n", c.n, c.bin.x(), w, median(simT), median(steps),
-                median(steps) / w, *std::max_element(penPP.begin(), penPP.end()), *std::max_element(penBin.begin(), penBin.end()),
-                *std::max_element(removed.begin(), removed.end()), rs, w / rs);
+    const double w = median(wall), rs = renderToo ? median(render) : 0.0;
+    std::printf("%6d %8.0f %10.3f %8.3f %10.2f %8.0f %9.0f %10.3f %10.3f %9.3f %9.0f %9.3f %.2f\n", c.n, c.bin.x(), w, median(check), median(simT), median(steps),
+                median(steps) / w, *std::max_element(penPP.begin(), penPP.end()), *std::max_element(penP99.begin(), penP99.end()),
+                *std::max_element(penBin.begin(), penBin.end()), *std::max_element(removed.begin(), removed.end()), rs, rs > 0 ? w / rs : 0.0);
   }
-  std::printf("(physics: medians over %d seeds; penetration and removed: worst seed; render: first seed, %s)\n", seeds, pileRenderDescription());
+  std::printf("(physics: medians over %d seeds, wall includes the render-mesh check; penetration and removed: worst seed; render: first seed, %s)\n",
+              seeds, pileRenderDescription());
   return 0;
 }

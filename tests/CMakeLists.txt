@@ -1,10 +1,25 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Hard test parts (industrial shapes), made by the script at build time: nothing binary in git.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(HARD_PARTS pegs l_bracket t_bracket cup fin ring blind_hole boss)
+set(HARD_PART_DIR ${CMAKE_CURRENT_BINARY_DIR}/parts)
+set(HARD_PART_FILES)
+foreach(part ${HARD_PARTS})
+  add_custom_command(OUTPUT ${HARD_PART_DIR}/${part}.ply
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${HARD_PART_DIR}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/make_parts.py ${part} ${HARD_PART_DIR}/${part}.ply --binary
+    DEPENDS ${CMAKE_SOURCE_DIR}/scripts/make_parts.py VERBATIM)
+  list(APPEND HARD_PART_FILES ${HARD_PART_DIR}/${part}.ply)
+endforeach()
+add_custom_target(hard_parts ALL DEPENDS ${HARD_PART_FILES})
+
 file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
 add_executable(binsynth_tests ${UNIT_SOURCES})
+add_dependencies(binsynth_tests hard_parts)
 target_link_libraries(binsynth_tests PRIVATE binsynth_core GTest::gtest GTest::gtest_main)
-target_compile_definitions(binsynth_tests PRIVATE BINSYNTH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(binsynth_tests PRIVATE BINSYNTH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}" BINSYNTH_TEST_PARTS="${HARD_PART_DIR}")
 gtest_discover_tests(binsynth_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # CLI integration tests: shell scripts that run the real binary on real files.

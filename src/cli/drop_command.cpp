@@ -13,6 +13,7 @@
 #include "core/atomic_file.h"
 #include "core/rng.h"
 #include "dataset/render_output.h"
+#include "jobs/part_physics.h"
 #include "jobs/pile_scene.h"
 #include "render/embree_scene.h"
 #include "render/ground_truth.h"
@@ -66,20 +67,14 @@ Command addDropCommand(CLI::App& app, const GlobalOptions& global) {
       if (auto c = r->optional("camera")) camera = parseCamera(*c);
     }
 
-    PartPhysics phys;
     const fs::path cache = args->noCache ? fs::path() : (args->cache.empty() ? defaultCacheDir() : fs::path(args->cache));
-    phys.geometry = part.collisionMesh ? collisionFromComponents(*part.collisionMesh)
-                                       : buildCollisionGeometry(*part.model, part.collision, dec, cache);
-    phys.friction = part.friction;
-    phys.restitution = part.restitution;
-    phys.density = part.density;
-    spdlog::info("collision: {} with {} convex pieces{} (mesh volume {:.0f} mm^3, hull {:.0f} mm^3)", phys.geometry.method,
-                 phys.geometry.pieces.size(), phys.geometry.fromCache ? " (cached)" : "", phys.geometry.meshVolume, phys.geometry.hullVolume);
+    const PartPhysics phys = makePartPhysics(part, dec, cache);
     const DropResult res = dropParts(phys, bin, spec);
     spdlog::info("dropped {} parts in {} waves: {} kept, {} removed, {:.2f} s simulated in {} steps, {:.2f} s wall, settled: {}",
                  spec.count, res.waves, res.worldFromModel.size(), res.removed.size(), res.simulatedSeconds, res.steps, res.wallSeconds,
                  res.settled ? "yes" : "no");
-    spdlog::info("max penetration: part-part {:.3f} mm, part-bin {:.3f} mm", res.maxPenetrationParts, res.maxPenetrationBin);
+    spdlog::info("render-mesh penetration: part-part max {:.3f} mm (p99 {:.3f} mm), part-bin max {:.3f} mm; pile top {:.1f} mm",
+                 res.maxPenetrationParts, res.p99PenetrationParts, res.maxPenetrationBin, res.pileTop);
     for (const auto& r : res.removed) spdlog::warn("removed part {}: {}", r.spawnIndex, r.reason);
 
     ensureDirectory(args->out);
@@ -107,7 +102,9 @@ Command addDropCommand(CLI::App& app, const GlobalOptions& global) {
     j["stats"] = {{"waves", res.waves}, {"steps", res.steps}, {"simulated_seconds", res.simulatedSeconds},
                   {"settled", res.settled},  // no wall time here: the file must be byte-identical run to run
                   {"max_penetration_part_part_mm", res.maxPenetrationParts}, {"max_penetration_part_bin_mm", res.maxPenetrationBin},
-                  {"collision_method", phys.geometry.method}, {"collision_pieces", phys.geometry.pieces.size()}};
+                  {"p99_penetration_part_part_mm", res.p99PenetrationParts}, {"pile_top_mm", res.pileTop},
+                  {"collision_method", phys.geometry.method}, {"collision_pieces", phys.geometry.pieces.size()},
+                  {"collision_coverage_worst_mm", phys.geometry.coverage.worst}, {"warnings", res.warnings}};
     if (!args->noRender) {
       const Scene scene = buildPileScene(part, bin, res.worldFromModel, mats, camera);
       EmbreeDevice device;

@@ -63,7 +63,8 @@ BinSpec parseBinSpec(const YamlNode& node, std::string* material) {
 
 void parseDropSettings(const YamlNode* drop, const YamlNode* simulation, DropSpec& spec) {
   if (drop) {
-    drop->allowOnly({"gap_mm", "wave_size"}, " for drop");
+    drop->allowOnly({"gap_mm", "wave_size", "strict"}, " for drop");
+    if (auto v = drop->optional("strict")) spec.strict = v->asBool();
     if (auto v = drop->optional("gap_mm")) spec.dropGap = nonNegative(*v);
     if (auto v = drop->optional("wave_size")) {
       spec.waveSize = static_cast<int>(v->asInt());
@@ -110,15 +111,25 @@ void parseDropSettings(const YamlNode* drop, const YamlNode* simulation, DropSpe
 DecompositionParams parseDecomposition(const YamlNode* node) {
   DecompositionParams d;
   if (!node) return d;
-  node->allowOnly({"concavity", "max_pieces", "max_vertices_per_hull"}, " for decomposition");
-  if (auto v = node->optional("concavity")) d.concavity = positive(*v);
-  if (auto v = node->optional("max_pieces")) {
-    d.maxPieces = static_cast<int>(v->asInt());
-    if (d.maxPieces < 1) v->fail("max_pieces must be >= 1");
+  node->allowOnly({"max_excess_mm", "max_depth_mm", "max_normal_angle_deg", "max_vertices_per_hull", "coverage_tolerance_mm"},
+                  " for decomposition (HACD's concavity and max_pieces are gone: pieces now enclose the mesh, see docs/physics.md)");
+  if (auto v = node->optional("max_excess_mm")) {
+    d.patches.maxExcess = positive(*v);
+    if (d.patches.maxExcess < 0.05 || d.patches.maxExcess > 5) v->fail("max_excess_mm must be in [0.05, 5]");
+  }
+  if (auto v = node->optional("max_depth_mm")) d.patches.maxDepth = positive(*v);
+  if (auto v = node->optional("max_normal_angle_deg")) {
+    d.patches.maxNormalAngleDeg = positive(*v);
+    if (d.patches.maxNormalAngleDeg > 85) v->fail("max_normal_angle_deg must be in (0, 85]");
   }
   if (auto v = node->optional("max_vertices_per_hull")) {
-    d.maxVerticesPerHull = static_cast<int>(v->asInt());
-    if (d.maxVerticesPerHull < 8) v->fail("max_vertices_per_hull must be >= 8");
+    const int64_t n = v->asInt();
+    if (n < 8 || n > 4096) v->fail("max_vertices_per_hull must be in [8, 4096]");
+    d.maxVerticesPerHull = d.patches.maxHullVertices = static_cast<int>(n);
+  }
+  if (auto v = node->optional("coverage_tolerance_mm")) {
+    d.coverageTolerance = positive(*v);
+    if (d.coverageTolerance > 0.5) v->fail("coverage_tolerance_mm above 0.5 lets render meshes overlap visibly");
   }
   return d;
 }

@@ -31,7 +31,8 @@ std::vector<Distractor> drawDistractors(Rng& rng, const DistractorConfig& c, con
       d.model = c.meshes[pick - c.shapes.size()];
     }
     // A convex hull is plenty for clutter (no decomposition, no cache entry per random shape).
-    d.physics.geometry = buildCollisionGeometry(*d.model, CollisionMethod::Hull, DecompositionParams{}, {});
+    d.physics.surface = makePartSurface(*d.model);
+    d.physics.geometry = buildCollisionGeometry(*d.model, *d.physics.surface, CollisionMethod::Hull, DecompositionParams{}, {});
     d.physics.density = rng.uniform(0.3, 2.5);
     d.material = jitterMaterial(rng, presets.at(static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(presets.size()) - 1))), 0.08, 0.15);
     out.push_back(std::move(d));

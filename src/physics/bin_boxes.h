@@ -2,7 +2,7 @@
 // The static bin as five boxes (floor and four walls), mm, floor top at z = 0.
 #include <vector>
 
-#include "physics/bin_drop.h"
+#include "physics/bin_spec.h"
 
 namespace binsynth {
 

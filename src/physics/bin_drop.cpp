@@ -10,12 +10,13 @@
 #include <cstdlib>
 #include <cmath>
 #include <memory>
+#include <map>
 #include <set>
 
 #include "core/error.h"
 #include "core/rng.h"
 #include "physics/bin_boxes.h"
-#include "physics/penetration.h"
+#include "physics/mesh_penetration.h"
 
 namespace binsynth {
 
@@ -37,14 +38,21 @@ struct PartBody {
 };
 
 PartBody principalFrame(const CollisionGeometry& g, double density) {
-  double volume = 0;
-  Vec3d com = Vec3d::Zero();
-  Mat3d second = Mat3d::Zero();  // integral of x x^T dV, mm^5
-  for (const auto& piece : g.pieces) {
-    const HullMass m = hullMassProperties(piece.points);
-    volume += m.volume;
-    com += m.volume * m.centroid;
-    second += m.secondMoment;
+  // The solid of the render mesh when it is closed; else the union of the pieces (hull, user
+  // collision mesh), as if they did not overlap.
+  double volume = g.mass.volume;
+  Vec3d com = g.mass.centroid * g.mass.volume;
+  Mat3d second = g.mass.secondMoment;  // integral of x x^T dV, mm^5
+  if (!(volume > 0)) {
+    volume = 0;
+    com.setZero();
+    second.setZero();
+    for (const auto& piece : g.pieces) {
+      const HullMass m = hullMassProperties(piece.points);
+      volume += m.volume;
+      com += m.volume * m.centroid;
+      second += m.secondMoment;
+    }
   }
   PartBody pb;
   com /= volume;
@@ -104,15 +112,85 @@ struct World {
   }
 };
 
+double solidVolume(const CollisionGeometry& g) {
+  if (g.mass.volume > 0) return g.mass.volume;
+  double v = 0;
+  for (const auto& p : g.pieces) v += p.volume;
+  return v;
+}
+
+// The room a part takes in a loose pile: its convex hull (a cup's cavity is not free room).
+double pileVolume(const CollisionGeometry& g) { return g.hullVolume > 0 ? g.hullVolume : solidVolume(g); }
+
 }  // namespace
 
 int binCapacity(const PartPhysics& part, const BinSpec& bin) {
-  double v = 0;
-  for (const auto& p : part.geometry.pieces) v += p.volume;
+  const double v = pileVolume(part.geometry);
   return v > 0 ? static_cast<int>(0.35 * bin.innerSize.prod() / v) : 0;
 }
 
+std::string removalSummary(const std::vector<RemovedPart>& removed) {
+  std::map<std::string, int> byReason;
+  for (const auto& r : removed) ++byReason[r.reason];
+  std::string out;
+  for (const auto& [reason, n] : byReason) out += (out.empty() ? "" : ", ") + fmt::format("{} {}", n, reason);
+  return out;
+}
+
 DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec& spec) { return dropMixed({{part, spec.count}}, bin, spec); }
+
+// Interpenetration of the render meshes beyond the limit (measured on the posed meshes, not the
+// collision pieces) is never written: a part too deep in the bin is removed, and of an
+// overlapping pair the later-spawned part. The report is then that of the parts kept.
+static void removeInterpenetrating(const std::vector<DropKind>& kinds, const BinSpec& bin, double limit, DropResult& result) {
+  auto surfaces = [&]() {
+    std::vector<const PartSurface*> s;
+    for (int k : result.kind) s.push_back(kinds[k].physics.surface.get());
+    return s;
+  };
+  const MeshPenetrationReport first = measureMeshPenetration(surfaces(), result.worldFromModel, bin, limit);
+  std::vector<std::string> why(result.worldFromModel.size());
+  for (size_t i = 0; i < first.partBin.size(); ++i)
+    if (first.partBin[i] > limit) why[i] = fmt::format("into the bin (over {:.2f} mm)", limit);
+  for (const auto& [i, j, d] : first.overlaps)
+    if (why[i].empty() && why[j].empty()) why[j] = fmt::format("interpenetrating (over {:.2f} mm)", limit);
+  DropResult kept = result;
+  kept.worldFromModel.clear();
+  kept.spawnIndex.clear();
+  kept.kind.clear();
+  for (size_t i = 0; i < why.size(); ++i) {
+    if (!why[i].empty()) {
+      kept.removed.push_back({result.spawnIndex[i], why[i]});
+      continue;
+    }
+    kept.worldFromModel.push_back(result.worldFromModel[i]);
+    kept.spawnIndex.push_back(result.spawnIndex[i]);
+    kept.kind.push_back(result.kind[i]);
+  }
+  const bool removedAny = kept.removed.size() > result.removed.size();
+  result = std::move(kept);
+  const MeshPenetrationReport pen = removedAny ? measureMeshPenetration(surfaces(), result.worldFromModel, bin, limit) : first;
+  result.maxPenetrationParts = pen.maxPartPart;
+  result.maxPenetrationBin = pen.maxPartBin;
+  result.p99PenetrationParts = pen.p99PartPart;
+}
+
+// An honest pile: the top of the kept render meshes against the rim, and the count placed
+// against the count asked. Warnings, or an error when the drop is strict.
+static void judgePile(const std::vector<DropKind>& kinds, const BinSpec& bin, const DropSpec& spec, int asked, DropResult& result) {
+  result.asked = asked;
+  result.pileTop = 0;
+  for (size_t i = 0; i < result.worldFromModel.size(); ++i)
+    for (const Vec3f& v : kinds[result.kind[i]].physics.surface->query.mesh().positions)
+      result.pileTop = std::max(result.pileTop, (result.worldFromModel[i] * v.cast<double>()).z());
+  if (result.pileTop > bin.innerSize.z())
+    result.warnings.push_back(fmt::format("the settled pile rises to {:.1f} mm, above the bin rim at {:.1f} mm", result.pileTop, bin.innerSize.z()));
+  const int placed = static_cast<int>(result.worldFromModel.size());
+  if (placed < asked)
+    result.warnings.push_back(fmt::format("{} of {} bodies placed ({} removed: {})", placed, asked, asked - placed, removalSummary(result.removed)));
+  for (const std::string& w : result.warnings) spdlog::warn("drop: {}", w);
+  if (spec.strict && !result.warnings.empty()) throw InputError("strict drop: " + result.warnings.front());
+}
 
 DropResult dropMixed(const std::vector<DropKind>& kinds, const BinSpec& bin, const DropSpec& spec) {
   const auto wall0 = std::chrono::steady_clock::now();
@@ -125,7 +203,8 @@ DropResult dropMixed(const std::vector<DropKind>& kinds, const BinSpec& bin, con
     if (k.physics.geometry.pieces.empty()) throw InputError("the part has no collision geometry");
     bodiesOf.push_back(principalFrame(k.physics.geometry, k.physics.density));
     maxRadius = std::max(maxRadius, bodiesOf.back().radius);
-    for (const auto& p : k.physics.geometry.pieces) volume += k.count * p.volume;
+    if (!k.physics.surface) throw std::logic_error("dropMixed: a kind without its render surface");
+    volume += k.count * pileVolume(k.physics.geometry);
     total += k.count;
   }
   const double cell = 2 * maxRadius + 1.0;  // spawn spacing: bounding spheres never overlap
@@ -307,6 +386,8 @@ DropResult dropMixed(const std::vector<DropKind>& kinds, const BinSpec& bin, con
       w.world.addRigidBody(b);
       frozen[i] = true;
     }
+    spdlog::debug("drop: wave {}: {} of {} bodies static, {} kept dynamic by a deep contact", result.waves, std::count(frozen.begin(), frozen.end(), true),
+                  parts.size(), deepContact.size());
   };
 
   int spawned = 0;
@@ -375,36 +456,10 @@ DropResult dropMixed(const std::vector<DropKind>& kinds, const BinSpec& bin, con
     result.spawnIndex.push_back(i);
     result.kind.push_back(partKind[i]);
   }
-  // Interpenetration beyond the limit (measured independently of the solver) is never written:
-  // the offending part (the later-spawned one of a pair) is removed and reported.
-  {
-    std::vector<const CollisionGeometry*> geometryOf;
-    for (int k : result.kind) geometryOf.push_back(&kinds[k].physics.geometry);
-    const PenetrationReport first = measurePenetration(geometryOf, result.worldFromModel, bin, sim.maxPenetration);
-    std::vector<bool> drop(result.worldFromModel.size(), false);
-    for (size_t i = 0; i < first.partBin.size(); ++i) drop[i] = first.partBin[i] > sim.maxPenetration;
-    for (const auto& [i, j, d] : first.overlaps)
-      if (!drop[i] && !drop[j]) drop[j] = true;
-    std::vector<Rigid3d> keptPoses;
-    std::vector<int> keptIndex, keptKind;
-    for (size_t i = 0; i < drop.size(); ++i) {
-      if (drop[i]) {
-        result.removed.push_back({result.spawnIndex[i], fmt::format("interpenetrating (over {:.2f} mm)", sim.maxPenetration)});
-        continue;
-      }
-      keptPoses.push_back(result.worldFromModel[i]);
-      keptIndex.push_back(result.spawnIndex[i]);
-      keptKind.push_back(result.kind[i]);
-    }
-    result.worldFromModel.swap(keptPoses);
-    result.spawnIndex.swap(keptIndex);
-    result.kind.swap(keptKind);
-  }
-  std::vector<const CollisionGeometry*> geometryOf;
-  for (int k : result.kind) geometryOf.push_back(&kinds[k].physics.geometry);
-  const PenetrationReport pen = measurePenetration(geometryOf, result.worldFromModel, bin, sim.maxPenetration);
-  result.maxPenetrationParts = pen.maxPartPart;
-  result.maxPenetrationBin = pen.maxPartBin;
+  const auto check0 = std::chrono::steady_clock::now();
+  removeInterpenetrating(kinds, bin, sim.maxPenetration, result);
+  result.checkSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - check0).count();
+  judgePile(kinds, bin, spec, total, result);
   result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;
 }

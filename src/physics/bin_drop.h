@@ -12,22 +12,15 @@
 
 #include "core/math.h"
 #include "assets/triangle_mesh.h"
+#include "physics/bin_spec.h"
 #include "physics/collision_geometry.h"
+#include "physics/part_surface.h"
 
 namespace binsynth {
 
-struct BinSpec {
-  Vec3d innerSize{300, 200, 100};  // mm; floor top at z = 0, centred on the origin
-  double wall = 8;                 // mm
-  // Optional user bin (a static triangle mesh, mm, floor top at z = 0). innerSize still gives
-  // the spawn area and the "inside the bin" test.
-  std::shared_ptr<const Model> mesh;
-  double friction = 0.6;
-  double restitution = 0.05;
-};
-
 struct PartPhysics {
   CollisionGeometry geometry;
+  std::shared_ptr<const PartSurface> surface;  // the render mesh: what the penetration check measures
   double friction = 0.5;
   double restitution = 0.05;
   double density = 1.05;  // g/cm^3 (ABS)
@@ -47,7 +40,7 @@ struct SimulationParams {
   double linearDamping = 0.6;      // fraction of velocity lost per second (Bullet damping)
   double angularDamping = 0.8;
   double maxSpeed = 1500.0;        // mm/s cap: no part can be ejected at tunnelling speed
-  double maxPenetration = 0.5;     // mm: parts overlapping more than this are removed and reported
+  double maxPenetration = 0.5;     // mm: parts whose render meshes overlap more than this are removed and reported
   FreezeMode freeze = FreezeMode::Settled;  // what becomes static before each new wave (see bin_drop.cpp)
 };
 
@@ -56,6 +49,7 @@ struct DropSpec {
   int waveSize = 0;           // 0 = one layer of the spawn grid
   double dropGap = 4.0;       // mm between the pile top (or floor) and the lowest spawned part
   uint64_t seed = 1;          // stream for spawn positions and orientations
+  bool strict = false;        // a pile above the rim, or fewer parts than asked, is an error (else a warning)
   SimulationParams sim;
 };
 
@@ -74,8 +68,13 @@ struct DropResult {
   int64_t steps = 0;
   double simulatedSeconds = 0;
   double wallSeconds = 0;
-  double maxPenetrationParts = 0;       // mm, measured independently (GJK/EPA), see penetration.h
+  double checkSeconds = 0;              // of wallSeconds, the render-mesh penetration check
+  double maxPenetrationParts = 0;       // mm, on the posed render meshes (mesh_penetration.h)
   double maxPenetrationBin = 0;         // mm
+  double p99PenetrationParts = 0;       // mm, over close pairs
+  double pileTop = 0;                   // mm above the floor, highest render-mesh point of a kept part
+  int asked = 0;                        // bodies asked for (all kinds)
+  std::vector<std::string> warnings;    // pile above the rim, fewer placed than asked
 };
 
 // Throws InputError for impossible requests (part larger than the bin, more parts than fit).
@@ -89,6 +88,9 @@ struct DropKind {
   int count = 0;
 };
 DropResult dropMixed(const std::vector<DropKind>& kinds, const BinSpec& bin, const DropSpec& spec);
+
+// Names removal reasons with their counts: "9 interpenetrating (over 0.50 mm), 4 outside the bin".
+std::string removalSummary(const std::vector<RemovedPart>& removed);
 
 // Upper estimate of how many parts fit in the bin (random loose packing, 35% of the volume).
 int binCapacity(const PartPhysics& part, const BinSpec& bin);

@@ -1,9 +1,10 @@
 #include "physics/collision_geometry.h"
 
-#include <HACD/hacdHACD.h>
 #include <LinearMath/btConvexHullComputer.h>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+
+#include <chrono>
 
 #include <cstring>
 #include <fstream>
@@ -13,19 +14,10 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "physics/part_surface.h"
 
 namespace binsynth {
 namespace fs = std::filesystem;
-
-static TriangleMesh mergedMesh(const Model& model) {
-  TriangleMesh all;
-  for (const auto& part : model.parts) {
-    const uint32_t base = static_cast<uint32_t>(all.positions.size());
-    all.positions.insert(all.positions.end(), part.mesh.positions.begin(), part.mesh.positions.end());
-    for (const auto& t : part.mesh.triangles) all.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
-  }
-  return all;
-}
 
 TriangleMesh weldVertices(const TriangleMesh& mesh) {
   TriangleMesh out;
@@ -51,6 +43,21 @@ double meshVolume(const TriangleMesh& mesh) {
     v += a.dot(b.cross(c)) / 6.0;
   }
   return v;
+}
+
+HullMass meshMassProperties(const TriangleMesh& mesh) {
+  HullMass m;
+  for (const auto& t : mesh.triangles) {
+    const Vec3d a = mesh.positions[t[0]].cast<double>(), b = mesh.positions[t[1]].cast<double>(), c = mesh.positions[t[2]].cast<double>();
+    // Signed tetrahedron (origin, a, b, c); the signs add up to the enclosed solid.
+    const double v = a.dot(b.cross(c)) / 6.0;
+    const Vec3d sum = a + b + c;
+    m.volume += v;
+    m.centroid += v * sum / 4.0;
+    m.secondMoment += v / 20.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + sum * sum.transpose());
+  }
+  if (m.volume > 0) m.centroid /= m.volume;
+  return m;
 }
 
 // Hull of points; calls tet(c0, a, b, c) for a fan of tetrahedra from the vertex centroid c0
@@ -144,7 +151,8 @@ static uint64_t fnv(const void* data, size_t n, uint64_t h = 0xcbf29ce484222325u
 static std::string cacheKey(const TriangleMesh& mesh, const DecompositionParams& p) {
   uint64_t h = fnv(mesh.positions.data(), mesh.positions.size() * sizeof(Vec3f));
   h = fnv(mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]), h);
-  const std::string params = fmt::format("v1|{}|{}|{}", p.concavity, p.maxPieces, p.maxVerticesPerHull);
+  const PatchParams& q = p.patches;
+  const std::string params = fmt::format("patches-v1|{}|{}|{}|{}", q.maxExcess, q.maxDepth, q.maxNormalAngleDeg, q.maxHullVertices);
   h = fnv(params.data(), params.size(), h);
   return fmt::format("{:016x}", h);
 }
@@ -179,52 +187,58 @@ static void writeCache(const fs::path& file, const std::vector<ConvexPiece>& pie
   writeTextFileAtomically(file, out.str());
 }
 
-static std::vector<ConvexPiece> decomposeHacd(const TriangleMesh& welded, const DecompositionParams& params) {
-  std::vector<HACD::Vec3<HACD::Real>> pts;
-  std::vector<HACD::Vec3<long>> tris;
-  for (const auto& v : welded.positions) pts.emplace_back(v.x(), v.y(), v.z());
-  for (const auto& t : welded.triangles) tris.emplace_back(long(t[0]), long(t[1]), long(t[2]));
-  HACD::HACD hacd;
-  hacd.SetPoints(pts.data());
-  hacd.SetNPoints(pts.size());
-  hacd.SetTriangles(tris.data());
-  hacd.SetNTriangles(tris.size());
-  hacd.SetCompacityWeight(0.1);
-  hacd.SetVolumeWeight(0.0);
-  hacd.SetNClusters(1);
-  hacd.SetNVerticesPerCH(static_cast<size_t>(params.maxVerticesPerHull));
-  hacd.SetConcavity(params.concavity);
-  hacd.SetAddExtraDistPoints(false);
-  hacd.SetAddNeighboursDistPoints(false);
-  hacd.SetAddFacesPoints(false);
-  if (!hacd.Compute()) throw std::runtime_error("HACD convex decomposition failed");
-  std::vector<ConvexPiece> pieces;
-  for (size_t c = 0; c < hacd.GetNClusters(); ++c) {
-    std::vector<HACD::Vec3<HACD::Real>> cp(hacd.GetNPointsCH(c));
-    std::vector<HACD::Vec3<long>> ct(hacd.GetNTrianglesCH(c));
-    hacd.GetCH(c, cp.data(), ct.data());
-    std::vector<Vec3d> p;
-    for (const auto& v : cp) p.emplace_back(v.X(), v.Y(), v.Z());
-    try {
-      pieces.push_back(simplifyHull(convexHullOf(p), params.maxVerticesPerHull));
-    } catch (const std::runtime_error&) {
-      // A flat cluster adds no volume; its neighbours cover it.
-    }
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The fewest hull points (from maxVertices up, doubling) whose hull still encloses the surface.
+std::vector<ConvexPiece> enclosingHull(const ConvexPiece& hull, const PartSurface& surface, const DecompositionParams& params, Coverage& cov) {
+  for (int n = params.maxVerticesPerHull;; n *= 2) {
+    std::vector<ConvexPiece> pieces{simplifyHull(hull, n)};
+    cov = measureCoverage(pieces, surface.samples, params.coverageTolerance);
+    if (cov.ok() || n >= static_cast<int>(hull.points.size())) return pieces;
   }
-  // Most significant pieces first; drop the smallest beyond the limit (they are slivers).
-  std::stable_sort(pieces.begin(), pieces.end(), [](const ConvexPiece& a, const ConvexPiece& b) { return a.volume > b.volume; });
-  if (static_cast<int>(pieces.size()) > params.maxPieces) pieces.resize(params.maxPieces);
+}
+
+std::vector<ConvexPiece> decompose(const Model& model, const TriangleMesh& welded, const PartSurface& surface, const PatchParams& params) {
+  auto last = Clock::now();
+  PatchStats stats;
+  auto progress = [&](size_t done, size_t total, size_t pieces) {
+    if (std::chrono::duration<double>(Clock::now() - last).count() < 2.0) return;
+    last = Clock::now();
+    spdlog::info("{}: decomposing for collision, {} of {} triangles, {} pieces", model.source, done, total, pieces);
+  };
+  std::vector<ConvexPiece> pieces = patchDecomposition(welded, surface.query, params, &stats, progress);
+  spdlog::debug("{}: {} patches after {} splits, {} pieces after {} merges, largest excess {:.3f} mm", model.source, stats.patches, stats.splits,
+                pieces.size(), stats.merges, stats.worstExcess);
   return pieces;
 }
 
-CollisionGeometry buildCollisionGeometry(const Model& model, CollisionMethod method, const DecompositionParams& params,
+void requireCoverage(const std::string& source, const std::string& what, const Coverage& c) {
+  if (c.ok()) return;
+  throw InputError(fmt::format("{}: {} leave {:.2f} % of the render surface more than {} mm outside (worst {:.2f} mm); "
+                               "the drop would let render meshes interpenetrate",
+                               source, what, 100.0 * c.outsideShare(), c.tolerance, c.worst));
+}
+
+void logGeometry(const Model& model, const CollisionGeometry& g) {
+  spdlog::info("{}: {} collision piece(s) ({}{}) in {:.2f} s; surface outside the pieces: {:.3f} % beyond {} mm, worst {:.3f} mm", model.source,
+               g.pieces.size(), g.method, g.fromCache ? ", cached" : "", g.seconds, 100.0 * g.coverage.outsideShare(), g.coverage.tolerance,
+               g.coverage.worst);
+}
+
+}  // namespace
+
+CollisionGeometry buildCollisionGeometry(const Model& model, const PartSurface& surface, CollisionMethod method, const DecompositionParams& params,
                                          const fs::path& cacheDir) {
-  const TriangleMesh welded = weldVertices(mergedMesh(model));
+  const auto t0 = Clock::now();
+  const TriangleMesh& welded = surface.query.mesh();
   CollisionGeometry g;
   g.meshVolume = meshVolume(welded);
   if (!(g.meshVolume > 0))
     throw InputError(model.source + ": the mesh is not closed or faces inwards (volume " + fmt::format("{:.4g}", g.meshVolume) +
                      " mm^3); physics needs a closed, outward-facing surface or a collision mesh ('collision_mesh')");
+  g.mass = meshMassProperties(welded);
   ConvexPiece hull;
   try {
     hull = convexHullOf(allPoints(welded));
@@ -232,33 +246,41 @@ CollisionGeometry buildCollisionGeometry(const Model& model, CollisionMethod met
     throw InputError(model.source + ": cannot build a convex hull for physics: " + e.what());
   }
   g.hullVolume = hull.volume;
-  const bool decompose = method == CollisionMethod::Decompose ||
-                         (method == CollisionMethod::Auto && g.meshVolume / g.hullVolume < params.autoConvexity);
-  if (!decompose) {
+  const bool decomposeIt = method == CollisionMethod::Decompose ||
+                           (method == CollisionMethod::Auto && g.meshVolume / g.hullVolume < params.autoConvexity);
+  if (!decomposeIt) {
     g.method = "hull";
-    g.pieces.push_back(simplifyHull(hull, params.maxVerticesPerHull));
-    return g;
-  }
-  g.method = "decomposition";
-  const fs::path cacheFile = cacheDir.empty() ? fs::path() : cacheDir / (cacheKey(welded, params) + ".hulls");
-  if (!cacheFile.empty() && readCache(cacheFile, g.pieces)) {
-    g.fromCache = true;
-    return g;
-  }
-  g.pieces = decomposeHacd(welded, params);
-  if (g.pieces.empty()) throw InputError(model.source + ": convex decomposition produced no pieces");
-  if (!cacheFile.empty()) {
-    try {
-      writeCache(cacheFile, g.pieces);
-    } catch (const std::exception& e) {
-      spdlog::warn("cannot cache the convex decomposition in {}: {}", cacheFile.string(), e.what());
+    g.pieces = enclosingHull(hull, surface, params, g.coverage);
+  } else {
+    g.method = "patches";
+    const fs::path cacheFile = cacheDir.empty() ? fs::path() : cacheDir / (cacheKey(welded, params) + ".hulls");
+    if (!cacheFile.empty() && readCache(cacheFile, g.pieces) && !g.pieces.empty()) {
+      g.coverage = measureCoverage(g.pieces, surface.samples, params.coverageTolerance);
+      g.fromCache = g.coverage.ok();
+      if (!g.fromCache) spdlog::warn("{}: cached collision pieces {} do not enclose the mesh: rebuilding", model.source, cacheFile.string());
+    }
+    if (!g.fromCache) {
+      g.pieces = decompose(model, welded, surface, params.patches);
+      if (g.pieces.empty()) throw InputError(model.source + ": the decomposition produced no pieces");
+      g.coverage = measureCoverage(g.pieces, surface.samples, params.coverageTolerance);
+      if (!cacheFile.empty() && g.coverage.ok()) {
+        try {
+          writeCache(cacheFile, g.pieces);
+        } catch (const std::exception& e) {
+          spdlog::warn("cannot cache the collision pieces in {}: {}", cacheFile.string(), e.what());
+        }
+      }
     }
   }
+  requireCoverage(model.source, "the collision pieces", g.coverage);
+  g.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  logGeometry(model, g);
   return g;
 }
 
-CollisionGeometry collisionFromComponents(const Model& collisionModel) {
-  const TriangleMesh welded = weldVertices(mergedMesh(collisionModel));
+CollisionGeometry collisionFromComponents(const Model& collisionModel, const Model& renderModel, const PartSurface& surface, double tolerance) {
+  const auto t0 = Clock::now();
+  const TriangleMesh welded = weldedSurface(collisionModel);
   // Union-find over triangle vertices: each connected component is one convex piece.
   std::vector<uint32_t> parent(welded.positions.size());
   std::iota(parent.begin(), parent.end(), 0u);
@@ -271,7 +293,9 @@ CollisionGeometry collisionFromComponents(const Model& collisionModel) {
   for (uint32_t i = 0; i < welded.positions.size(); ++i) comps[find(i)].push_back(welded.positions[i].cast<double>());
   CollisionGeometry g;
   g.method = "collision_mesh";
-  g.meshVolume = meshVolume(welded);
+  g.meshVolume = meshVolume(surface.query.mesh());
+  g.mass = meshMassProperties(surface.query.mesh());
+  if (!(g.mass.volume > 0)) g.mass = meshMassProperties(welded);  // an open render mesh: the collision mesh's solid
   for (const auto& [root, pts] : comps) {
     try {
       g.pieces.push_back(convexHullOf(pts));
@@ -279,6 +303,10 @@ CollisionGeometry collisionFromComponents(const Model& collisionModel) {
       throw InputError(collisionModel.source + ": a component of the collision mesh has no volume: " + e.what());
     }
   }
+  g.coverage = measureCoverage(g.pieces, surface.samples, tolerance);
+  requireCoverage(renderModel.source, "the pieces of " + collisionModel.source, g.coverage);
+  g.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  logGeometry(renderModel, g);
   return g;
 }
 

@@ -8,28 +8,19 @@
 #include "assets/primitives.h"
 #include "core/error.h"
 #include "physics/bin_drop.h"
-#include "physics/penetration.h"
+#include "physics/mesh_penetration.h"
+#include "test_physics_helpers.h"
 
 namespace binsynth {
 
 namespace {
-Model boxModel(const Vec3d& size) {
-  Model m;
-  m.source = "box";
-  m.parts.push_back({makeBox(size), -1});
-  return m;
-}
 
 const Model& channel() {
   static const Model m = loadModel(std::filesystem::path(BINSYNTH_TEST_DATA) / "../scenes/models/channel.ply", {});
   return m;
 }
 
-PartPhysics channelPhysics() {
-  PartPhysics p;
-  p.geometry = buildCollisionGeometry(channel(), CollisionMethod::Auto, {}, {});
-  return p;
-}
+PartPhysics channelPhysics() { return physicsOf(channel()); }
 
 void expectPlausible(const DropResult& r, const BinSpec& bin, int count) {
   EXPECT_EQ(static_cast<int>(r.worldFromModel.size()), count) << "removed: " << r.removed.size();
@@ -47,20 +38,23 @@ void expectPlausible(const DropResult& r, const BinSpec& bin, int count) {
 }
 }  // namespace
 
-TEST(Physics, NonConvexSamplePartIsDecomposed) {
+TEST(Physics, NonConvexSamplePartIsDecomposedIntoEnclosingPieces) {
   const PartPhysics p = channelPhysics();
-  EXPECT_EQ(p.geometry.method, "decomposition");
+  EXPECT_EQ(p.geometry.method, "patches");
   EXPECT_GE(p.geometry.pieces.size(), 2u);
-  double v = 0;
-  for (const auto& piece : p.geometry.pieces) v += piece.volume;
-  // The pieces cover the part without the hull's filled-in notch.
-  EXPECT_LT(v, p.geometry.hullVolume * 0.99);
-  EXPECT_GT(v, p.geometry.meshVolume * 0.98);
+  // Every render-surface sample lies inside a piece (the pieces hold their triangles).
+  EXPECT_TRUE(p.geometry.coverage.ok());
+  EXPECT_LT(p.geometry.coverage.worst, 0.05);  // Bullet's hull computer: points within ~0.02 mm of a face may fall out
+  EXPECT_EQ(p.geometry.coverage.samples, p.surface->samples.size());
+  // The notch stays free: a point in the middle of it is in no piece.
+  const Vec3d notch(0, 0, 4.5 - 2.5);
+  for (const auto& piece : p.geometry.pieces) EXPECT_GT(convexPolytope(piece.points).planeDistance(notch), 1.0);
+  // Mass from the render mesh itself.
+  EXPECT_NEAR(p.geometry.mass.volume, p.geometry.meshVolume, 1e-6 * p.geometry.meshVolume);
 }
 
 TEST(Physics, CubeComesToRestFlatAtHalfItsSize) {
-  PartPhysics p;
-  p.geometry = buildCollisionGeometry(boxModel({20, 20, 20}), CollisionMethod::Auto, {}, {});
+  const PartPhysics p = physicsOf(boxModel({20, 20, 20}));
   ASSERT_EQ(p.geometry.method, "hull");
   BinSpec bin;
   bin.innerSize = {100, 100, 60};
@@ -88,10 +82,14 @@ TEST(Physics, ThirtyAndThreeHundredPartsSettleInsideWithoutPenetration) {
     spec.seed = 11;
     const DropResult r = dropParts(p, bin, spec);
     expectPlausible(r, bin, count);
-    // Re-measured here from the poses alone.
-    const PenetrationReport rep = measurePenetration(p.geometry, r.worldFromModel, bin);
+    // Re-measured here from the poses alone, on the render meshes.
+    const MeshPenetrationReport rep = measureMeshPenetration(std::vector<const PartSurface*>(r.worldFromModel.size(), p.surface.get()),
+                                                             r.worldFromModel, bin);
     EXPECT_LE(rep.maxPartPart, 0.5);
-    EXPECT_GT(rep.pairsTested, count);
+    EXPECT_LE(rep.maxPartBin, 0.5);
+    if (count == 300) {
+      EXPECT_GT(rep.closePairs, 100);  // a pile, not a spread: the check had pairs to judge
+    }
   }
 }
 
@@ -138,7 +136,7 @@ TEST(Physics, ImpossibleRequestsAreClearErrors) {
   Model plane;
   plane.source = "plane";
   plane.parts.push_back({makePlane(10, 10), -1});
-  EXPECT_THROW(buildCollisionGeometry(plane, CollisionMethod::Auto, {}, {}), InputError);
+  EXPECT_THROW(physicsOf(plane), InputError);
 }
 
 TEST(Physics, TimeLimitEndsEvenAnUnsettledDrop) {
@@ -160,8 +158,9 @@ TEST(Physics, TimeLimitEndsEvenAnUnsettledDrop) {
 TEST(Physics, DecompositionCacheIsUsedSecondTime) {
   const auto dir = std::filesystem::temp_directory_path() / ("binsynth_cache_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
-  const CollisionGeometry a = buildCollisionGeometry(channel(), CollisionMethod::Decompose, {}, dir);
-  const CollisionGeometry b = buildCollisionGeometry(channel(), CollisionMethod::Decompose, {}, dir);
+  const auto surface = makePartSurface(channel());
+  const CollisionGeometry a = buildCollisionGeometry(channel(), *surface, CollisionMethod::Decompose, {}, dir);
+  const CollisionGeometry b = buildCollisionGeometry(channel(), *surface, CollisionMethod::Decompose, {}, dir);
   EXPECT_FALSE(a.fromCache);
   EXPECT_TRUE(b.fromCache);
   ASSERT_EQ(a.pieces.size(), b.pieces.size());
@@ -192,7 +191,8 @@ TEST(Physics, UserBinMeshHoldsThePileLikeTheBoxBin) {
   EXPECT_GE(r.worldFromModel.size(), 27u);
   EXPECT_EQ(r.worldFromModel.size() + r.removed.size(), 30u);
   expectPlausible(r, bin, static_cast<int>(r.worldFromModel.size()));
-  EXPECT_GT(measurePenetration(p.geometry, r.worldFromModel, bin).pairsTested, 30);
+  EXPECT_GT(measureMeshPenetration(std::vector<const PartSurface*>(r.worldFromModel.size(), p.surface.get()), r.worldFromModel, bin).closePairs,
+            10);
 }
 
 }  // namespace binsynth
@@ -205,9 +205,7 @@ TEST(Physics, MixedKindsShareOnePileWithoutPenetration) {
   Model cyl;
   cyl.source = "cylinder";
   cyl.parts.push_back({makeCylinder(12, 30), -1});
-  PartPhysics bigBox, cylinder;
-  bigBox.geometry = buildCollisionGeometry(boxModel({45, 30, 12}), CollisionMethod::Hull, {}, {});
-  cylinder.geometry = buildCollisionGeometry(cyl, CollisionMethod::Hull, {}, {});
+  const PartPhysics bigBox = physicsOf(boxModel({45, 30, 12}), CollisionMethod::Hull), cylinder = physicsOf(cyl, CollisionMethod::Hull);
   BinSpec bin;
   bin.innerSize = {200, 150, 80};
   DropSpec spec;
@@ -216,20 +214,20 @@ TEST(Physics, MixedKindsShareOnePileWithoutPenetration) {
   const DropResult r = dropMixed(kinds, bin, spec);
   ASSERT_EQ(r.kind.size(), r.worldFromModel.size());
   std::vector<int> perKind(3, 0);
-  std::vector<const CollisionGeometry*> geometryOf;
+  std::vector<const PartSurface*> surfaceOf;
   for (int k : r.kind) {
     ASSERT_GE(k, 0);
     ASSERT_LT(k, 3);
     ++perKind[k];
-    geometryOf.push_back(&kinds[k].physics.geometry);
+    surfaceOf.push_back(kinds[k].physics.surface.get());
   }
   EXPECT_EQ(perKind[0] + perKind[1] + perKind[2] + static_cast<int>(r.removed.size()), 30);
   EXPECT_GE(perKind[0], 24);
   EXPECT_EQ(perKind[1], 2);
   EXPECT_EQ(perKind[2], 3);
   EXPECT_TRUE(r.settled);
-  // Re-measured with each body's own geometry.
-  const PenetrationReport rep = measurePenetration(geometryOf, r.worldFromModel, bin);
+  // Re-measured with each body's own render mesh.
+  const MeshPenetrationReport rep = measureMeshPenetration(surfaceOf, r.worldFromModel, bin);
   EXPECT_LE(rep.maxPartPart, 0.5);
   EXPECT_LE(rep.maxPartBin, 0.5);
   EXPECT_DOUBLE_EQ(rep.maxPartPart, r.maxPenetrationParts);

@@ -1,4 +1,5 @@
 // binsynth generate CONFIG.yaml --out DIR [--shard i/N] [--only-scene K]: the dataset job.
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
@@ -49,6 +50,11 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
     spdlog::info("generated {} scenes / {} images ({} complete scenes skipped) in {:.1f} s: physics {:.2f} s, bvh {:.2f} s, ground truth {:.2f} s, "
                  "render {:.2f} s, encode+write {:.2f} s",
                  st.scenes, st.images, st.skipped, total, st.physics, st.bvh, st.groundTruth, st.render, st.encodeWrite);
+    std::string removed;
+    for (const auto& [reason, n] : st.removedBy) removed += fmt::format("{}{} {}", removed.empty() ? "" : ", ", n, reason);
+    spdlog::info("piles: {} bodies asked for, {} placed, {} removed{}{}; deepest render-mesh overlap kept {:.3f} mm; collision pieces {:.2f} s{}",
+                 st.asked, st.placed, st.asked - st.placed, removed.empty() ? "" : ": ", removed, st.maxPenetration, st.collision,
+                 st.warnings ? fmt::format("; {} scene(s) with a pile warning (see above)", st.warnings) : "");
     return 0;
   };
   return {sub, run};

@@ -104,7 +104,10 @@ void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt
   gtInfo_[std::to_string(imId)] = infoList;
 }
 
+void BopSceneWriter::addSceneFile(const std::string& name, json content) { extraFiles_.emplace_back(name, std::move(content)); }
+
 void BopSceneWriter::finish() {
+  for (const auto& [name, content] : extraFiles_) writeTextFileAtomically(dir_ / name, content.dump(2) + "\n");
   writeTextFileAtomically(dir_ / "scene_camera.json", camera_.dump(2) + "\n");
   writeTextFileAtomically(dir_ / "scene_gt.json", gt_.dump(2) + "\n");
   writeTextFileAtomically(dir_ / "scene_gt_info.json", gtInfo_.dump(2) + "\n");

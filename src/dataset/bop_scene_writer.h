@@ -30,6 +30,9 @@ class BopSceneWriter {
   // scene is listed in scene_gt, visible or not. `gt` needs amodal masks (with amodal depth
   // for the bop19 rule).
   void addView(int imId, const Scene& scene, const GroundTruth& gt, const ImageF& linearRgb);
+  // A further JSON file of the scene (binsynth's own records, e.g. scene_physics.json), written
+  // by finish() before the file that marks the scene complete. BOP readers ignore it.
+  void addSceneFile(const std::string& name, nlohmann::json content);
   void finish();
 
   static bool complete(const std::filesystem::path& dir);  // all four JSON files present
@@ -40,6 +43,7 @@ class BopSceneWriter {
   BopWriteOptions opts_;
   nlohmann::json camera_, gt_, gtInfo_, coco_;
   int nextAnnotationId_ = 1;
+  std::vector<std::pair<std::string, nlohmann::json>> extraFiles_;
 };
 
 }  // namespace binsynth

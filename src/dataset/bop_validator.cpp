@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "assets/model_loader.h"
+#include "dataset/pile_check.h"
 #include "image/image_io.h"
 #include "render/embree_scene.h"
 #include "render/ground_truth.h"
@@ -65,6 +66,13 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {
       c.add(p.string() + ": " + e.what());
     }
     return models[id] = m;
+  };
+  std::map<int, std::shared_ptr<const PartSurface>> surfaces;
+  auto surfaceOf = [&](int id) -> std::shared_ptr<const PartSurface> {
+    auto it = surfaces.find(id);
+    if (it != surfaces.end()) return it->second;
+    const auto m = model(id);
+    return surfaces[id] = m ? makePartSurface(*m) : nullptr;
   };
   std::vector<fs::path> splits;
   std::error_code ec;
@@ -215,6 +223,8 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {
         }
       }
       if (!fs::is_regular_file(sd / "scene_gt_coco.json")) c.add(S + "/scene_gt_coco.json: missing");
+      // binsynth's scenes: the render meshes' overlaps, re-measured from scene_gt and the models.
+      for (const std::string& p : checkPile(sd, cam, gt, surfaceOf).problems) c.add(p);
     }
   }
   return rep;

@@ -14,6 +14,7 @@
 #include "dataset/bop_model_writer.h"
 #include "dataset/bop_scene_writer.h"
 #include "jobs/distractors.h"
+#include "jobs/part_physics.h"
 #include "jobs/pile_scene.h"
 #include "jobs/progress.h"
 #include "jobs/scene_randomizer.h"
@@ -34,6 +35,39 @@ namespace {
 
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+void countPile(const DropResult& drop, StageSeconds& st) {
+  st.asked += drop.asked;
+  st.placed += static_cast<int>(drop.worldFromModel.size());
+  for (const auto& r : drop.removed) ++st.removedBy[r.reason];
+  st.maxPenetration = std::max({st.maxPenetration, drop.maxPenetrationParts, drop.maxPenetrationBin});
+  st.warnings += !drop.warnings.empty();
+}
+
+// What the drop did, for scene_physics.json: `binsynth validate` re-measures the overlaps from
+// scene_gt and the models against it.
+json scenePhysicsRecord(const DropResult& drop, int partsAsked, int partsPlaced, const DatasetConfig& cfg) {
+  json removed = json::array();
+  for (const auto& r : drop.removed) removed.push_back({{"spawn_index", r.spawnIndex}, {"reason", r.reason}});
+  return {{"bodies_asked", drop.asked},
+          {"bodies_placed", drop.worldFromModel.size()},
+          {"parts_asked", partsAsked},
+          {"parts_placed", partsPlaced},
+          {"removed", removed},
+          {"penetration_measured_on", "posed render meshes"},
+          {"max_penetration_limit_mm", cfg.drop.sim.maxPenetration},
+          {"max_penetration_part_part_mm", drop.maxPenetrationParts},
+          {"p99_penetration_part_part_mm", drop.p99PenetrationParts},
+          {"max_penetration_part_bin_mm", drop.maxPenetrationBin},
+          {"pile_top_mm", drop.pileTop},
+          {"bin", {{"inner_size_mm", {cfg.bin.innerSize.x(), cfg.bin.innerSize.y(), cfg.bin.innerSize.z()}},
+                   {"wall_mm", cfg.bin.wall},
+                   {"mesh", bool(cfg.bin.mesh)},
+                   {"frame", "world: floor top at z = 0, centred on the origin; scene_camera's cam_R_w2c / cam_t_w2c map it to the camera"}}},
+          {"warnings", drop.warnings},
+          {"settled", drop.settled},
+          {"simulated_seconds", drop.simulatedSeconds}};
+}
+
 }  // namespace
 
 StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const GenerateOptions& opts) {
@@ -50,12 +84,9 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
   std::vector<Material> distractorPresets;
   if (cfg.distractors.any())
     for (const std::string& name : cfg.distractors.materials) distractorPresets.push_back(library.preset(name, here));
-  PartPhysics phys;
-  phys.geometry = cfg.part.collisionMesh ? collisionFromComponents(*cfg.part.collisionMesh)
-                                         : buildCollisionGeometry(*cfg.part.model, cfg.part.collision, cfg.decomposition, opts.cacheDir);
-  phys.friction = cfg.part.friction;
-  phys.restitution = cfg.part.restitution;
-  phys.density = cfg.part.density;
+  const auto tCollision = Clock::now();
+  const PartPhysics phys = makePartPhysics(cfg.part, cfg.decomposition, opts.cacheDir);
+  const double collisionSeconds = since(tCollision);
   if (binCapacity(phys, cfg.bin) < cfg.count.second)
     throw InputError(fmt::format("count up to {} parts does not fit in the bin (about {} fit)", cfg.count.second, binCapacity(phys, cfg.bin)));
 
@@ -76,6 +107,7 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
                                   .dump(2) + "\n");
 
   StageSeconds st;
+  st.collision = collisionSeconds;
   std::vector<int> todo;
   for (int k = 0; k < cfg.scenes; ++k)
     if ((!opts.onlyScene || *opts.onlyScene == k) && sceneInShard(k, opts.shardIndex, opts.shardCount)) {
@@ -108,8 +140,9 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
     for (size_t i = 0; i < drop.worldFromModel.size(); ++i)
       if (drop.kind[i] == 0) partPoses.push_back(drop.worldFromModel[i]);
     st.physics += since(t0);
+    countPile(drop, st);
     if (!drop.removed.empty())
-      spdlog::warn("scene {}: {} of {} bodies removed after settling (see the log above)", k, drop.removed.size(), spec.count + distractors.size());
+      spdlog::warn("scene {}: {} of {} bodies removed after settling: {}", k, drop.removed.size(), drop.asked, removalSummary(drop.removed));
     // Scene: pile, bin and floor appearance, jittered part materials, lights.
     Rng binRng(deriveSeed(cfg.seed, k, "bin-appearance"));
     const Material binMat = drawBinMaterial(binRng, binPresets, cfg.binHueJitterDeg, cfg.binValueJitter);
@@ -138,6 +171,7 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
     const TextureCache textures(scene);
     st.bvh += since(t0);
     BopSceneWriter writer(split / fmt::format("{:06d}", k), k, wo);
+    writer.addSceneFile("scene_physics.json", scenePhysicsRecord(drop, spec.count, static_cast<int>(partPoses.size()), cfg));
     Rng camRng(deriveSeed(cfg.seed, k, "camera"));
     for (int v = 0; v < cfg.views; ++v) {
       scene.camera.worldFromCam = sampleCamera(camRng, cfg);

@@ -3,7 +3,9 @@
 // Scene k's random draws come only from (job seed, k, purpose), so any scene can be made alone
 // (--only-scene) or in any shard with identical bytes.
 #include <filesystem>
+#include <map>
 #include <optional>
+#include <string>
 
 #include "config/dataset_config.h"
 
@@ -18,8 +20,15 @@ struct GenerateOptions {
 };
 
 struct StageSeconds {
+  double collision = 0;  // building (or loading and checking) the collision pieces, once per job
   double physics = 0, bvh = 0, groundTruth = 0, render = 0, encodeWrite = 0;
   int scenes = 0, images = 0, skipped = 0;
+  // The piles of the scenes made: bodies asked for (parts and distractors), placed, removed by
+  // reason, and the deepest render-mesh overlap kept (mm).
+  int asked = 0, placed = 0;
+  std::map<std::string, int> removedBy;
+  double maxPenetration = 0;
+  int warnings = 0;  // scenes with a pile warning (above the rim, fewer placed)
 };
 
 StageSeconds runGenerate(const DatasetConfig& cfg, const std::filesystem::path& outDir, const GenerateOptions& opts);

@@ -135,6 +135,68 @@ for kind in ("mask", "mask_visib"):
     a = np.roll(a, 6, axis=1)
     png.Writer(w, h, greyscale=True, bitdepth=8).write(open(p, "wb"), a.tolist())'
 breakcopy missing_file 'os.remove(d + "/depth/000001.png")'
+# Two parts pushed into each other in scene_gt: the re-measured render-mesh overlap is caught.
+breakcopy overlapping_parts '
+g = json.load(open(d + "/scene_gt.json"))
+g["0"][1]["cam_R_m2c"] = g["0"][0]["cam_R_m2c"]
+g["0"][1]["cam_t_m2c"] = [g["0"][0]["cam_t_m2c"][0] + 3.0] + g["0"][0]["cam_t_m2c"][1:]
+json.dump(g, open(d + "/scene_gt.json", "w"))'
+grep -q "interpenetrate by" "$T/broken_overlapping_parts.txt" || fail "validate did not name the overlap: $(cat "$T/broken_overlapping_parts.txt")"
+# scene_physics.json, and an independent check of it: no vertex of a posed part lies 0.6 mm deep
+# inside another (the vertex and its 26 neighbours 0.6 mm away all inside, by ray parity).
+"$PY" - "$T/full" <<'PYEOF'
+import json, struct, sys
+import numpy as np
+root = sys.argv[1]
+def load_ply(p):
+    b = open(p, "rb").read(); h = b.index(b"end_header\n") + 11; hd = b[:h].decode()
+    nv = int(hd.split("element vertex ")[1].split()[0]); nf = int(hd.split("element face ")[1].split()[0])
+    props = [l for l in hd.split("element vertex")[1].split("element face")[0].splitlines() if l.startswith("property")]
+    if "ascii" in hd:
+        lines = b[h:].decode().split("\n")
+        v = np.array([[float(x) for x in lines[i].split()[:3]] for i in range(nv)])
+        f = np.array([[int(x) for x in lines[nv + i].split()[1:4]] for i in range(nf)])
+    else:
+        stride = 4 * len(props)
+        v = np.frombuffer(b, dtype="<f4", count=nv * len(props), offset=h).reshape(nv, -1)[:, :3].astype(float)
+        f = np.frombuffer(b, dtype=np.dtype([("n", "u1"), ("i", "<i4", 3)]), count=nf, offset=h + nv * stride)["i"]
+    return v, f
+V, F = load_ply(root + "/models/obj_000001.ply")
+tri = V[F]
+def inside(pts, T):  # parity of crossings of a ray along a generic direction
+    d = np.array([0.5377, 0.7123, 0.4512]); d /= np.linalg.norm(d)
+    e1 = T[:, 1] - T[:, 0]; e2 = T[:, 2] - T[:, 0]; pv = np.cross(d, e2); det = (e1 * pv).sum(1)
+    s = pts[:, None, :] - T[None, :, 0]; u = (s * pv).sum(2) / det
+    q = np.cross(s, e1[None]); v = (q * d).sum(2) / det; t = (q * e2[None]).sum(2) / det
+    hit = (u >= 0) & (v >= 0) & (u + v <= 1) & (t > 0)
+    return hit.sum(1) % 2 == 1
+dirs = np.array([[x, y, z] for x in (-1, 0, 1) for y in (-1, 0, 1) for z in (-1, 0, 1) if x or y or z], float)
+dirs /= np.linalg.norm(dirs, axis=1)[:, None]
+for scene in ("000000", "000001", "000002"):
+    d = root + "/train_pbr/" + scene
+    ph = json.load(open(d + "/scene_physics.json"))
+    for k in ("bodies_asked", "bodies_placed", "parts_asked", "parts_placed", "removed", "max_penetration_part_part_mm",
+              "p99_penetration_part_part_mm", "max_penetration_part_bin_mm", "pile_top_mm", "bin", "warnings"):
+        assert k in ph, k
+    assert ph["max_penetration_part_part_mm"] <= 0.5 and ph["max_penetration_part_bin_mm"] <= 0.5, ph
+    assert ph["penetration_measured_on"] == "posed render meshes"
+    gt = json.load(open(d + "/scene_gt.json"))["0"]
+    assert len(gt) == ph["parts_placed"], (len(gt), ph["parts_placed"])
+    poses = [(np.array(g["cam_R_m2c"]).reshape(3, 3), np.array(g["cam_t_m2c"])) for g in gt]
+    for i, (Ri, ti) in enumerate(poses):
+        Pi = V @ Ri.T + ti
+        for j, (Rj, tj) in enumerate(poses):
+            if i == j: continue
+            local = (Pi - tj) @ Rj   # part i's vertices in part j's model frame
+            lo, hi = V.min(0) - 1, V.max(0) + 1
+            near = local[((local > lo) & (local < hi)).all(1)]
+            if len(near) == 0: continue
+            deep = inside(near, tri)
+            for u in dirs:
+                deep &= inside(near + 0.6 * u, tri)
+            assert not deep.any(), (scene, i, j, near[deep][:3])
+print("scene_physics.json present; no vertex 0.6 mm deep in another part")
+PYEOF
 expect_error 2 "not a folder" -- "$BINSYNTH" validate "$T/nowhere"
 
 # bop19 visible masks, bin appearance draws and floor textures (procedural and from a folder).

@@ -1,7 +1,7 @@
 // Bin physics: settle 30, 300 and 1000 parts; decomposition time and coverage, wall and
 // simulated seconds, steps/s, render-mesh penetration (max and p99 over close pairs), removed
 // parts; and, in the same run, the time to render one 640x480 image of each pile.
-// Usage: bench_physics PART.ply [--seeds K] [--no-render] [--counts 1|2|3] [--max-excess MM] [--max-vertices N]
+// Usage: bench_physics PART.ply [--seeds K] [--no-render] [--counts 1|2|3] [--max-excess MM] [--max-vertices N] [--time-step S]
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   bool renderToo = true;
   DecompositionParams params;
   int counts = 3;  // 30, 300, 1000: how many of them
+  double timeStep = SimulationParams{}.timeStep;
   spdlog::set_level(std::getenv("BENCH_DEBUG") ? spdlog::level::debug : spdlog::level::warn);
   for (int i = 2; i < argc; ++i) {
     if (std::string(argv[i]) == "--seeds" && i + 1 < argc) seeds = std::atoi(argv[++i]);
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
     if (std::string(argv[i]) == "--max-excess" && i + 1 < argc) params.patches.maxExcess = std::atof(argv[++i]);
     if (std::string(argv[i]) == "--max-vertices" && i + 1 < argc) params.patches.maxHullVertices = std::atoi(argv[++i]);
     if (std::string(argv[i]) == "--counts" && i + 1 < argc) counts = std::atoi(argv[++i]);
+    if (std::string(argv[i]) == "--time-step" && i + 1 < argc) timeStep = std::atof(argv[++i]);
   }
   PartConfig part;
   part.model = std::make_shared<const Model>(loadModel(argv[1], {}));
@@ -68,6 +70,7 @@ int main(int argc, char** argv) {
       DropSpec spec;
       spec.count = c.n;
       spec.seed = 1000 + s;
+      spec.sim.timeStep = timeStep;
       const DropResult r = dropParts(phys, bin, spec);
       wall.push_back(r.wallSeconds);
       check.push_back(r.checkSeconds);

@@ -63,7 +63,10 @@ const std::vector<Vec3d>& pushDirections() {
 // Samples of `from` inside `target`, in the target frame.
 std::vector<Vec3d> samplesInside(const PartSurface& from, const PartSurface& target, const Rigid3d& targetFromFrom, const Aabb3d& region) {
   std::vector<Vec3d> in;
+  if (region.empty()) return in;
+  const Aabb3d regionInFrom = worldBounds(region, targetFromFrom.inverse(Eigen::Isometry));  // a cheap first cut
   for (const Vec3d& s : from.samples) {
+    if (!contains(regionInFrom, s)) continue;
     const Vec3d p = targetFromFrom * s;
     if (contains(region, p) && target.query.inside(p)) in.push_back(p);
   }

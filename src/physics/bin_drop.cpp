@@ -119,6 +119,9 @@ double solidVolume(const CollisionGeometry& g) {
   return v;
 }
 
+// A count from a double, saturated (a huge bin or a part in the wrong units overflows an int).
+int clampedCount(double n) { return n >= 1e9 ? 1000000000 : n > 0 ? static_cast<int>(n) : 0; }
+
 // The room a part takes in a loose pile: its convex hull (a cup's cavity is not free room).
 double pileVolume(const CollisionGeometry& g) { return g.hullVolume > 0 ? g.hullVolume : solidVolume(g); }
 
@@ -126,7 +129,7 @@ double pileVolume(const CollisionGeometry& g) { return g.hullVolume > 0 ? g.hull
 
 int binCapacity(const PartPhysics& part, const BinSpec& bin) {
   const double v = pileVolume(part.geometry);
-  return v > 0 ? static_cast<int>(0.35 * bin.innerSize.prod() / v) : 0;
+  return v > 0 ? clampedCount(0.35 * bin.innerSize.prod() / v) : 0;
 }
 
 std::string removalSummary(const std::vector<RemovedPart>& removed) {
@@ -212,7 +215,7 @@ DropResult dropMixed(const std::vector<DropKind>& kinds, const BinSpec& bin, con
   if (nx < 1 || ny < 1)
     throw InputError(fmt::format("the part (bounding sphere {:.1f} mm across) is larger than the bin's inner size {:.0f} x {:.0f} mm",
                                  2 * maxRadius, bin.innerSize.x(), bin.innerSize.y()));
-  const int capacity = volume > 0 ? static_cast<int>(total * 0.35 * bin.innerSize.prod() / volume) : 0;
+  const int capacity = volume > 0 ? clampedCount(total * 0.35 * bin.innerSize.prod() / volume) : 0;
   if (total > capacity)
     throw InputError(fmt::format("{} parts do not fit in a {:.0f} x {:.0f} x {:.0f} mm bin (about {} fit); lower the count or enlarge the bin",
                                  total, bin.innerSize.x(), bin.innerSize.y(), bin.innerSize.z(), capacity));

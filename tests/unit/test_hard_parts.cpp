@@ -172,3 +172,20 @@ TEST(HardParts, UserCollisionMeshMustEncloseTheRenderMesh) {
 }
 
 }  // namespace binsynth
+
+namespace binsynth {
+
+TEST(HardParts, SameSeedSamePoses) {
+  const PartPhysics p = physicsOf(loadModel(hardPartPath("t_bracket"), {}));
+  BinSpec bin;
+  bin.innerSize = {200, 150, 80};
+  DropSpec spec;
+  spec.count = 30;
+  spec.seed = 8;
+  const DropResult a = dropParts(p, bin, spec), b = dropParts(p, bin, spec);
+  ASSERT_EQ(a.worldFromModel.size(), b.worldFromModel.size());
+  for (size_t i = 0; i < a.worldFromModel.size(); ++i) EXPECT_EQ(a.worldFromModel[i].matrix(), b.worldFromModel[i].matrix()) << i;
+  EXPECT_EQ(a.maxPenetrationParts, b.maxPenetrationParts);
+}
+
+}  // namespace binsynth

@@ -60,4 +60,42 @@ bad typo "$part
 count: 5
 bin: {inner_size: [100, 100, 50]}
 simulation: {time_stepp: 0.004}" "unknown key 'time_stepp'"
+bad old_hacd_keys "$part
+count: 5
+bin: {inner_size: [100, 100, 50]}
+decomposition: {concavity: 1.0}" "unknown key 'concavity'"
+bad bad_excess "$part
+count: 5
+bin: {inner_size: [100, 100, 50]}
+decomposition: {max_excess_mm: 0}" "max_excess_mm"
+# A hard part (a cup with a cavity, made by the script): enclosing pieces, no render-mesh overlap.
+"$PY" "$SRC/scripts/make_parts.py" cup "$T/cup.ply" --binary 2>/dev/null
+cat > "$T/cup.yaml" <<YAML
+seed: 2
+part: {mesh: $T/cup.ply, units: mm}
+count: 25
+bin: {inner_size: [200, 150, 80], wall: 6}
+YAML
+"$BINSYNTH" drop "$T/cup.yaml" --out "$T/cup" --no-cache --no-render 2>"$T/cup.log"
+grep -q "collision piece(s) (patches)" "$T/cup.log" || fail "no collision line: $(cat "$T/cup.log")"
+"$PY" - "$T/cup/poses.json" <<'PYEOF'
+import json, sys
+s = json.load(open(sys.argv[1]))["stats"]
+assert s["collision_method"] == "patches" and s["collision_pieces"] > 1, s
+assert s["collision_coverage_worst_mm"] < 0.2, s
+assert s["max_penetration_part_part_mm"] <= 0.5 and s["max_penetration_part_bin_mm"] <= 0.5, s
+assert s["warnings"] == [] and s["pile_top_mm"] < 80, s
+PYEOF
+# An overfull bin: a warning, or with strict an error and nothing written.
+cat > "$T/full.yaml" <<YAML
+part: {mesh: $T/cup.ply, units: mm}
+count: 3
+bin: {inner_size: [90, 90, 12], wall: 6}
+YAML
+"$BINSYNTH" drop "$T/full.yaml" --out "$T/full" --no-cache --no-render 2>"$T/full.log"
+grep -q "above the bin rim at 12.0 mm" "$T/full.log" || fail "no rim warning: $(cat "$T/full.log")"
+"$PY" -c "import json,sys; assert 'above the bin rim' in json.load(open(sys.argv[1]))['stats']['warnings'][0]" "$T/full/poses.json"
+printf 'drop: {strict: true}\n' >> "$T/full.yaml"
+expect_error 2 "strict drop: the settled pile rises" -- "$BINSYNTH" drop "$T/full.yaml" --out "$T/full_strict" --no-cache --no-render
+[ ! -e "$T/full_strict" ] || fail "strict drop wrote output"
 echo "drop cli: ok"

@@ -38,8 +38,8 @@ Command addDropCommand(CLI::App& app, const GlobalOptions& global) {
   CLI::App* sub = app.add_subcommand("drop", "Drop N parts into a bin with Bullet until they settle; write poses (and a preview render)");
   sub->add_option("config", args->config, "Drop config YAML (see docs/physics.md)")->required();
   sub->add_option("--out", args->out, "Output folder")->required();
-  sub->add_option("--cache", args->cache, "Folder for cached convex decompositions (default ~/.cache/binsynth)");
-  sub->add_flag("--no-cache", args->noCache, "Do not read or write the decomposition cache");
+  sub->add_option("--cache", args->cache, "Collision piece cache folder (default $XDG_CACHE_HOME/binsynth or ~/.cache/binsynth)");
+  sub->add_flag("--no-cache", args->noCache, "Do not read or write the collision piece cache");
   sub->add_flag("--no-render", args->noRender, "Skip the preview render of the settled pile");
   auto run = [args, &global]() -> int {
     const YamlNode root = YamlNode::loadFile(args->config);

@@ -24,7 +24,7 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--out", args->out, "Dataset folder (re-running skips complete scenes)")->required();
   sub->add_option("--shard", args->shard, "i/N: make only scenes k with k % N == i (e.g. $SLURM_ARRAY_TASK_ID/N)");
   sub->add_option("--only-scene", args->onlyScene, "Make only scene K");
-  sub->add_option("--cache", args->cache, "Convex decomposition cache folder");
+  sub->add_option("--cache", args->cache, "Collision piece cache folder (default $XDG_CACHE_HOME/binsynth or ~/.cache/binsynth)");
   sub->add_option("--progress", args->progress, "bar (redrawn on stderr), log (a line per scene) or auto (bar on a terminal)")
       ->check(CLI::IsMember({"auto", "bar", "log"}));
   auto run = [args, &global]() -> int {

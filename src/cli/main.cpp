@@ -18,13 +18,21 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("binsynth ") + BINSYNTH_VERSION);
   GlobalOptions global;
   std::string logLevel = "info";
-  app.add_option("--threads", global.threads, "Worker threads (0 = all cores); results are identical for any value")
-      ->check(CLI::Range(0, 1024));
-  app.add_option("--seed", global.seed, "Job seed (overrides the config's seed)");
-  app.add_option("--log-level", logLevel, "trace, debug, info, warn, error, off")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  // The global options, accepted before the subcommand and after it (where people type them),
+  // and listed in every --help.
+  auto addGlobalOptions = [&](CLI::App& a) {
+    a.add_option("--threads", global.threads, "Worker threads (0 = all cores); results are identical for any value")
+        ->check(CLI::Range(0, 1024))
+        ->group("Global options");
+    a.add_option("--seed", global.seed, "Job seed (overrides the config's seed)")->group("Global options");
+    a.add_option("--log-level", logLevel, "trace, debug, info, warn, error, off")
+        ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
+        ->group("Global options");
+  };
+  addGlobalOptions(app);
 
   const std::vector<Command> commands = {addRenderCommand(app, global), addDiffCommand(app, global), addDropCommand(app, global), addCodebookCommand(app, global), addGenerateCommand(app, global), addValidateCommand(app, global)};
+  for (const Command& c : commands) addGlobalOptions(*c.app);
 
   try {
     app.parse(argc, argv);
@@ -39,6 +47,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   global.seedGiven = app.count("--seed") > 0;
+  for (const Command& c : commands) global.seedGiven = global.seedGiven || c.app->count("--seed") > 0;
 
   auto logger = spdlog::stderr_color_mt("binsynth");
   spdlog::set_default_logger(logger);

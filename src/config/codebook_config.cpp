@@ -61,19 +61,19 @@ CodebookJob parseCodebookConfig(const YamlNode& root, const std::vector<fs::path
     }
     if (auto v = g->optional("count")) {
       count = static_cast<long>(v->asInt());
-      if (count < 1 || count > 50'000'000) v->fail("count must be in [1, 5e7]");
+      if (count < 0 || count > 50'000'000) v->fail("count must be in [1, 5e7], or 0 for none (as docs/codebook.md shows)");
     }
     if (auto v = g->optional("frequency")) {
       frequency = static_cast<int>(v->asInt());
-      if (frequency < 1 || frequency > 200) v->fail("frequency must be in [1, 200]");
+      if (frequency < 0 || frequency > 200) v->fail("frequency must be in [1, 200], or 0 for none");
     }
     if (auto v = g->optional("in_plane")) {
       inPlane = static_cast<int>(v->asInt());
-      if (inPlane < 1 || inPlane > 3600) v->fail("in_plane must be in [1, 3600]");
+      if (inPlane < 0 || inPlane > 3600) v->fail("in_plane must be in [1, 3600], or 0 for balanced");
     }
     if (auto v = g->optional("nside")) {
       nside = static_cast<int>(v->asInt());
-      if (nside < 1 || nside > 128) v->fail("nside must be in [1, 128]");
+      if (nside < 0 || nside > 128) v->fail("nside must be in [1, 128], or 0 for none");
     }
     quirk = g->getBool("endpoint_quirk", false);
     if (quirk && type == "healpix") (*g)["endpoint_quirk"].fail("endpoint_quirk applies to icosphere/aae grids");

@@ -49,9 +49,37 @@ bool numbers(const json& v, size_t n) {
 
 }  // namespace
 
+// A BOP root holds models/ or at least one split folder whose scene folders hold scene_gt.json.
+static bool looksLikeBopRoot(const fs::path& root) {
+  std::error_code ec;
+  if (fs::is_directory(root / "models", ec)) return true;
+  for (const auto& split : fs::directory_iterator(root, ec))
+    if (split.is_directory(ec))
+      for (const auto& scene : fs::directory_iterator(split.path(), ec))
+        if (fs::is_regular_file(scene.path() / "scene_gt.json", ec)) return true;
+  return false;
+}
+
+static std::string notABopRoot(const fs::path& root) {
+  std::string hint;
+  std::error_code ec;
+  for (const auto& child : fs::directory_iterator(root, ec))
+    if (child.is_directory(ec) && looksLikeBopRoot(child.path())) {
+      hint = "; " + child.path().string() + " is one";
+      break;
+    }
+  if (hint.empty() && root.filename() == "models") hint = "; give the folder that holds models/";
+  return root.string() + ": not a BOP dataset root (one holds models/obj_XXXXXX.ply with models_info.json, and split folders such as " +
+         "train_pbr/ with scene folders 000000/ holding scene_gt.json, scene_camera.json, rgb/, depth/, mask/, mask_visib/)" + hint;
+}
+
 ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {
   ValidationReport rep;
   Checker c{rep, maxProblems};
+  if (!looksLikeBopRoot(root)) {
+    c.add(notABopRoot(root));
+    return rep;
+  }
   json modelsInfo;
   loadJson(root / "models" / "models_info.json", modelsInfo, c);
   std::map<int, std::shared_ptr<const Model>> models;

@@ -15,6 +15,8 @@ struct ValidationReport {
   bool ok() const { return problems.empty(); }
 };
 
+// A folder that is not a BOP root (a dataset's parent, its models/, anything else) gives one
+// problem saying so and what a root holds.
 ValidationReport validateBopDataset(const std::filesystem::path& root, size_t maxProblems = 50);
 
 }  // namespace binsynth

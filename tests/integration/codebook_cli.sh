@@ -9,6 +9,14 @@ symmetry:
 render: {depth: true, crop_size: 64}
 YAML
 "$BINSYNTH" codebook "$T/sym.yaml" --out "$T/sym" 2>/dev/null
+# The grid keys as docs/codebook.md shows them: 0 means "not given" (in_plane 0 = balanced).
+cat > "$T/zeros.yaml" <<YAML
+model: {mesh: $SRC/scenes/models/channel.ply}
+grid: {type: icosphere, spacing_deg: 30, count: 0, frequency: 0, in_plane: 0, nside: 0}
+render: {crop_size: 32}
+YAML
+"$BINSYNTH" codebook "$T/zeros.yaml" --out "$T/zeros" 2>/dev/null || fail "the documented zeros are rejected"
+"$PY" -c "import json,sys; m = json.load(open(sys.argv[1])); assert m['count'] > 0, m" "$T/zeros/codebook.json"
 "$PY" - "$T/cb" "$T/sym" <<'PYEOF'
 import json, sys
 import numpy as np

@@ -96,6 +96,17 @@ assert len(allc["images"]) == 6 and len(allc["annotations"]) == ann_total and an
 assert len({a["id"] for a in allc["annotations"]}) == ann_total
 print("dataset:", ann_total, "COCO annotations checked")
 PYEOF
+# validate on a folder that is no dataset root: one clear problem, naming a child that is one.
+for wrong in "$T" "$T/full/models"; do
+  set +e
+  "$BINSYNTH" validate "$wrong" > "$T/wrong.txt" 2>&1
+  rc=$?
+  set -e
+  [ "$rc" -eq 1 ] || fail "validate $wrong: exit $rc"
+  [ "$(grep -c '^problem:' "$T/wrong.txt")" -eq 1 ] || fail "validate $wrong: not one problem: $(cat "$T/wrong.txt")"
+  grep -q "not a BOP dataset root" "$T/wrong.txt" || fail "validate $wrong: $(cat "$T/wrong.txt")"
+  [ "$wrong" != "$T" ] || grep -q " is one$" "$T/wrong.txt" || fail "validate on the parent does not name a dataset in it"
+done
 # validate: the good dataset passes, broken copies are caught.
 "$BINSYNTH" validate "$T/full" > "$T/valid.txt" || fail "validate rejects a generated dataset: $(cat "$T/valid.txt")"
 grep -q "valid$" "$T/valid.txt" || fail "no 'valid' line"

@@ -1,12 +1,13 @@
-# A tiny dataset in seconds: 2 scenes x 2 views of 20 U-channel parts in a blue bin, 640x480.
+# A tiny dataset in seconds: 2 scenes x 2 views of a real pile (90-110 U-channel parts, two to three
+# layers deep) in a blue bin, 640x480.
 #   binsynth generate configs/quickstart.yaml --out out/quickstart
 seed: 1
 scenes: 2
 views: 2
 name: binsynth_quickstart
 part: {mesh: ../scenes/models/channel.ply, units: mm, material: grey_abs, obj_id: 1}
-count: [15, 20]
-bin: {inner_size: [220, 160, 80], wall: 6, material: blue_bin}
+count: [90, 110]
+bin: {inner_size: [200, 150, 80], wall: 6, material: blue_bin}
 camera: {preset: realsense_d435_640x480, cap_angle_deg: 20, height_mm: [270, 330]}
 lights: {count: [1, 2], intensity: [4, 10], temperature_k: [4000, 6500], environment: [0.1, 0.3]}
 render: {spp: 16, max_bounces: 3}

@@ -1,6 +1,7 @@
 // binsynth generate CONFIG.yaml --out DIR [--shard i/N] [--only-scene K]: the dataset job.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <tbb/task_arena.h>
 
 #include <filesystem>
 
@@ -45,6 +46,9 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
     opts.materialDirs = {fs::path(args->config).parent_path() / "materials", defaultMaterialsDir()};
     opts.cacheDir = args->cache.empty() ? defaultCacheDir() : fs::path(args->cache);
     opts.progressBar = args->progress == "bar" || (args->progress == "auto" && stderrIsTerminal());
+    spdlog::info("generate {} -> {}: {} scenes x {} views{}{}, {} threads", args->config, args->out, cfg.scenes, cfg.views,
+                 opts.shardCount > 1 ? fmt::format(", shard {}/{}", opts.shardIndex, opts.shardCount) : "",
+                 opts.onlyScene ? fmt::format(", only scene {}", *opts.onlyScene) : "", tbb::this_task_arena::max_concurrency());
     const StageSeconds st = runGenerate(cfg, args->out, opts);
     const double total = st.physics + st.bvh + st.groundTruth + st.render + st.encodeWrite;
     spdlog::info("generated {} scenes / {} images ({} complete scenes skipped) in {:.1f} s: physics {:.2f} s, bvh {:.2f} s, ground truth {:.2f} s, "

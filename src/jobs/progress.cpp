@@ -4,14 +4,25 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
+
+#include <cstdlib>
 
 #include <algorithm>
 #include <string>
+#include <vector>
 
 namespace binsynth {
 
 bool stderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
+
+int terminalColumns() {
+  winsize w{};
+  if (ioctl(STDERR_FILENO, TIOCGWINSZ, &w) == 0 && w.ws_col > 0) return w.ws_col;
+  if (const char* c = std::getenv("COLUMNS"); c && std::atoi(c) > 0) return std::atoi(c);
+  return 80;
+}
 
 namespace {
 std::string clock(double s) {
@@ -34,24 +45,43 @@ double Progress::eta() const {
   return imagesDone_ > 0 ? elapsed() / imagesDone_ * (total - imagesDone_) : 0.0;
 }
 
+// The bar's line never reaches the last column (a full line wraps on some terminals): the
+// counters first, dropped from the least useful on narrow terminals, the bar takes what is left.
+std::string progressLine(int columns, int imagesDone, int images, int scenesDone, int scenes, double perMin, const std::string& eta) {
+  const int room = std::max(20, columns) - 1;
+  const std::vector<std::string> parts = {fmt::format(" {}/{} img", imagesDone, images), fmt::format(" ETA {}", eta),
+                                          fmt::format(" {}/{} scenes", scenesDone, scenes), fmt::format(" {:.1f}/min", perMin)};
+  std::string text = parts[0];  // the image count always; then what fits beside a bar of 10
+  for (size_t i = 1; i < parts.size(); ++i)
+    if (static_cast<int>(text.size() + parts[i].size()) + 12 <= room) text += parts[i];
+  const int width = std::clamp(room - static_cast<int>(text.size()) - 2, 1, 40);
+  const int filled = images > 0 ? width * imagesDone / images : 0;
+  return "[" + std::string(filled, '#') + std::string(width - filled, '.') + "]" + text;
+}
+
 void Progress::drawBar() {
-  const int total = std::max(1, scenes_ * views_);
-  constexpr int kWidth = 30;
-  const int filled = kWidth * imagesDone_ / total;
   const double perMin = imagesDone_ / std::max(1e-9, elapsed()) * 60;
-  std::fprintf(stderr, "\r[%s%s] %d/%d images, %d/%d scenes, %.1f img/min, ETA %s  ", std::string(filled, '#').c_str(),
-               std::string(kWidth - filled, '.').c_str(), imagesDone_, scenes_ * views_, scenesDone_, scenes_, perMin, clock(eta()).c_str());
+  const std::string line = progressLine(terminalColumns(), imagesDone_, scenes_ * views_, scenesDone_, scenes_, perMin, clock(eta()));
+  std::fprintf(stderr, "\r%s\x1b[K", line.c_str());  // erase what a longer earlier line left
   std::fflush(stderr);
   drawn_ = true;
 }
 
 void Progress::imageDone() {
   ++imagesDone_;
-  if (terminal_) drawBar();
+  ++sceneImages_;
+  if (terminal_) {
+    drawBar();
+    return;
+  }
+  // Long scenes get a line every 10 images, so a log never goes quiet for a whole scene.
+  if (views_ >= 20 && sceneImages_ % 10 == 0 && sceneImages_ < views_)
+    spdlog::info("scene {} of this run: {}/{} views, {} elapsed, ETA {}", scenesDone_ + 1, sceneImages_, views_, clock(elapsed()), clock(eta()));
 }
 
 void Progress::sceneDone(int sceneIndex, int parts) {
   ++scenesDone_;
+  sceneImages_ = 0;
   if (terminal_) {
     drawBar();
     return;

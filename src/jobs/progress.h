@@ -1,8 +1,10 @@
 #pragma once
-// Job progress: on a terminal a bar redrawn in place after every image (done/total, images per
-// minute, ETA); otherwise (logs, Slurm) one plain line per finished scene.
+// Job progress: on a terminal a bar redrawn in place after every image (done/total, ETA, scenes,
+// images per minute, as many as fit the terminal's width); otherwise (logs, Slurm) one plain line
+// per finished scene, and one per 10 images in scenes of 20 views or more.
 #include <chrono>
 #include <cstdio>
+#include <string>
 
 namespace binsynth {
 
@@ -17,7 +19,7 @@ class Progress {
   void drawBar();
   double elapsed() const;
   double eta() const;
-  int scenes_, views_, scenesDone_ = 0, imagesDone_ = 0;
+  int scenes_, views_, scenesDone_ = 0, imagesDone_ = 0, sceneImages_ = 0;
   bool terminal_;
   bool drawn_ = false;
   std::chrono::steady_clock::time_point start_;
@@ -25,5 +27,9 @@ class Progress {
 
 // True when stderr is an interactive terminal.
 bool stderrIsTerminal();
+// Its width in columns (COLUMNS, else 80, when it has none).
+int terminalColumns();
+// The bar's text for a terminal `columns` wide: shorter than that, from 20 columns up.
+std::string progressLine(int columns, int imagesDone, int images, int scenesDone, int scenes, double perMin, const std::string& eta);
 
 }  // namespace binsynth

@@ -1,5 +1,5 @@
 #pragma once
-// Codebook crops with the reference conventions (shared/docs/codebook.md, section 6): object at
+// Codebook crops with the reference conventions (docs/codebook.md, "Crops"): object at
 // t = (0, 0, distance) with rotation R (camFromModel), mask = depth > 0, tight box grown by 1 px
 // and clipped, square crop of side int(max(w, h) * pad) centred on the box (padded with black
 // where it leaves the image), nearest-neighbour resize to S x S, BGR.

@@ -131,7 +131,7 @@ RotationGrid icosphereGrid(int f, int inPlane, bool endpointQuirk) {
 RotationGrid aaeGrid(bool endpointQuirk) {
   RotationGrid g = icosphereGrid(16, 36, endpointQuirk);
   g.type = "aae";
-  g.predictedCoveringDeg = endpointQuirk ? 5.81 : 5.68;  // measured exactly (shared/docs/codebook.md)
+  g.predictedCoveringDeg = endpointQuirk ? 5.81 : 5.68;  // measured over the whole grid (docs/codebook.md)
   return g;
 }
 

@@ -1,5 +1,5 @@
 #pragma once
-// Rotation grids covering SO(3) for codebooks (shared/docs/codebook.md):
+// Rotation grids covering SO(3) for codebooks (docs/codebook.md, "Grids"):
 //  - icosphere x in-plane: the icosahedron subdivided at frequency f (10 f^2 + 2 views, flat
 //    subdivision projected radially), the AAE look-at per view (object +z up, OpenCV camera,
 //    pole fallback +x), C in-plane turns about the optical axis, R = Rz(-gamma) R_view, view-

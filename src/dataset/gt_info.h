@@ -1,6 +1,6 @@
 #pragma once
-// Per-instance mask statistics with the BOP toolkit's conventions (shared/docs/bop-format.md
-// section 7): px_count_all on the 3x canvas, bbox_obj not clipped, w = xmax - xmin, both boxes
+// Per-instance mask statistics with the BOP toolkit's conventions (written in
+// docs/dataset.md under "Layout"): px_count_all on the 3x canvas, bbox_obj not clipped, w = xmax - xmin, both boxes
 // [-1, -1, -1, -1] when nothing is visible, visib_fract = px_count_visib / px_count_all.
 #include <array>
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// Visible masks (mask_visib) under the two rules of shared/docs/bop-format.md section 6:
+// Visible masks (mask_visib) under the two rules written in docs/dataset.md ("Visible masks"):
 //  - exact: a pixel is visible for the instance its pixel-centre ray hits first; the masks
 //    partition the image (no overlaps between touching parts, no seams);
 //  - bop19: the BOP toolkit's rule on distance images, dist_gt - dist_im <= delta or no scene

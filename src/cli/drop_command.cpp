@@ -68,6 +68,7 @@ Command addDropCommand(CLI::App& app, const GlobalOptions& global) {
     }
 
     const fs::path cache = args->noCache ? fs::path() : (args->cache.empty() ? defaultCacheDir() : fs::path(args->cache));
+    checkModelFitsBin(*part.model, bin);
     const PartPhysics phys = makePartPhysics(part, dec, cache);
     const DropResult res = dropParts(phys, bin, spec);
     spdlog::info("dropped {} parts in {} waves: {} kept, {} removed, {:.2f} s simulated in {} steps, {:.2f} s wall, settled: {}",

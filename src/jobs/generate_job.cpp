@@ -84,11 +84,11 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
   std::vector<Material> distractorPresets;
   if (cfg.distractors.any())
     for (const std::string& name : cfg.distractors.materials) distractorPresets.push_back(library.preset(name, here));
+  checkModelFitsBin(*cfg.part.model, cfg.bin);
   const auto tCollision = Clock::now();
   const PartPhysics phys = makePartPhysics(cfg.part, cfg.decomposition, opts.cacheDir);
   const double collisionSeconds = since(tCollision);
-  if (binCapacity(phys, cfg.bin) < cfg.count.second)
-    throw InputError(fmt::format("count up to {} parts does not fit in the bin (about {} fit)", cfg.count.second, binCapacity(phys, cfg.bin)));
+  checkDropFits({{phys, cfg.count.second}}, cfg.bin);  // before anything is written
 
   // Dataset root: camera.json, models/ (identical for every shard: safe to rewrite).
   const fs::path split = outDir / "train_pbr";

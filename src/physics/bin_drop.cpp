@@ -195,30 +195,59 @@ static void judgePile(const std::vector<DropKind>& kinds, const BinSpec& bin, co
   if (spec.strict && !result.warnings.empty()) throw InputError("strict drop: " + result.warnings.front());
 }
 
-DropResult dropMixed(const std::vector<DropKind>& kinds, const BinSpec& bin, const DropSpec& spec) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  const SimulationParams& sim = spec.sim;
+// The spawn grid: cells of the largest bounding sphere plus 1 mm, as many as fit the floor.
+static std::pair<int, int> spawnGrid(double cell, const BinSpec& bin) {
+  return {clampedCount(std::floor(bin.innerSize.x() / cell)), clampedCount(std::floor(bin.innerSize.y() / cell))};
+}
+
+void checkModelFitsBin(const Model& model, const BinSpec& bin) {
+  const Vec3d size = model.bounds().size();
+  // The spawn sphere about any centre is at least as wide as the box's largest side.
+  if (size.allFinite() && size.maxCoeff() + 1.0 > std::min(bin.innerSize.x(), bin.innerSize.y()))
+    throw InputError(fmt::format("{}: the part ({:.1f} x {:.1f} x {:.1f} mm) is larger than the bin's inner size {:.0f} x {:.0f} mm{}", model.source,
+                                 size.x(), size.y(), size.z(), bin.innerSize.x(), bin.innerSize.y(),
+                                 size.maxCoeff() > 3 * bin.innerSize.maxCoeff() ? " (is the part's `units` right? sizes are read as mm by default)" : ""));
+}
+
+void checkDropFits(const std::vector<DropKind>& kinds, const BinSpec& bin) {
   if (kinds.empty()) throw InputError("nothing to drop");
-  std::vector<PartBody> bodiesOf;
   double maxRadius = 0, volume = 0;
   int total = 0;
   for (const DropKind& k : kinds) {
     if (k.physics.geometry.pieces.empty()) throw InputError("the part has no collision geometry");
-    bodiesOf.push_back(principalFrame(k.physics.geometry, k.physics.density));
-    maxRadius = std::max(maxRadius, bodiesOf.back().radius);
-    if (!k.physics.surface) throw std::logic_error("dropMixed: a kind without its render surface");
+    maxRadius = std::max(maxRadius, principalFrame(k.physics.geometry, k.physics.density).radius);
     volume += k.count * pileVolume(k.physics.geometry);
     total += k.count;
   }
-  const double cell = 2 * maxRadius + 1.0;  // spawn spacing: bounding spheres never overlap
-  const int nx = static_cast<int>(std::floor(bin.innerSize.x() / cell)), ny = static_cast<int>(std::floor(bin.innerSize.y() / cell));
+  const auto [nx, ny] = spawnGrid(2 * maxRadius + 1.0, bin);
+  const std::string unitsHint = 2 * maxRadius > 3 * bin.innerSize.maxCoeff() ? " (is the part's `units` right? sizes are read as mm by default)" : "";
   if (nx < 1 || ny < 1)
-    throw InputError(fmt::format("the part (bounding sphere {:.1f} mm across) is larger than the bin's inner size {:.0f} x {:.0f} mm",
-                                 2 * maxRadius, bin.innerSize.x(), bin.innerSize.y()));
+    throw InputError(fmt::format("the part (bounding sphere {:.1f} mm across) is larger than the bin's inner size {:.0f} x {:.0f} mm{}", 2 * maxRadius,
+                                 bin.innerSize.x(), bin.innerSize.y(), unitsHint));
+  if (double(nx) * double(ny) > 1e6)
+    throw InputError(fmt::format("the bin ({:.0f} x {:.0f} mm) holds over a million spawn cells of a {:.1f} mm part: are its sizes in mm?",
+                                 bin.innerSize.x(), bin.innerSize.y(), 2 * maxRadius));
   const int capacity = volume > 0 ? clampedCount(total * 0.35 * bin.innerSize.prod() / volume) : 0;
   if (total > capacity)
-    throw InputError(fmt::format("{} parts do not fit in a {:.0f} x {:.0f} x {:.0f} mm bin (about {} fit); lower the count or enlarge the bin",
-                                 total, bin.innerSize.x(), bin.innerSize.y(), bin.innerSize.z(), capacity));
+    throw InputError(fmt::format("{} parts do not fit in a {:.0f} x {:.0f} x {:.0f} mm bin (about {} fit); lower the count or enlarge the bin{}", total,
+                                 bin.innerSize.x(), bin.innerSize.y(), bin.innerSize.z(), capacity, unitsHint));
+}
+
+DropResult dropMixed(const std::vector<DropKind>& kinds, const BinSpec& bin, const DropSpec& spec) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const SimulationParams& sim = spec.sim;
+  checkDropFits(kinds, bin);
+  std::vector<PartBody> bodiesOf;
+  double maxRadius = 0;
+  int total = 0;
+  for (const DropKind& k : kinds) {
+    if (!k.physics.surface) throw std::logic_error("dropMixed: a kind without its render surface");
+    bodiesOf.push_back(principalFrame(k.physics.geometry, k.physics.density));
+    maxRadius = std::max(maxRadius, bodiesOf.back().radius);
+    total += k.count;
+  }
+  const double cell = 2 * maxRadius + 1.0;  // spawn spacing: bounding spheres never overlap
+  const auto [nx, ny] = spawnGrid(cell, bin);
 
   World w;
   w.world.setGravity(btVector3(0, 0, btScalar(-kGravity)));

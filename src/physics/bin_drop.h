@@ -80,6 +80,14 @@ struct DropResult {
 // Throws InputError for impossible requests (part larger than the bin, more parts than fit).
 DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec& spec);
 
+// Throws InputError when the kinds cannot be dropped into the bin: the largest is wider than the
+// bin, or the count exceeds what fits. dropMixed checks this first; jobs check it before they
+// write anything.
+struct DropKind;
+void checkDropFits(const std::vector<DropKind>& kinds, const BinSpec& bin);
+// The cheap part of it from the model's box alone, before any collision geometry is built.
+void checkModelFitsBin(const Model& model, const BinSpec& bin);
+
 // Several kinds of bodies in one pile (the parts plus distractor objects): `count` of each,
 // spawned in an order shuffled from spec.seed; spec.count is ignored. With one kind this is
 // dropParts exactly (same draws, same poses).

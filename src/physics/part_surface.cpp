@@ -30,7 +30,18 @@ TriangleMesh weldedSurface(const Model& model) {
   return weldVertices(all);
 }
 
-PartSurface::PartSurface(const TriangleMesh& welded, double spacing_) : query(welded), spacing(spacing_) {
+// The spacing actually used: the one asked for, or coarser where the surface is so large (a
+// huge part, or one in the wrong units) that it would need more than kMaxSamples points.
+constexpr double kMaxSamples = 2e6;
+static double effectiveSpacing(const TriangleMesh& mesh, double spacing) {
+  double area = 0;
+  for (const auto& t : mesh.triangles)
+    area += 0.5 * (mesh.positions[t[1]] - mesh.positions[t[0]]).cast<double>().cross((mesh.positions[t[2]] - mesh.positions[t[0]]).cast<double>()).norm();
+  // A grid of spacing s puts about 2 A / s^2 points on area A (more on slivers).
+  return std::max(spacing, std::sqrt(4.0 * area / kMaxSamples));
+}
+
+PartSurface::PartSurface(const TriangleMesh& welded, double spacing_) : query(welded), spacing(effectiveSpacing(welded, spacing_)) {
   samples = sampleSurface(welded, spacing);
   std::set<std::pair<uint32_t, uint32_t>> seen;
   for (const auto& t : welded.triangles)

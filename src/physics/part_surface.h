@@ -14,7 +14,7 @@ namespace binsynth {
 struct PartSurface {
   PartSurface(const TriangleMesh& welded, double spacing);
   MeshQuery query;
-  double spacing;
+  double spacing;  // as asked, or coarser for surfaces too large for 2 million samples
   std::vector<Vec3d> samples;                // model frame, mm
   std::vector<std::array<Vec3d, 2>> edges;   // each mesh edge once
   std::vector<Vec3d> vertices;               // each mesh vertex once

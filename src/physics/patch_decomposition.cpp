@@ -145,7 +145,8 @@ double slabDepth(const Surface& s, const Tris& tris, const Vec3d& n, double maxD
 // How far the hull stands outside the render mesh: the largest distance to the surface of a
 // face sample that is outside the mesh.
 double hullExcess(const Surface& s, const ConvexPolytope& hull, double tolerance) {
-  const double spacing = std::clamp(hull.bounds.size().norm() / 16.0, 0.25, 2.0);
+  const double diag = hull.bounds.size().norm();
+  const double spacing = std::clamp(diag / 16.0, 0.25, std::max(2.0, diag / 400.0));  // bounded count on huge parts
   double worst = 0;
   for (const Vec3d& p : samplePolytopeFaces(hull, spacing)) {
     const double d = s.query.distance(p);

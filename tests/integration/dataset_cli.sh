@@ -293,6 +293,9 @@ count: 5
 views: many" "views: expected an integer"
 bad range "$base
 count: [9, 3]" "min > max"
+bad part_larger_than_bin "part: {mesh: $SRC/scenes/models/channel.ply}
+bin: {inner_size: [20, 20, 60]}
+count: 1" "larger than the bin"
 bad missing "part: {mesh: nothere.ply}
 bin: {inner_size: [160, 120, 60]}
 count: 5" "nothere.ply: mesh file not found"

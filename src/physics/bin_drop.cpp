@@ -127,11 +127,6 @@ double pileVolume(const CollisionGeometry& g) { return g.hullVolume > 0 ? g.hull
 
 }  // namespace
 
-int binCapacity(const PartPhysics& part, const BinSpec& bin) {
-  const double v = pileVolume(part.geometry);
-  return v > 0 ? clampedCount(0.35 * bin.innerSize.prod() / v) : 0;
-}
-
 std::string removalSummary(const std::vector<RemovedPart>& removed) {
   std::map<std::string, int> byReason;
   for (const auto& r : removed) ++byReason[r.reason];
@@ -247,7 +242,8 @@ DropResult dropMixed(const std::vector<DropKind>& kinds, const BinSpec& bin, con
     total += k.count;
   }
   const double cell = 2 * maxRadius + 1.0;  // spawn spacing: bounding spheres never overlap
-  const auto [nx, ny] = spawnGrid(cell, bin);
+  const std::pair<int, int> grid = spawnGrid(cell, bin);
+  const int nx = grid.first, ny = grid.second;
 
   World w;
   w.world.setGravity(btVector3(0, 0, btScalar(-kGravity)));

@@ -81,7 +81,8 @@ struct DropResult {
 DropResult dropParts(const PartPhysics& part, const BinSpec& bin, const DropSpec& spec);
 
 // Throws InputError when the kinds cannot be dropped into the bin: the largest is wider than the
-// bin, or the count exceeds what fits. dropMixed checks this first; jobs check it before they
+// bin, or the count exceeds what fits (a random loose packing fills 35 % of the bin with the
+// parts' convex hulls). dropMixed checks this first; jobs check it before they
 // write anything.
 struct DropKind;
 void checkDropFits(const std::vector<DropKind>& kinds, const BinSpec& bin);
@@ -100,7 +101,5 @@ DropResult dropMixed(const std::vector<DropKind>& kinds, const BinSpec& bin, con
 // Names removal reasons with their counts: "9 interpenetrating (over 0.50 mm), 4 outside the bin".
 std::string removalSummary(const std::vector<RemovedPart>& removed);
 
-// Upper estimate of how many parts fit in the bin (random loose packing, 35% of the volume).
-int binCapacity(const PartPhysics& part, const BinSpec& bin);
 
 }  // namespace binsynth

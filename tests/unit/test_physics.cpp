@@ -100,9 +100,7 @@ TEST(Physics, SameSeedSamePosesDifferentSeedDifferentPile) {
   DropSpec spec;
   spec.count = 30;
   spec.seed = 5;
-  const DropResult a = dropParts(p, bin, spec), b = dropParts(p, bin, spec);
-  ASSERT_EQ(a.worldFromModel.size(), b.worldFromModel.size());
-  for (size_t i = 0; i < a.worldFromModel.size(); ++i) EXPECT_EQ(a.worldFromModel[i].matrix(), b.worldFromModel[i].matrix()) << i;
+  const DropResult a = dropTwiceSame(p, bin, spec);
   spec.seed = 6;
   const DropResult c = dropParts(p, bin, spec);
   double diff = 0;

@@ -146,7 +146,10 @@ static void removeInterpenetrating(const std::vector<DropKind>& kinds, const Bin
     for (int k : result.kind) s.push_back(kinds[k].physics.surface.get());
     return s;
   };
-  const MeshPenetrationReport first = measureMeshPenetration(surfaces(), result.worldFromModel, bin, limit);
+  // A user bin mesh's surface is built once for both measurements.
+  const std::unique_ptr<PartSurface> binSurface =
+      bin.mesh ? std::make_unique<PartSurface>(weldedSurface(*bin.mesh), kinds[0].physics.surface->spacing) : nullptr;
+  const MeshPenetrationReport first = measureMeshPenetration(surfaces(), result.worldFromModel, bin, limit, binSurface.get());
   std::vector<std::string> why(result.worldFromModel.size());
   for (size_t i = 0; i < first.partBin.size(); ++i)
     if (first.partBin[i] > limit) why[i] = fmt::format("into the bin (over {:.2f} mm)", limit);
@@ -167,7 +170,7 @@ static void removeInterpenetrating(const std::vector<DropKind>& kinds, const Bin
   }
   const bool removedAny = kept.removed.size() > result.removed.size();
   result = std::move(kept);
-  const MeshPenetrationReport pen = removedAny ? measureMeshPenetration(surfaces(), result.worldFromModel, bin, limit) : first;
+  const MeshPenetrationReport pen = removedAny ? measureMeshPenetration(surfaces(), result.worldFromModel, bin, limit, binSurface.get()) : first;
   result.maxPenetrationParts = pen.maxPartPart;
   result.maxPenetrationBin = pen.maxPartBin;
   result.p99PenetrationParts = pen.p99PartPart;

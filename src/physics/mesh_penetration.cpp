@@ -151,11 +151,10 @@ double meshPairPenetration(const PartSurface& a, const PartSurface& b, const Rig
 }
 
 MeshPenetrationReport measureMeshPenetration(const std::vector<const PartSurface*>& surfaceOf, const std::vector<Rigid3d>& worldFromModel,
-                                             const BinSpec& bin, double reportAbove) {
+                                             const BinSpec& bin, double reportAbove, const PartSurface* binSurface) {
   const size_t n = worldFromModel.size();
   MeshPenetrationReport rep;
   rep.partBin.assign(n, 0.0);
-  rep.partPart.assign(n, 0.0);
   std::vector<Aabb3d> box(n);
   for (size_t i = 0; i < n; ++i) box[i] = worldBounds(surfaceOf[i]->query.bounds(), worldFromModel[i]);
   std::vector<std::pair<int, int>> pairs;
@@ -169,20 +168,20 @@ MeshPenetrationReport measureMeshPenetration(const std::vector<const PartSurface
     depth[k] = meshPairPenetration(*surfaceOf[i], *surfaceOf[j], iFromJ);
   });
   // The bin: its five boxes, or a user mesh as one more surface at the world origin.
-  std::unique_ptr<PartSurface> binSurface;
-  if (bin.mesh) binSurface = std::make_unique<PartSurface>(weldedSurface(*bin.mesh), surfaceOf.empty() ? 0.25 : surfaceOf[0]->spacing);
+  std::unique_ptr<PartSurface> ownBinSurface;
+  if (bin.mesh && !binSurface) {
+    ownBinSurface = std::make_unique<PartSurface>(weldedSurface(*bin.mesh), surfaceOf.empty() ? 0.25 : surfaceOf[0]->spacing);
+    binSurface = ownBinSurface.get();
+  }
   const std::vector<BoxPiece> boxes = bin.mesh ? std::vector<BoxPiece>{} : binBoxes(bin);
   tbb::parallel_for(size_t(0), n, [&](size_t i) {
-    rep.partBin[i] = binSurface ? meshPairPenetration(*binSurface, *surfaceOf[i], worldFromModel[i])
+    rep.partBin[i] = bin.mesh ? meshPairPenetration(*binSurface, *surfaceOf[i], worldFromModel[i])
                                 : binBoxDepth(*surfaceOf[i], worldFromModel[i], boxes, box[i]);
   });
   rep.closePairs = static_cast<int>(pairs.size());
   for (size_t k = 0; k < pairs.size(); ++k) {
     const auto [i, j] = pairs[k];
-    if (depth[k] > 0) ++rep.crossingPairs;
     rep.maxPartPart = std::max(rep.maxPartPart, depth[k]);
-    rep.partPart[i] = std::max(rep.partPart[i], depth[k]);
-    rep.partPart[j] = std::max(rep.partPart[j], depth[k]);
     if (depth[k] > reportAbove) rep.overlaps.emplace_back(i, j, depth[k]);
   }
   for (double d : rep.partBin) rep.maxPartBin = std::max(rep.maxPartBin, d);

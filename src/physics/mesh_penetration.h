@@ -21,15 +21,14 @@ struct MeshPenetrationReport {
   double maxPartBin = 0;    // mm, deepest overlap between a part and the bin (floor, walls)
   double p99PartPart = 0;   // mm, 99th percentile over close pairs (bounding boxes overlap)
   int closePairs = 0;       // part pairs whose bounding boxes overlap
-  int crossingPairs = 0;    // of those, pairs whose surfaces cross
   std::vector<double> partBin;                         // per part, mm
-  std::vector<double> partPart;                        // per part: deepest overlap with any other part, mm
   std::vector<std::tuple<int, int, double>> overlaps;  // pairs (i < j) deeper than `reportAbove`
 };
 
-// surfaceOf[i] is the surface of part i, posed by worldFromModel[i].
+// surfaceOf[i] is the surface of part i, posed by worldFromModel[i]. A user bin mesh is measured
+// through `binSurface` (its PartSurface, built here when null).
 MeshPenetrationReport measureMeshPenetration(const std::vector<const PartSurface*>& surfaceOf, const std::vector<Rigid3d>& worldFromModel,
-                                             const BinSpec& bin, double reportAbove = 0.5);
+                                             const BinSpec& bin, double reportAbove = 0.5, const PartSurface* binSurface = nullptr);
 
 // Depth of B's surface in A and A's in B (max of both), for B posed by aFromB in A's frame.
 double meshPairPenetration(const PartSurface& a, const PartSurface& b, const Rigid3d& aFromB);

@@ -151,17 +151,6 @@ double MeshQuery::distance(const Vec3d& p, double limit) const {
   return std::min(limit, std::sqrt(q.best2));
 }
 
-bool MeshQuery::segmentHits(const Vec3d& a, const Vec3d& b) const {
-  const Vec3d d = b - a;
-  const double len = d.norm();
-  if (!(len > 0)) return false;
-  RTCRay r = makeRay(a, d / len, 0.0, len).ray;
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  rtcOccluded1(embree_->scene, &ctx, &r);
-  return r.tfar < 0;  // Embree marks an occluded ray with tfar = -inf
-}
-
 double MeshQuery::firstHit(const Vec3d& o, const Vec3d& d, double tMin, double tMax) const {
   RTCRayHit rh = makeRay(o, d, tMin, tMax);
   RTCIntersectContext ctx;

@@ -23,10 +23,6 @@ class MeshQuery {
   bool inside(const Vec3d& p) const;
   // Distance to the nearest surface point; `limit` when none is nearer than it.
   double distance(const Vec3d& p, double limit = std::numeric_limits<double>::infinity()) const;
-  // Negative inside.
-  double signedDistance(const Vec3d& p) const { return inside(p) ? -distance(p) : distance(p); }
-  // Does the segment a-b cross the surface?
-  bool segmentHits(const Vec3d& a, const Vec3d& b) const;
   // Every point where the segment a-b crosses the surface, appended to `out`.
   void segmentCrossings(const Vec3d& a, const Vec3d& b, std::vector<Vec3d>& out) const;
   // First surface hit along the ray o + t d (|d| = 1) for t in (tMin, tMax); tMax when none.

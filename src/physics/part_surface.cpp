@@ -49,10 +49,7 @@ PartSurface::PartSurface(const TriangleMesh& welded, double spacing_) : query(we
       const uint32_t u = std::min(t[k], t[(k + 1) % 3]), v = std::max(t[k], t[(k + 1) % 3]);
       if (seen.emplace(u, v).second) edges.push_back({welded.positions[u].cast<double>(), welded.positions[v].cast<double>()});
     }
-  for (const auto& p : welded.positions) {
-    vertices.push_back(p.cast<double>());
-    radius = std::max(radius, vertices.back().norm());
-  }
+  for (const auto& p : welded.positions) vertices.push_back(p.cast<double>());
 }
 
 std::shared_ptr<const PartSurface> makePartSurface(const Model& model, double spacing) {

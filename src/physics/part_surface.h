@@ -18,7 +18,6 @@ struct PartSurface {
   std::vector<Vec3d> samples;                // model frame, mm
   std::vector<std::array<Vec3d, 2>> edges;   // each mesh edge once
   std::vector<Vec3d> vertices;               // each mesh vertex once
-  double radius = 0;                         // about the model origin
 };
 
 // All sub-meshes of a model merged and welded, the form every physics step works on.

@@ -6,3 +6,7 @@ add_executable(bench_path_tracer bench_path_tracer.cpp)
 target_link_libraries(bench_path_tracer PRIVATE binsynth_core)
 add_executable(bench_codebook bench_codebook.cpp)
 target_link_libraries(bench_codebook PRIVATE binsynth_core)
+add_executable(bench_vs_cycles bench_vs_cycles.cpp)
+target_link_libraries(bench_vs_cycles PRIVATE binsynth_core)
+# The Cycles side of bench_vs_cycles, beside the executable.
+configure_file(cycles_render.py ${CMAKE_BINARY_DIR}/bin/cycles_render.py COPYONLY)

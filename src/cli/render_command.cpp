@@ -18,6 +18,7 @@
 #include "core/rng.h"
 #include "render/light_set.h"
 #include "render/path_tracer.h"
+#include "render/render_rgb.h"
 #include "render/texture.h"
 #include "dataset/render_output.h"
 
@@ -66,7 +67,7 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
     const GroundTruth gt = renderGroundTruth(es, gto);
     const double gtSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     PathTracerStats stats;
-    const ImageF rgb = args->preview ? shadePreview(scene, gt) : renderPathTraced(shadingBvh, lights, textures, pts, &stats);
+    const ImageF rgb = args->preview ? shadePreview(scene, gt) : renderRgb(shadingBvh, lights, textures, pts, gt, &stats);
     if (args->preview)
       spdlog::info("ground truth and preview {}x{}, {} instances, {} triangles in {:.3f} s", gt.width, gt.height, scene.instances.size(),
                    es.stats().triangles, gtSeconds);

@@ -8,9 +8,31 @@ static int boundedInt(const YamlNode& n, int lo, int hi) {
   return static_cast<int>(v);
 }
 
+// denoise: true | false | {passes, color_sigma, normal_power, depth_sigma, albedo_sigma}
+static DenoiseSettings parseDenoise(const YamlNode& node) {
+  DenoiseSettings d;
+  if (!node.isMap()) {
+    d.enabled = node.asBool();
+    return d;
+  }
+  node.allowOnly({"passes", "color_sigma", "normal_power", "depth_sigma", "albedo_sigma"}, " for render.denoise");
+  d.enabled = true;
+  if (auto v = node.optional("passes")) d.passes = boundedInt(*v, 1, 10);
+  auto positive = [](const YamlNode& v, double hi) {
+    const double x = v.asDouble();
+    if (!(x > 0 && x <= hi)) v.fail("must be in (0, " + std::to_string(int(hi)) + "]");
+    return x;
+  };
+  if (auto v = node.optional("color_sigma")) d.colorSigma = positive(*v, 1000);
+  if (auto v = node.optional("normal_power")) d.normalPower = positive(*v, 1024);
+  if (auto v = node.optional("depth_sigma")) d.depthSigma = positive(*v, 1000);
+  if (auto v = node.optional("albedo_sigma")) d.albedoSigma = positive(*v, 100);
+  return d;
+}
+
 PathTracerSettings parseRenderSettings(const YamlNode& node, PathTracerSettings s) {
   node.allowOnly({"spp", "max_bounces", "diffuse_bounces", "glossy_bounces", "roulette_depth", "filter", "filter_width", "exposure",
-                  "noise_threshold", "adaptive_min_samples"},
+                  "noise_threshold", "adaptive_min_samples", "denoise"},
                  " for render");
   if (auto v = node.optional("spp")) s.spp = boundedInt(*v, 1, 1 << 20);
   if (auto v = node.optional("max_bounces")) s.maxBounces = boundedInt(*v, 0, 1024);
@@ -34,7 +56,20 @@ PathTracerSettings parseRenderSettings(const YamlNode& node, PathTracerSettings 
     if (!(s.noiseThreshold >= 0 && s.noiseThreshold < 10)) v->fail("noise_threshold must be in [0, 10) (0 = off; Cycles' default 0.01)");
   }
   if (auto v = node.optional("adaptive_min_samples")) s.adaptiveMinSamples = boundedInt(*v, 0, 1 << 20);
+  if (auto v = node.optional("denoise")) s.denoise = parseDenoise(*v);
   return s;
+}
+
+nlohmann::json renderRecord(const PathTracerSettings& s) {
+  nlohmann::json d = {{"enabled", s.denoise.enabled}};
+  if (s.denoise.enabled)
+    d.update({{"method", "a-trous, albedo-demodulated, guided by normal, depth, albedo, instance id and sample variance"},
+              {"passes", s.denoise.passes}, {"color_sigma", s.denoise.colorSigma}, {"normal_power", s.denoise.normalPower},
+              {"depth_sigma", s.denoise.depthSigma}, {"albedo_sigma", s.denoise.albedoSigma}});
+  return {{"spp", s.spp}, {"max_bounces", s.maxBounces}, {"diffuse_bounces", s.maxDiffuseBounces}, {"glossy_bounces", s.maxGlossyBounces},
+          {"roulette_depth", s.rouletteDepth}, {"filter", pixelFilterName(s.filter)}, {"filter_width", s.filterWidth},
+          {"exposure", s.exposure}, {"noise_threshold", s.noiseThreshold}, {"adaptive_min_samples", s.adaptiveMinSamples},
+          {"denoise", d}};
 }
 
 }  // namespace binsynth

@@ -22,6 +22,8 @@
 #include "render/ground_truth.h"
 #include "render/light_set.h"
 #include "render/path_tracer.h"
+#include "render/render_rgb.h"
+#include "config/render_config.h"
 #include "render/texture.h"
 
 namespace binsynth {
@@ -103,7 +105,8 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
                           json{{"generator", std::string("binsynth ") + BINSYNTH_VERSION},
                                {"visible_mask_mode", visibleMaskModeName(cfg.visibility.mode)},
                                {"visible_mask_rule", visibleMaskRuleText(cfg.visibility)},
-                               {"depth_scale", cfg.depthScale}, {"seed", cfg.seed}, {"scenes", cfg.scenes}, {"views", cfg.views}}
+                               {"depth_scale", cfg.depthScale}, {"seed", cfg.seed}, {"scenes", cfg.scenes}, {"views", cfg.views},
+                               {"render", renderRecord(cfg.render)}}
                                   .dump(2) + "\n");
 
   StageSeconds st;
@@ -181,7 +184,7 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
       t0 = Clock::now();
       PathTracerSettings pts = cfg.render;
       pts.seed = deriveSeed(cfg.seed, static_cast<uint64_t>(k) * 1000 + v, "render");
-      const ImageF rgb = renderPathTraced(shadingBvh, lights, textures, pts);
+      const ImageF rgb = renderRgb(shadingBvh, lights, textures, pts, gt);
       st.render += since(t0);
       t0 = Clock::now();
       writer.addView(v, scene, gt, rgb);

@@ -44,6 +44,10 @@ class PrincipledBsdf {
   // uLobe picks the lobe, u the direction.
   BsdfSample sample(const Vec3d& wo, double uLobe, const Vec2d& u, Lobes lobes = {}) const;
 
+  const Vec3d& baseColor() const { return f0_; }
+  // Lobes that reflect anything (a metal has no diffuse lobe, a specular-0 dielectric no glossy one).
+  Lobes nonZeroLobes() const { return {diffuse_.maxCoeff() > 0, metallic_ > 0 || specular_ > 0}; }
+
   // Pieces, exposed for tests.
   double ggxD(const Vec3d& h) const;
   double smithG1(const Vec3d& v) const;

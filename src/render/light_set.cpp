@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "render/sampling.h"
+#include "render/spherical_rect.h"
 
 namespace binsynth {
 
@@ -58,22 +59,36 @@ LightSet::LightSet(const std::vector<Light>& lights, double sceneRadiusMm, Light
     }
     if (!(power[i] >= 0) || !std::isfinite(power[i])) power[i] = 0;
   }
+  std::vector<bool> in(n, true);
+  if (hasConstantSky()) in[envIndex_] = false;  // not light-sampled
   double total = 0;
-  for (double p : power) total += p;
-  pick_.resize(n);
+  int count = 0;
+  for (size_t i = 0; i < n; ++i)
+    if (in[i]) total += power[i], ++count;
+  pick_.assign(n, 0.0);
   pickCdf_.assign(n + 1, 0.0);
   for (size_t i = 0; i < n; ++i) {
-    pick_[i] = selection == LightSelection::Power && total > 0 ? 0.9 * power[i] / total + 0.1 / n : 1.0 / n;
+    if (in[i]) pick_[i] = selection == LightSelection::Power && total > 0 ? 0.9 * power[i] / total + 0.1 / count : 1.0 / count;
     pickCdf_[i + 1] = pickCdf_[i] + pick_[i];
   }
 }
 
+namespace {
+// The rect light seen from x: its corner and edges for spherical-rectangle sampling.
+SphericalRect sphericalRectOf(const Light& l, const Vec3d& x) {
+  const Vec3d ex = l.size.x() * l.uAxis, ey = l.size.y() * l.vAxis;
+  return SphericalRect(x, l.position - 0.5 * ex - 0.5 * ey, ex, ey);
+}
+}  // namespace
+
 LightSample LightSet::sample(const Vec3d& x, double uPick, const Vec2d& u) const {
   LightSample s;
-  const int n = static_cast<int>(lights_.size());
+  const int count = static_cast<int>(lights_.size());
+  if (count == 0 || pickCdf_[count] <= 0) return s;  // no light to sample (only a constant sky)
   int i = 0;
-  while (i < n - 1 && uPick >= pickCdf_[i + 1]) ++i;  // a handful of lights: linear search
+  while (i < count - 1 && (uPick >= pickCdf_[i + 1] || pickCdf_[i + 1] == pickCdf_[i])) ++i;  // a handful of lights: linear search
   const double pick = pick_[i];
+  if (pick <= 0) return s;
   const Light& l = lights_[i];
   switch (l.type) {
     case LightType::Point:
@@ -90,14 +105,17 @@ LightSample LightSet::sample(const Vec3d& x, double uPick, const Vec2d& u) const
       break;
     }
     case LightType::Rect: {
-      const Vec3d p = l.position + (u.x() - 0.5) * l.size.x() * l.uAxis + (u.y() - 0.5) * l.size.y() * l.vAxis;
+      if ((x - l.position).dot(l.direction) <= 0) return LightSample{};  // behind the emitting side
+      const SphericalRect sr = sphericalRectOf(l, x);
+      const Vec3d p = sr.solidAngle() > 0 ? sr.sample(u)
+                                          : Vec3d(l.position + (u.x() - 0.5) * l.size.x() * l.uAxis + (u.y() - 0.5) * l.size.y() * l.vAxis);
       const Vec3d toL = p - x;
       s.dist = toL.norm();
       s.wi = toL * (1.0 / s.dist);
       const double cosL = -s.wi.dot(l.direction);
-      if (cosL <= 0) return LightSample{};  // behind the emitting side
+      if (cosL <= 0 || !(s.dist > 0)) return LightSample{};
       s.Li = emission_[i];
-      s.pdf = pick * s.dist * s.dist / (l.size.x() * l.size.y() * cosL);
+      s.pdf = sr.solidAngle() > 0 ? pick / sr.solidAngle() : pick * s.dist * s.dist / (l.size.x() * l.size.y() * cosL);
       break;
     }
     case LightType::Sphere: {
@@ -116,14 +134,9 @@ LightSample LightSet::sample(const Vec3d& x, double uPick, const Vec2d& u) const
     }
     case LightType::Environment: {
       double p;
-      if (envMap_) {
-        s.wi = envMap_->sample(u, p);
-        s.Li = envMap_->radiance(s.wi) * l.intensity;
-      } else {
-        s.wi = sampleUniformSphere(u);
-        p = 1 / (4 * kPi);
-        s.Li = emission_[i];
-      }
+      if (!envMap_) return LightSample{};  // a constant sky is never picked (pick 0)
+      s.wi = envMap_->sample(u, p);
+      s.Li = envMap_->radiance(s.wi) * l.intensity;
       s.dist = kInf;
       s.pdf = pick * p;
       break;
@@ -164,7 +177,9 @@ double LightSet::pdf(int index, const Vec3d& x, const Vec3d& d, double t) const 
   const double pick = pick_[index];
   if (l.type == LightType::Rect) {
     const double cosL = -d.dot(l.direction);
-    return cosL > 0 ? pick * t * t / (l.size.x() * l.size.y() * cosL) : 0;
+    if (cosL <= 0) return 0;
+    const SphericalRect sr = sphericalRectOf(l, x);
+    return sr.solidAngle() > 0 ? pick / sr.solidAngle() : pick * t * t / (l.size.x() * l.size.y() * cosL);
   }
   if (l.type == LightType::Sphere) {
     const double d2 = (l.position - x).squaredNorm();
@@ -180,9 +195,8 @@ Vec3d LightSet::environment(const Vec3d& d) const {
 }
 
 double LightSet::environmentPdf(const Vec3d& d) const {
-  if (envIndex_ < 0) return 0;
-  const double pick = pick_[envIndex_];
-  return pick * (envMap_ ? envMap_->pdf(d) : 1 / (4 * kPi));
+  if (envIndex_ < 0 || !envMap_) return 0;  // a constant sky is not light-sampled where paths continue
+  return pick_[envIndex_] * envMap_->pdf(d);
 }
 
 }  // namespace binsynth

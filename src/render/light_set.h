@@ -28,6 +28,12 @@ struct LightHit {
 // Next-event estimation picks a light with probability proportional to its estimated power
 // (90 %) mixed with uniform (10 %, so that no light starves when the estimate misleads, e.g. a
 // far light). The environment's power is taken over a disc of sceneRadius (mm).
+//
+// Sampling: rect lights uniformly in the solid angle they subtend (spherical rectangles),
+// sphere lights in their cone, environment maps by luminance x sin(theta). A constant sky is
+// handled as Cycles handles it ("background MIS disabled"): it gets no light samples, which go
+// to the lamps; the BSDF-sampled continuation rays (cosine-distributed for the diffuse lobe)
+// see it. The path tracer also casts such a ray from a path's last vertex (render/path_tracer.h).
 enum class LightSelection { Power, Uniform };
 
 class LightSet {
@@ -43,15 +49,17 @@ class LightSet {
   // Density (solid angle, with the light choice) with which sample() would pick direction d
   // towards light `index` from x, given the hit distance t.
   double pdf(int index, const Vec3d& x, const Vec3d& d, double t) const;
-  // Environment radiance and its sampling density for escaping rays.
+  // Environment radiance and its light-sampling density for escaping rays: 0 for a constant sky
+  // (not light-sampled).
   Vec3d environment(const Vec3d& d) const;
   double environmentPdf(const Vec3d& d) const;
   bool hasEnvironment() const { return envIndex_ >= 0; }
+  bool hasConstantSky() const { return envIndex_ >= 0 && !envMap_; }
 
  private:
   std::vector<Light> lights_;
   std::vector<Vec3d> emission_;  // colour x intensity
-  std::vector<double> pick_, pickCdf_;  // light choice probabilities and their running sum
+  std::vector<double> pick_, pickCdf_;  // light choice probabilities (0 for a constant sky) and their running sum
   int envIndex_ = -1;
   std::unique_ptr<EnvironmentMap> envMap_;
 };

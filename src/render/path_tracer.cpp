@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "render/adaptive_sampling.h"
@@ -175,12 +176,21 @@ struct TraceContext {
 // A path between two vertices: where its next ray goes and what it carries.
 struct PathState {
   Vec3d L = Vec3d::Zero(), beta = Vec3d::Ones();
+  // Throughput of the lobes that could not continue at the last vertex, for the direction the
+  // continuation took: they see a constant sky through that ray (the sky is not light-sampled
+  // where paths continue, so this is their only estimate of it).
+  Vec3d betaSky = Vec3d::Zero();
+  bool skyOnly = false;  // the ray is a last vertex's look for a constant sky, nothing else
   Vec3d o = Vec3d::Zero(), d = Vec3d::UnitZ();  // the ray to trace next (d unit length)
   bool specularChain = true;  // camera ray or a path that can only be continued by BSDF sampling
   double prevPdf = 0;         // BSDF pdf of the direction that led here
   Vec3d prevP = Vec3d::Zero();
   int depth = 0, diffuseBounces = 0, glossyBounces = 0;
   bool done = false;
+  // The first hit's features (for the denoiser).
+  Vec3d albedo = Vec3d::Ones(), normal = Vec3d::Zero();
+  double hitDistance = 0;
+  int firstInstance = -1;  // instance of the first hit, -1 = none
   PathState() = default;
   PathState(const Vec3d& org, const Vec3d& dir) : o(org), d(dir), prevP(org) {}
 };
@@ -205,7 +215,12 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
   const bool hitSurface = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
   const double tSurf = hitSurface ? double(rh.ray.tfar) : kInf;
   LightHit lh;
-  if (lights.intersect(path.o, path.d, tSurf, lh)) {
+  const bool emitterFirst = lights.intersect(path.o, path.d, tSurf, lh);
+  if (path.skyOnly) {  // a last vertex's ray towards the sky: it sees the sky or nothing
+    if (!emitterFirst && !hitSurface) path.L += path.betaSky.cwiseProduct(lights.environment(path.d));
+    return shadow;
+  }
+  if (emitterFirst) {
     const double w = path.specularChain ? 1.0 : powerHeuristic(path.prevPdf, lights.pdf(lh.light, path.prevP, path.d, lh.t));
     path.L += path.beta.cwiseProduct(lh.Le) * w;
     return shadow;
@@ -213,22 +228,30 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
   if (!hitSurface) {
     if (lights.hasEnvironment()) {
       const double w = path.specularChain ? 1.0 : powerHeuristic(path.prevPdf, lights.environmentPdf(path.d));
-      path.L += path.beta.cwiseProduct(lights.environment(path.d)) * w;
+      path.L += (path.beta * w + path.betaSky).cwiseProduct(lights.environment(path.d));
     }
     return shadow;
   }
   const int depth = path.depth;
   const SurfaceHit s = surfaceOf(c.es, path.o, path.d, rh, c.tex);
   const PrincipledBsdf bsdf = bsdfAt(c.es.scene(), c.tex, s);
+  if (depth == 0) {
+    path.albedo = bsdf.baseColor();
+    path.normal = s.ns;
+    path.hitDistance = tSurf;
+    path.firstInstance = static_cast<int>(rh.hit.instID[0]);
+  }
   const Frame frame(s.ns);
   const Vec3d wo = frame.toLocal(-path.d);
   if (wo.z() <= 0) return shadow;
   // Lobes the path may still continue through (total and per-lobe bounce limits, as Cycles
   // counts them). Direct light reaches the eye through every lobe; only lobes that can
   // continue compete with light sampling in MIS, the others are light-sampled alone.
+  // A lobe that reflects nothing does not continue either (a metal's diffuse lobe).
+  const PrincipledBsdf::Lobes present = bsdf.nonZeroLobes();
   PrincipledBsdf::Lobes cont;
-  cont.diffuse = depth < st.maxBounces && path.diffuseBounces < st.maxDiffuseBounces;
-  cont.glossy = depth < st.maxBounces && path.glossyBounces < st.maxGlossyBounces;
+  cont.diffuse = present.diffuse && depth < st.maxBounces && path.diffuseBounces < st.maxDiffuseBounces;
+  cont.glossy = present.glossy && depth < st.maxBounces && path.glossyBounces < st.maxGlossyBounces;
 
   // Russian roulette as Cycles plays it: from surface hit `rouletteDepth` on, continue with
   // probability sqrt(max throughput) (sqrt: terminate later than the plain throughput would),
@@ -270,18 +293,30 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
       }
     }
   }
-  if (!cont.any()) return shadow;
+  // The last vertex under a constant sky casts one more ray, drawn from all its lobes, that
+  // only looks for the sky (the sky gets no light samples).
+  const bool skyOnly = !cont.any();
+  if (skyOnly && !(lights.hasConstantSky() && present.any())) return shadow;
 
   // Continue by sampling the lobes that may continue.
   const Vec2d uBsdf = sampler.next2D();
   const Vec2d uDir = sampler.next2D();
-  const BsdfSample bs = bsdf.sample(wo, uBsdf.x(), uDir, cont);
+  const BsdfSample bs = bsdf.sample(wo, uBsdf.x(), uDir, skyOnly ? present : cont);
   if (bs.lobe == Lobe::None) return shadow;
   const Vec3d wiWorld = frame.toWorld(bs.wi);
   if (wiWorld.dot(s.ng) <= 0) return shadow;  // shading normal points below the geometry
   const Vec3d beta = path.beta.cwiseProduct(bs.f) * (std::abs(bs.wi.z()) / bs.pdf);
   if (!beta.allFinite() || beta.maxCoeff() <= 0) return shadow;
-  path.beta = beta;
+  path.betaSky = Vec3d::Zero();
+  path.skyOnly = skyOnly;
+  if (skyOnly) {
+    path.betaSky = beta;
+  } else if (lights.hasConstantSky() && ((present.diffuse && !cont.diffuse) || (present.glossy && !cont.glossy))) {
+    const BsdfValue f = bsdf.evalLobes(wo, bs.wi);
+    path.betaSky = path.beta.cwiseProduct(f.sum() - f.of(cont)) * (std::abs(bs.wi.z()) / bs.pdf);
+    if (!path.betaSky.allFinite()) path.betaSky = Vec3d::Zero();
+  }
+  path.beta = skyOnly ? Vec3d::Zero() : beta;
   if (bs.lobe == Lobe::Diffuse) ++path.diffuseBounces;
   if (bs.lobe == Lobe::Glossy) ++path.glossyBounces;
   path.specularChain = false;
@@ -364,10 +399,52 @@ void traceLanes(const TraceContext& c, const RTCRayHit16& cameraHits, const Vali
   }
 }
 
+// Per-pixel sums of the features over the samples of the pixel's own layer: those whose first
+// hit is the instance the pixel centre sees (all samples without layer ids). The other samples
+// (the pixel filter's reach into a neighbouring instance) are summed apart, as colour only.
+struct FeatureSums {
+  const std::vector<int32_t>* layerIds = nullptr;
+  std::vector<Vec3d> albedo, normal, other;
+  std::vector<double> distance, lum, lum2;
+  std::vector<int> own;
+  FeatureSums(size_t pixels, const std::vector<int32_t>* ids)
+      : layerIds(ids && ids->size() == pixels ? ids : nullptr), albedo(pixels, Vec3d::Zero()), normal(pixels, Vec3d::Zero()),
+        other(pixels, Vec3d::Zero()), distance(pixels, 0.0), lum(pixels, 0.0), lum2(pixels, 0.0), own(pixels, 0) {}
+  void add(size_t p, const PathState& path, const Vec3d& L) {
+    if (layerIds && (*layerIds)[p] != path.firstInstance) {
+      other[p] += L;
+      return;
+    }
+    albedo[p] += path.albedo, normal[p] += path.normal, distance[p] += path.hitDistance;
+    const double l = luminance(L);
+    lum[p] += l, lum2[p] += l * l;
+    ++own[p];
+  }
+  void write(PixelFeatures& f, int w, int h, const std::vector<int>& taken, double exposureScale) const {
+    f.albedo = ImageF(w, h, 3), f.normal = ImageF(w, h, 3), f.depth = ImageF(w, h, 1), f.variance = ImageF(w, h, 1);
+    f.other = ImageF(w, h, 3), f.ownShare = ImageF(w, h, 1);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const size_t p = size_t(y) * w + x;
+        const double n = std::max(1, own[p]), all = std::max(1, taken[p]);
+        for (int c = 0; c < 3; ++c) {
+          f.albedo.at(x, y, c) = own[p] ? float(albedo[p][c] / n) : 1.0f;
+          f.normal.at(x, y, c) = float(normal[p][c] / n);
+          f.other.at(x, y, c) = float(other[p][c] / all * exposureScale);
+        }
+        f.depth.at(x, y) = float(distance[p] / n);
+        f.ownShare.at(x, y) = float(own[p] / all);
+        const double mean = lum[p] / n;
+        const double var = own[p] > 1 ? std::max(0.0, lum2[p] / n - mean * mean) / (n - 1) : 0.0;
+        f.variance.at(x, y) = float(var * exposureScale * exposureScale);
+      }
+  }
+};
+
 }  // namespace
 
 ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const TextureCache& tex, const PathTracerSettings& st,
-                        PathTracerStats* stats) {
+                        PathTracerStats* stats, PixelFeatures* features) {
   const auto t0 = std::chrono::steady_clock::now();
   const Scene& scene = es.scene();
   const PinholeIntrinsics& k = scene.camera.intrinsics;
@@ -387,6 +464,9 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
   const size_t pixelCount = size_t(ww) * wh;
   std::vector<Vec3d> sumAll(pixelCount, Vec3d::Zero()), sumEven(adaptive ? pixelCount : 0, Vec3d::Zero());
   std::vector<int> taken(pixelCount, 0);
+  // Feature sums, only when asked for.
+  std::unique_ptr<FeatureSums> featureSums;
+  if (features) featureSums = std::make_unique<FeatureSums>(pixelCount, &features->layerIds);
   std::vector<uint8_t> toSample(pixelCount, 1);
   constexpr int kTile = 16;
   const int tilesX = (ww + kTile - 1) / kTile, tilesY = (wh + kTile - 1) / kTile;
@@ -452,6 +532,7 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
                 sumAll[p] += L;
                 if (adaptive && n % 2 == 0) sumEven[p] += L;
                 ++taken[p];
+                if (featureSums) featureSums->add(p, paths[j], L);
               }
             }
           }
@@ -476,6 +557,7 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
       const double scale = exposureScale / std::max(1, taken[p]);
       for (int ch = 0; ch < 3; ++ch) img.at(x, y, ch) = static_cast<float>(sumAll[p][ch] * scale);
     }
+  if (featureSums) featureSums->write(*features, ww, wh, taken, exposureScale);
   if (stats) {
     stats->rays = 0;
     for (int64_t r : rayCount) stats->rays += r;

@@ -6,8 +6,10 @@
 #include <cstdint>
 
 #include "image/image.h"
+#include "render/denoiser.h"
 #include "render/embree_scene.h"
 #include "render/light_set.h"
+#include "render/pixel_features.h"
 #include "render/texture.h"
 
 namespace binsynth {
@@ -35,6 +37,9 @@ struct PathTracerSettings {
   // Optional window of the image (pixels [x0, x0 + w) x [y0, y0 + h)); w = 0: the whole image.
   // Pixels are the same as in a full render: a window is a crop, not a different camera.
   int windowX0 = 0, windowY0 = 0, windowW = 0, windowH = 0;
+  // Applied by the callers that write images (render, generate) after tracing, guided by the
+  // tracer's features and the ground truth's instance ids (render/denoiser.h).
+  DenoiseSettings denoise;
 };
 
 struct PathTracerStats {
@@ -43,8 +48,9 @@ struct PathTracerStats {
   double seconds = 0;
 };
 
+// `features` (optional): first-hit albedo, normal, depth and the luminance variance per pixel.
 ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const TextureCache& textures, const PathTracerSettings& settings,
-                        PathTracerStats* stats = nullptr);
+                        PathTracerStats* stats = nullptr, PixelFeatures* features = nullptr);
 
 const char* pixelFilterName(PixelFilter f);
 

@@ -1,0 +1,494 @@
+// binsynth's path tracer against Blender Cycles on the same scenes, side by side in one run, at
+// equal quality. A pile is dropped by binsynth's physics; the scene (meshes, poses, K,
+// principled materials, lights, bounce limits) goes to Cycles through bench/cycles_render.py.
+// Per scene: the geometry check (Cycles' object-index pass against binsynth's visible ids),
+// seconds and PSNR against each renderer's own reference at 16/32/64/128 spp, and the
+// equal-noise time ratio: the time each renderer needs for the PSNR Cycles has at 50 spp.
+// Usage: bench_vs_cycles PART.ply OUT_DIR [--blender PATH] [--script cycles_render.py]
+//        [--ref-spp 2048] [--scenes const_env,hdr_multi,metal] [--denoise]
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+#include <tbb/global_control.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "assets/model_loader.h"
+#include "image/image_io.h"
+#include "jobs/pile_scene.h"
+#include "physics/bin_drop.h"
+#include "physics/collision_geometry.h"
+#include "physics/part_surface.h"
+#include "render/embree_scene.h"
+#include "render/ground_truth.h"
+#include "render/light_set.h"
+#include "render/path_tracer.h"
+#include "render/denoiser.h"
+#include "render/texture.h"
+
+using namespace binsynth;
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+const std::vector<int> kSweep{16, 32, 64, 128};
+
+struct Options {
+  std::string part, out, blender = "blender", script;
+  int refSpp = 2048;
+  std::vector<std::string> scenes{"const_env", "hdr_multi", "metal"};
+  bool denoise = false;
+  bool denoiseOnly = false;  // binsynth alone: raw and denoised against its reference (no Blender)
+  bool tune = false;         // denoiser parameter grid on 16 spp (binsynth alone)
+};
+
+// What one renderer produced at one spp: seconds (scene build + render) and the image.
+struct Run {
+  int spp = 0;
+  double seconds = 0, denoiseSeconds = 0;
+  ImageF image;
+};
+
+struct BenchScene {
+  std::string name, description;
+  Scene scene;
+  PathTracerSettings settings;
+  int window[4] = {0, 0, 0, 0};  // x0, y0, w, h
+};
+
+json matrixJson(const Eigen::Matrix4d& m) {
+  json rows = json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+  return rows;
+}
+
+json vecJson(const Vec3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// The scene as cycles_render.py reads it (mm, OpenCV camera; the script converts).
+json exportScene(const BenchScene& b) {
+  const Scene& s = b.scene;
+  const PinholeIntrinsics& k = s.camera.intrinsics;
+  json j;
+  j["camera"] = {{"width", k.width}, {"height", k.height}, {"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy},
+                 {"world_from_cam", matrixJson(s.camera.worldFromCam.matrix())}};
+  j["window"] = {b.window[0], b.window[1], b.window[2], b.window[3]};
+  j["render"] = {{"max_bounces", b.settings.maxBounces}, {"diffuse_bounces", b.settings.maxDiffuseBounces},
+                 {"glossy_bounces", b.settings.maxGlossyBounces}, {"filter_width", b.settings.filterWidth}, {"threads", 2}};
+  for (const Material& m : s.materials) {
+    const double f0 = std::pow((m.ior - 1) / (m.ior + 1), 2);  // Blender's principled: F0 = 0.08 specular
+    j["materials"].push_back({{"name", m.name}, {"base_color", vecJson(m.baseColor.cast<double>())}, {"metallic", m.metallic},
+                              {"roughness", m.roughness}, {"blender_specular", std::min(1.0, m.specular * f0 / 0.08)}});
+  }
+  for (const auto& model : s.models) {
+    json parts = json::array();
+    for (const Model::Part& p : model->parts) {
+      json jp = {{"positions", json::array()}, {"normals", json::array()}, {"triangles", json::array()}};
+      for (const Vec3f& v : p.mesh.positions) jp["positions"].insert(jp["positions"].end(), {v.x(), v.y(), v.z()});
+      for (const Vec3f& n : p.mesh.normals) jp["normals"].insert(jp["normals"].end(), {n.x(), n.y(), n.z()});
+      for (const auto& t : p.mesh.triangles) jp["triangles"].insert(jp["triangles"].end(), {t[0], t[1], t[2]});
+      parts.push_back(jp);
+    }
+    j["models"].push_back(parts);
+  }
+  for (const Instance& inst : s.instances)
+    j["instances"].push_back({{"model", inst.modelIndex}, {"materials", inst.partMaterials}, {"world_from_model", matrixJson(inst.worldFromModel.matrix())}});
+  for (const Light& l : s.lights) {
+    static const std::map<LightType, const char*> names{{LightType::Point, "point"}, {LightType::Spot, "spot"}, {LightType::Rect, "rect"},
+                                                        {LightType::Sphere, "sphere"}, {LightType::Environment, "environment"}};
+    j["lights"].push_back({{"type", names.at(l.type)}, {"position", vecJson(l.position)}, {"direction", vecJson(l.direction)},
+                           {"u_axis", vecJson(l.uAxis)}, {"size", {l.size.x(), l.size.y()}}, {"radius", l.radius},
+                           {"color", vecJson(l.color.cast<double>())}, {"intensity", l.intensity}, {"map", l.envMap}});
+  }
+  return j;
+}
+
+// A synthetic HDR sky (equirectangular, binsynth's convention: row 0 = zenith): a gradient, a
+// dim ground, a small sun of high radiance and a bright window, so that importance sampling
+// of the map matters.
+std::string writeSkyMap(const fs::path& dir) {
+  const int W = 256, H = 128;
+  ImageF img(W, H, 3);
+  const double kPi = 3.14159265358979323846;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const double theta = kPi * (y + 0.5) / H, phi = 2 * kPi * (x + 0.5) / W;
+      const Vec3d d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+      Vec3d c = d.z() > 0 ? Vec3d(0.25, 0.35, 0.6) * (1 - 0.5 * d.z()) + Vec3d(0.2, 0.2, 0.2) : Vec3d(0.08, 0.07, 0.06);
+      const Vec3d sun = Vec3d(0.5, 0.3, 0.81).normalized();
+      if (d.dot(sun) > std::cos(4 * kPi / 180)) c = Vec3d(300, 280, 250);
+      if (std::abs(phi - 4.0) < 0.3 && theta > 0.9 && theta < 1.3) c = Vec3d(6, 6, 6);
+      for (int ch = 0; ch < 3; ++ch) img.at(x, y, ch) = float(c[ch]);
+    }
+  const fs::path file = dir / "sky.exr";
+  writeExr(file, img);
+  return fs::absolute(file).string();
+}
+
+// The settled pile all scenes share: 30 plates dropped by binsynth's physics.
+std::vector<Rigid3d> dropPile(const PartConfig& part, const BinSpec& bin) {
+  PartPhysics phys;
+  phys.surface = makePartSurface(*part.model);
+  phys.geometry = buildCollisionGeometry(*part.model, *phys.surface, CollisionMethod::Auto, DecompositionParams{}, {});
+  DropSpec spec;
+  spec.count = 30;
+  spec.seed = 7;
+  return dropParts(phys, bin, spec).worldFromModel;
+}
+
+BenchScene makeBenchScene(const std::string& name, const PartConfig& part, const BinSpec& bin, const std::vector<Rigid3d>& poses,
+                          const fs::path& out) {
+  BenchScene b;
+  b.name = name;
+  Material partM, binM, floorM;
+  partM.name = "part", binM.name = "bin", floorM.name = "floor";
+  partM.baseColor = Vec3f(0.3f, 0.3f, 0.31f), partM.roughness = 0.45f;
+  binM.baseColor = Vec3f(0.03f, 0.12f, 0.42f), binM.roughness = 0.6f;
+  floorM.baseColor = Vec3f(0.5f, 0.5f, 0.5f), floorM.roughness = 0.8f;
+  b.settings.maxBounces = 3;
+  b.settings.maxDiffuseBounces = 3;
+  b.settings.maxGlossyBounces = 0;
+  Light env;
+  env.type = LightType::Environment;
+  env.intensity = 0.3;
+  std::vector<Light> lights{downwardRectLight(Vec3d(60, -40, 700), Vec2d(300, 300), 6), env};
+  if (name == "const_env") {
+    b.description = "rect light + constant environment, 3 bounces, 0 glossy";
+  } else if (name == "hdr_multi") {
+    b.description = "2 rect lights + sphere light + HDR sky map (sun, window), 3 bounces, 0 glossy";
+    Light sphere;
+    sphere.type = LightType::Sphere;
+    sphere.position = Vec3d(-250, 150, 450);
+    sphere.radius = 25;
+    sphere.intensity = 40;
+    sphere.color = Vec3f(1.0f, 0.85f, 0.7f);
+    Light sky;
+    sky.type = LightType::Environment;
+    sky.envMap = writeSkyMap(out);
+    sky.intensity = 0.5;
+    lights = {downwardRectLight(Vec3d(150, -100, 600), Vec2d(150, 100), 10), downwardRectLight(Vec3d(-200, 80, 800), Vec2d(400, 60), 4), sphere, sky};
+  } else if (name == "metal") {
+    b.description = "metallic parts (roughness 0.3) in a glossy bin, rect light + constant environment, 3 bounces, 3 glossy";
+    partM.baseColor = Vec3f(0.62f, 0.62f, 0.64f), partM.metallic = 1.0f, partM.roughness = 0.3f;
+    binM.roughness = 0.25f;
+    b.settings.maxGlossyBounces = 3;
+  } else {
+    throw std::runtime_error("unknown scene " + name);
+  }
+  b.scene = buildPileScene(part, bin, poses, {partM, binM, floorM}, overheadCamera(bin, 640, 480, 300));
+  b.scene.lights = lights;
+  b.window[0] = 240, b.window[1] = 180, b.window[2] = 160, b.window[3] = 120;
+  return b;
+}
+
+Run renderBinsynth(const BenchScene& b, int spp, uint64_t seed, bool window, bool denoise, GroundTruth* gtOut = nullptr) {
+  Run run;
+  run.spp = spp;
+  EmbreeDevice device;
+  GroundTruth ids;  // the labels every dataset view computes anyway: outside the timing
+  if (denoise) ids = renderGroundTruth(EmbreeScene(device, b.scene), GroundTruthOptions{false});
+  const auto t0 = std::chrono::steady_clock::now();
+  const EmbreeScene es(device, b.scene, BvhPrecision::Fast);
+  const LightSet lights(b.scene.lights, 250);
+  const TextureCache tex(b.scene);
+  PathTracerSettings st = b.settings;
+  st.spp = spp;
+  st.seed = seed;
+  if (window) st.windowX0 = b.window[0], st.windowY0 = b.window[1], st.windowW = b.window[2], st.windowH = b.window[3];
+  if (denoise) {
+    PixelFeatures features;
+    features.layerIds = ids.instance;
+    const ImageF noisy = renderPathTraced(es, lights, tex, st, nullptr, &features);
+    const auto td = std::chrono::steady_clock::now();
+    DenoiseSettings d;
+    d.enabled = true;
+    run.image = denoiseImage(noisy, features, ids.instance, d);
+    run.denoiseSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - td).count();
+  } else {
+    run.image = renderPathTraced(es, lights, tex, st);
+  }
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (gtOut) {
+    const EmbreeScene exact(device, b.scene);
+    *gtOut = renderGroundTruth(exact, GroundTruthOptions{false});
+  }
+  return run;
+}
+
+Run renderCycles(const Options& o, const fs::path& sceneJson, const fs::path& exr, int spp, int seed, const std::string& flags) {
+  std::ostringstream cmd;
+  cmd << o.blender << " -b --factory-startup -noaudio -P " << o.script << " -- " << sceneJson << " " << exr << " " << spp << " --seed " << seed
+      << " " << flags << " > " << exr.string() << ".log 2>&1";
+  if (std::system(cmd.str().c_str()) != 0) throw std::runtime_error("blender failed, see " + exr.string() + ".log");
+  Run run;
+  run.spp = spp;
+  run.seconds = json::parse(std::ifstream(exr.string() + ".json"))["seconds"];
+  const ImageF rgba = readImageFloat(exr);
+  run.image = ImageF(rgba.width, rgba.height, 3);
+  for (int y = 0; y < rgba.height; ++y)
+    for (int x = 0; x < rgba.width; ++x)
+      for (int c = 0; c < 3; ++c) run.image.at(x, y, c) = rgba.at(x, y, c);
+  return run;
+}
+
+float srgb(float v) {
+  v = std::clamp(v, 0.0f, 1.0f);
+  return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f;
+}
+
+// PSNR of the sRGB-encoded, clamped images (what an 8-bit PNG shows), over the window; `a` is a
+// full frame or a window-sized image, `ref` window-sized.
+double windowPsnr(const ImageF& a, const ImageF& ref, const int* win) {
+  const int ox = a.width == ref.width ? 0 : win[0], oy = a.width == ref.width ? 0 : win[1];
+  double se = 0;
+  for (int y = 0; y < ref.height; ++y)
+    for (int x = 0; x < ref.width; ++x)
+      for (int c = 0; c < 3; ++c) {
+        const double e = srgb(a.at(x + ox, y + oy, c)) - srgb(ref.at(x, y, c));
+        se += e * e;
+      }
+  const double mse = se / (3.0 * ref.width * ref.height);
+  return mse > 0 ? -10 * std::log10(mse) : 99;
+}
+
+// The offset of `win` inside `full` that matches it best (a border render that is off by a row
+// would show here rather than as a PSNR that stops rising).
+std::pair<int, int> bestWindowOffset(const ImageF& full, const ImageF& win, const int* w) {
+  double best = 1e300;
+  std::pair<int, int> at{0, 0};
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx) {
+      double se = 0;
+      for (int y = 0; y < win.height; ++y)
+        for (int x = 0; x < win.width; ++x)
+          for (int c = 0; c < 3; ++c) {
+            const double e = srgb(full.at(std::clamp(x + w[0] + dx, 0, full.width - 1), std::clamp(y + w[1] + dy, 0, full.height - 1), c)) -
+                             srgb(win.at(x, y, c));
+            se += e * e;
+          }
+      if (se < best) best = se, at = {dx, dy};
+    }
+  return at;
+}
+
+double meanLinear(const ImageF& img) {
+  double s = 0;
+  for (float v : img.pixels) s += v;
+  return s / img.pixels.size();
+}
+
+// Share of pixels where both renderers see the same instance (background = 0 on both); the
+// pixels where they differ are white in `mismatch`.
+double idAgreement(const GroundTruth& gt, const ImageF& cyclesIndex, double& partIou, ImageU8& mismatch) {
+  mismatch = ImageU8(gt.width, gt.height, 1, 0);
+  int64_t same = 0;
+  std::map<int, std::array<int64_t, 2>> perId;  // id -> {intersection, union}
+  for (int y = 0; y < gt.height; ++y)
+    for (int x = 0; x < gt.width; ++x) {
+      const int a = gt.instance[gt.index(x, y)] + 1, b = int(std::lround(cyclesIndex.at(x, y, 0)));
+      same += a == b;
+      if (a != b) mismatch.at(x, y) = 255;
+      if (a > 0) perId[a][1]++;
+      if (b > 0 && b != a) perId[b][1]++;
+      if (a == b && a > 0) perId[a][0]++;
+    }
+  double sum = 0;
+  int n = 0;
+  for (const auto& [id, iu] : perId)
+    if (id > 2) sum += double(iu[0]) / iu[1], ++n;  // parts only: ids 1, 2 are the bin and the floor
+  partIou = n ? sum / n : 0;
+  return double(same) / (double(gt.width) * gt.height);
+}
+
+// spp at which the PSNR curve (linear in log2 spp between points, extrapolated with the end
+// segments' slopes) reaches `target`.
+double sppForPsnr(const std::vector<int>& spp, const std::vector<double>& psnr, double target) {
+  size_t i = 0;
+  while (i + 2 < spp.size() && psnr[i + 1] < target) ++i;
+  const double l0 = std::log2(spp[i]), l1 = std::log2(spp[i + 1]);
+  const double slope = (psnr[i + 1] - psnr[i]) / (l1 - l0);
+  return std::exp2(l0 + (target - psnr[i]) / std::max(1e-6, slope));
+}
+
+// Least-squares seconds = a + b spp over the sweep.
+std::pair<double, double> fitTime(const std::vector<Run>& runs) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = double(runs.size());
+  for (const Run& r : runs) sx += r.spp, sy += r.seconds, sxx += double(r.spp) * r.spp, sxy += r.spp * r.seconds;
+  const double b = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  return {(sy - b * sx) / n, b};
+}
+
+ImageF crop(const ImageF& img, const int* w) {
+  ImageF out(w[2], w[3], 3);
+  for (int y = 0; y < w[3]; ++y)
+    for (int x = 0; x < w[2]; ++x)
+      for (int c = 0; c < 3; ++c) out.at(x, y, c) = img.at(x + w[0], y + w[1], c);
+  return out;
+}
+
+void writeSideBySide(const fs::path& file, const ImageF& left, const ImageF& right) {
+  ImageU8 out(left.width * 2 + 8, left.height, 3, 255);
+  for (int y = 0; y < left.height; ++y)
+    for (int x = 0; x < left.width; ++x)
+      for (int c = 0; c < 3; ++c) {
+        out.at(x, y, c) = linearToSrgb8(left.at(x, y, c));
+        out.at(x + left.width + 8, y, c) = linearToSrgb8(right.at(x, y, c));
+      }
+  writePng(file, out);
+}
+
+// Raw and denoised binsynth against binsynth's reference, without Blender (to tune the denoiser).
+void denoiseOnly(const Options& o, const BenchScene& b, const fs::path& dir) {
+  const Run ref = renderBinsynth(b, o.refSpp, 12345, true, false);
+  if (o.tune) {
+    EmbreeDevice device;
+    const EmbreeScene es(device, b.scene, BvhPrecision::Fast);
+    const GroundTruth gt = renderGroundTruth(EmbreeScene(device, b.scene), GroundTruthOptions{false});
+    const LightSet lights(b.scene.lights, 250);
+    const TextureCache tex(b.scene);
+    PathTracerSettings st = b.settings;
+    st.spp = 16, st.seed = 1;
+    PixelFeatures f;
+    if (!std::getenv("BENCH_NO_LAYERS")) f.layerIds = gt.instance;
+    const ImageF noisy = renderPathTraced(es, lights, tex, st, nullptr, &f);
+    std::printf("raw 16 spp: %.2f dB\n", windowPsnr(noisy, ref.image, b.window));
+    for (int passes : {3, 4, 5})
+      for (double color : {0.5, 1.0, 1.5})
+        for (double normal : {64.0, 256.0})
+          for (double albedo : {0.03, 0.1}) {
+            DenoiseSettings d;
+            d.enabled = true, d.passes = passes, d.colorSigma = color, d.normalPower = normal, d.albedoSigma = albedo;
+            std::printf("passes %d color %.0f normal %.0f albedo %.1f: %.2f dB\n", passes, color, normal, albedo,
+                        windowPsnr(denoiseImage(noisy, f, gt.instance, d), ref.image, b.window));
+          }
+    return;
+  }
+  std::printf("\n== %s (binsynth only): %s; reference %d spp on the window\n%6s %12s %12s %12s %12s %12s\n", b.name.c_str(), b.description.c_str(),
+              o.refSpp, "spp", "raw_s", "raw_dB", "denoised_s", "denoised_dB", "denoiser_s");
+  for (int spp : kSweep) {
+    const Run raw = renderBinsynth(b, spp, 1, false, false), den = renderBinsynth(b, spp, 1, false, true);
+    std::printf("%6d %12.2f %12.2f %12.2f %12.2f %12.3f\n", spp, raw.seconds, windowPsnr(raw.image, ref.image, b.window), den.seconds,
+                windowPsnr(den.image, ref.image, b.window), den.denoiseSeconds);
+    if (spp == 16) {
+      writeSideBySide(dir / "raw_vs_denoised_16spp.png", raw.image, den.image);
+      writeSideBySide(dir / "denoised_16spp_vs_reference_window.png", crop(den.image, b.window), ref.image);
+    }
+  }
+}
+
+void benchScene(const Options& o, const BenchScene& b) {
+  const fs::path dir = fs::path(o.out) / b.name;
+  fs::create_directories(dir);
+  if (o.denoiseOnly) return denoiseOnly(o, b, dir);
+  const fs::path sceneJson = dir / "scene.json";
+  std::ofstream(sceneJson) << exportScene(b).dump();
+  std::printf("\n== %s: %s; 640x480, references %d spp on the %dx%d window at (%d, %d)\n", b.name.c_str(), b.description.c_str(), o.refSpp,
+              b.window[2], b.window[3], b.window[0], b.window[1]);
+  // Geometry: Cycles' object index at the pixel centres against binsynth's visible ids.
+  GroundTruth gt;
+  renderBinsynth(b, 1, 0, false, false, &gt);
+  const Run index = renderCycles(o, sceneJson, dir / "cycles_index.exr", 1, 0, "--index");
+  double partIou = 0;
+  ImageU8 mismatch;
+  const double agree = idAgreement(gt, index.image, partIou, mismatch);
+  writePng(dir / "id_mismatch.png", mismatch);
+  std::printf("geometry: same instance id on %.4f%% of pixels (%.0f differ: id_mismatch.png), mean part IoU %.5f (target >= 0.999)%s\n",
+              100 * agree, (1 - agree) * gt.width * gt.height, partIou, partIou >= 0.999 ? "" : "  ** BELOW TARGET **");
+  const Run refB = renderBinsynth(b, o.refSpp, 12345, true, false);
+  const Run refC = renderCycles(o, sceneJson, dir / "cycles_ref.exr", o.refSpp, 12345, "--window");
+  if (refC.image.width != b.window[2] || refC.image.height != b.window[3])
+    throw std::runtime_error("Cycles' border render is " + std::to_string(refC.image.width) + "x" + std::to_string(refC.image.height) + ", not the window");
+  std::printf("references: binsynth %.1f s, Cycles %.1f s; mean linear value binsynth/Cycles %.3f (same scene, ~1 expected)\n", refB.seconds,
+              refC.seconds, meanLinear(refB.image) / meanLinear(refC.image));
+  std::vector<Run> runsB, runsC, runsD;
+  std::vector<double> psnrB, psnrC, psnrD;
+  std::printf("%6s %12s %12s %12s %12s", "spp", "binsynth_s", "cycles_s", "binsynth_dB", "cycles_dB");
+  if (o.denoise) std::printf(" %12s %12s", "denoised_s", "denoised_dB");
+  std::printf("\n");
+  for (int spp : kSweep) {
+    runsB.push_back(renderBinsynth(b, spp, 1, false, false));
+    runsC.push_back(renderCycles(o, sceneJson, dir / ("cycles_" + std::to_string(spp) + ".exr"), spp, 1, ""));
+    psnrB.push_back(windowPsnr(runsB.back().image, refB.image, b.window));
+    psnrC.push_back(windowPsnr(runsC.back().image, refC.image, b.window));
+    std::printf("%6d %12.2f %12.2f %12.2f %12.2f", spp, runsB.back().seconds, runsC.back().seconds, psnrB.back(), psnrC.back());
+    if (o.denoise) {
+      runsD.push_back(renderBinsynth(b, spp, 1, false, true));
+      psnrD.push_back(windowPsnr(runsD.back().image, refB.image, b.window));
+      std::printf(" %12.2f %12.2f (denoiser %.2f s)", runsD.back().seconds, psnrD.back(), runsD.back().denoiseSeconds);
+      if (spp == 16) {
+        writeSideBySide(dir / "raw_vs_denoised_16spp.png", runsB.back().image, runsD.back().image);
+        writeSideBySide(dir / "denoised_16spp_vs_reference_window.png", crop(runsD.back().image, b.window), refB.image);
+      }
+    }
+    std::printf("\n");
+  }
+  for (const auto& [name, full, ref] : {std::tuple{"binsynth", &runsB.back().image, &refB.image}, std::tuple{"Cycles", &runsC.back().image, &refC.image}}) {
+    const auto [dx, dy] = bestWindowOffset(*full, *ref, b.window);
+    if (dx != 0 || dy != 0) std::printf("** %s: the reference window matches the full frame best at offset (%d, %d), not (0, 0)\n", name, dx, dy);
+  }
+  const auto [aB, sB] = fitTime(runsB);
+  const auto [aC, sC] = fitTime(runsC);
+  std::printf("seconds per spp (640x480, slope over the sweep): binsynth %.4f, Cycles %.4f (%.2fx); fixed cost %.2f s vs %.2f s\n", sB, sC, sC / sB,
+              aB, aC);
+  const double target50 = psnrC[1] + (psnrC[2] - psnrC[1]) * std::log2(50.0 / 32);
+  const double sppB = sppForPsnr(kSweep, psnrB, target50), sppC = 50;
+  const double tB = aB + sB * sppB, tC = aC + sC * sppC;
+  std::printf("equal noise (Cycles' PSNR at 50 spp, %.2f dB): binsynth needs %.0f spp; time %.2f s vs Cycles %.2f s: binsynth %.2fx as fast\n",
+              target50, sppB, tB, tC, tC / tB);
+  if (o.denoise) {
+    const auto [aD, sD] = fitTime(runsD);
+    const double sppD = sppForPsnr(kSweep, psnrD, target50);
+    std::printf("denoised binsynth at that PSNR: %.1f spp, %.2f s: %.2fx Cycles' time\n", sppD, aD + sD * sppD, tC / (aD + sD * sppD));
+  }
+  writeSideBySide(dir / "side_by_side_64spp.png", runsB[2].image, runsC[2].image);
+  std::printf("side by side (binsynth | Cycles, 64 spp): %s\n", (dir / "side_by_side_64spp.png").c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: %s PART.ply OUT_DIR [--blender PATH] [--script cycles_render.py] [--ref-spp N] [--scenes a,b] [--denoise]\n", argv[0]);
+    return 2;
+  }
+  Options o;
+  o.part = argv[1], o.out = argv[2];
+  o.script = (fs::path(argv[0]).parent_path() / "cycles_render.py").string();
+  for (int i = 3; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--blender" && i + 1 < argc) o.blender = argv[++i];
+    else if (a == "--script" && i + 1 < argc) o.script = argv[++i];
+    else if (a == "--ref-spp" && i + 1 < argc) o.refSpp = std::atoi(argv[++i]);
+    else if (a == "--denoise") o.denoise = true;
+    else if (a == "--denoise-only") o.denoise = o.denoiseOnly = true;
+    else if (a == "--tune") o.denoise = o.denoiseOnly = o.tune = true;
+    else if (a == "--scenes" && i + 1 < argc) {
+      o.scenes.clear();
+      std::stringstream ss(argv[++i]);
+      for (std::string s; std::getline(ss, s, ',');) o.scenes.push_back(s);
+    }
+  }
+  spdlog::set_level(spdlog::level::warn);
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // lines as they come, also into a file
+  fs::create_directories(o.out);
+  PartConfig part;
+  part.model = std::make_shared<const Model>(loadModel(o.part, {}));
+  BinSpec bin;
+  bin.innerSize = Vec3d(200, 150, 80);
+  const std::vector<Rigid3d> poses = dropPile(part, bin);
+  std::printf("pile: %zu parts of %s (%zu triangles) dropped by binsynth in a 200x150x80 bin; 2 threads each renderer\n", poses.size(),
+              o.part.c_str(), part.model->triangleCount());
+  for (const std::string& name : o.scenes) benchScene(o, makeBenchScene(name, part, bin, poses, o.out));
+  return 0;
+}

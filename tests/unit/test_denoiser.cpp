@@ -1,0 +1,155 @@
+#include <gtest/gtest.h>
+
+#include <tbb/task_arena.h>
+
+#include <cmath>
+
+#include "render/denoiser.h"
+#include "render/ground_truth.h"
+#include "render/light_set.h"
+#include "render/path_tracer.h"
+#include "test_scenes.h"
+
+namespace binsynth {
+using namespace test;
+
+namespace {
+
+struct Noisy {
+  ImageF color, reference;
+  PixelFeatures features;
+  std::vector<int32_t> ids;
+};
+
+// 16 spp with features, a 4096-spp reference of another seed, and the ground truth's ids.
+Noisy renderNoisy(const Scene& s) {
+  EmbreeDevice dev;
+  const EmbreeScene es(dev, s);
+  const LightSet lights(s.lights, 300);
+  const TextureCache tex(s);
+  PathTracerSettings st;
+  st.spp = 16;
+  st.seed = 1;
+  Noisy n;
+  n.color = renderPathTraced(es, lights, tex, st, nullptr, &n.features);
+  st.spp = 2048;
+  st.seed = 2;
+  n.reference = renderPathTraced(es, lights, tex, st);
+  GroundTruth gt;
+  tracePrimary(es, gt);
+  n.ids = gt.instance;
+  return n;
+}
+
+// The same, with the tracer splitting each pixel's samples by the ground truth's ids.
+Noisy renderLayered(const Scene& s) {
+  Noisy n = renderNoisy(s);
+  EmbreeDevice dev;
+  const EmbreeScene es(dev, s);
+  const LightSet lights(s.lights, 300);
+  const TextureCache tex(s);
+  PathTracerSettings st;
+  st.spp = 16;
+  st.seed = 1;
+  n.features = PixelFeatures{};
+  n.features.layerIds = n.ids;
+  const ImageF again = renderPathTraced(es, lights, tex, st, nullptr, &n.features);
+  EXPECT_EQ(again.pixels, n.color.pixels) << "features do not change the image";
+  return n;
+}
+
+Scene litFloor() {
+  Scene s = emptySceneAtOrigin(smallIntrinsics(64, 48, 200));
+  s.camera.worldFromCam = worldFromCamLookAt(Vec3d(0, -40, 200), Vec3d::Zero(), Vec3d(0, 1, 0));
+  s.materials[0].baseColor = Vec3f(0.6f, 0.55f, 0.5f);
+  s.addInstance("floor", addModel(s, makePlane(1000, 1000)), Rigid3d::Identity(), 0);
+  Light env;
+  env.type = LightType::Environment;
+  env.intensity = 0.2;
+  s.lights = {downwardRectLight(Vec3d(40, 20, 250), Vec2d(200, 200), 4), env};
+  return s;
+}
+
+double mse(const ImageF& a, const ImageF& b) {
+  double s = 0;
+  for (size_t i = 0; i < a.pixels.size(); ++i) s += double(a.pixels[i] - b.pixels[i]) * (a.pixels[i] - b.pixels[i]);
+  return s / a.pixels.size();
+}
+
+DenoiseSettings on() {
+  DenoiseSettings d;
+  d.enabled = true;
+  return d;
+}
+
+}  // namespace
+
+TEST(Denoiser, AFlatLitPlaneBecomesNoiseFree) {
+  const Noisy n = renderNoisy(litFloor());
+  const ImageF out = denoiseImage(n.color, n.features, n.ids, on());
+  const double before = mse(n.color, n.reference), after = mse(out, n.reference);
+  EXPECT_GT(before, 1e-5);
+  EXPECT_LT(after, before / 8) << "raw " << before << ", denoised " << after;
+  double mean = 0;
+  for (float v : n.reference.pixels) mean += v;
+  mean /= n.reference.pixels.size();
+  EXPECT_LT(std::sqrt(after), 0.01 * mean) << "residual RMS under 1 % of the level (mean " << mean << ")";
+  double worst = 0;
+  for (size_t i = 0; i < out.pixels.size(); ++i) worst = std::max(worst, double(std::abs(out.pixels[i] - n.reference.pixels[i])));
+  EXPECT_LT(worst, 0.03) << "no blotch left";
+}
+
+TEST(Denoiser, AnInstanceEdgeStaysWithinHalfAPixel) {
+  // Two coplanar strips, bright and dark, meeting along a vertical line: only the instance id
+  // and the albedo tell them apart. Per row, where the image crosses half-way between the two
+  // levels must not move.
+  Scene s = litFloor();
+  s.instances.clear();
+  Material dark = s.materials[0];
+  dark.baseColor = Vec3f(0.05f, 0.05f, 0.05f);
+  const int darkM = s.addMaterial(dark);
+  const int strip = addModel(s, makePlane(500, 1000));
+  s.addInstance("bright", strip, pose({-250 + 3.3, 0, 0}), 0);
+  s.addInstance("dark", strip, pose({250 + 3.3, 0, 0}), darkM);
+  const Noisy n = renderLayered(s);
+  const ImageF out = denoiseImage(n.color, n.features, n.ids, on());
+  auto crossing = [](const ImageF& img, int y) {
+    const double hi = img.at(2, y, 1), lo = img.at(img.width - 3, y, 1), mid = 0.5 * (hi + lo);
+    for (int x = 0; x + 1 < img.width; ++x) {
+      const double a = img.at(x, y, 1), b = img.at(x + 1, y, 1);
+      if (a >= mid && b < mid) return x + (a - mid) / (a - b);
+    }
+    return -1.0;
+  };
+  int rows = 0;
+  for (int y = 4; y < out.height - 4; ++y) {
+    const double ref = crossing(n.reference, y), den = crossing(out, y);
+    ASSERT_GT(ref, 0) << "row " << y;
+    EXPECT_NEAR(den, ref, 0.5) << "row " << y;
+    ++rows;
+  }
+  EXPECT_GT(rows, 30);
+  EXPECT_LT(mse(out, n.reference), mse(n.color, n.reference) / 4);
+}
+
+TEST(Denoiser, SameResultOnOneAndTwoThreads) {
+  const Noisy n = renderNoisy(litFloor());
+  ImageF a, b;
+  tbb::task_arena(1).execute([&] { a = denoiseImage(n.color, n.features, n.ids, on()); });
+  tbb::task_arena(2).execute([&] { b = denoiseImage(n.color, n.features, n.ids, on()); });
+  EXPECT_EQ(a.pixels, b.pixels);
+}
+
+TEST(Denoiser, FeaturesAreTheFirstHitsMeans) {
+  const Noisy n = renderNoisy(litFloor());
+  // The floor fills the image: albedo = its base colour, normal = +z, depth = the ray length.
+  for (int y = 0; y < n.color.height; y += 7)
+    for (int x = 0; x < n.color.width; x += 7) {
+      EXPECT_NEAR(n.features.albedo.at(x, y, 0), 0.6, 1e-5);
+      EXPECT_NEAR(n.features.normal.at(x, y, 2), 1.0, 1e-5);
+      EXPECT_GT(n.features.depth.at(x, y), 150);
+      EXPECT_GT(n.features.variance.at(x, y), 0);
+    }
+}
+
+}  // namespace binsynth

@@ -99,7 +99,7 @@ struct LitPile {
       : part(std::make_shared<const Model>(loadModel(file, {}))),
         scene(withLights(bench::makeBinPileScene(part, spec))),
         es(device, scene, BvhPrecision::Fast),
-        lights(scene.lights, 0.5 * Vec2d(spec.binInner.x(), spec.binInner.y()).norm()),
+        lights(scene.lights),
         tex(scene) {}
   static Scene withLights(Scene s) {
     addLights(s);

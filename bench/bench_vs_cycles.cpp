@@ -199,7 +199,7 @@ Run renderBinsynth(const BenchScene& b, int spp, uint64_t seed, bool window, boo
   if (denoise) ids = renderGroundTruth(EmbreeScene(device, b.scene), GroundTruthOptions{false});
   const auto t0 = std::chrono::steady_clock::now();
   const EmbreeScene es(device, b.scene, BvhPrecision::Fast);
-  const LightSet lights(b.scene.lights, 250);
+  const LightSet lights(b.scene.lights);
   const TextureCache tex(b.scene);
   PathTracerSettings st = b.settings;
   st.spp = spp;
@@ -355,7 +355,7 @@ void denoiseOnly(const Options& o, const BenchScene& b, const fs::path& dir) {
     EmbreeDevice device;
     const EmbreeScene es(device, b.scene, BvhPrecision::Fast);
     const GroundTruth gt = renderGroundTruth(EmbreeScene(device, b.scene), GroundTruthOptions{false});
-    const LightSet lights(b.scene.lights, 250);
+    const LightSet lights(b.scene.lights);
     const TextureCache tex(b.scene);
     PathTracerSettings st = b.settings;
     st.spp = 16, st.seed = 1;
@@ -449,7 +449,11 @@ void benchScene(const Options& o, const BenchScene& b) {
   if (o.denoise) {
     const auto [aD, sD] = fitTime(runsD);
     const double sppD = sppForPsnr(kSweep, psnrD, target50);
-    std::printf("denoised binsynth at that PSNR: %.1f spp, %.2f s: %.2fx Cycles' time\n", sppD, aD + sD * sppD, tC / (aD + sD * sppD));
+    if (psnrD[0] >= target50)  // below the sweep: no extrapolation, a bound from the 16-spp run
+      std::printf("denoised binsynth: already %.2f dB above at %d spp (%.2f s): at least %.2fx Cycles' time\n", psnrD[0] - target50, kSweep[0],
+                  runsD[0].seconds, tC / runsD[0].seconds);
+    else
+      std::printf("denoised binsynth at that PSNR: %.1f spp, %.2f s: %.2fx Cycles' time\n", sppD, aD + sD * sppD, tC / (aD + sD * sppD));
   }
   writeSideBySide(dir / "side_by_side_64spp.png", runsB[2].image, runsC[2].image);
   std::printf("side by side (binsynth | Cycles, 64 spp): %s\n", (dir / "side_by_side_64spp.png").c_str());

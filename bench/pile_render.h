@@ -28,7 +28,7 @@ inline double timePileRender(const PartConfig& part, const BinSpec& bin, const s
   EmbreeScene es(device, scene);
   const EmbreeScene shadingBvh(device, scene, BvhPrecision::Fast);
   const GroundTruth gt = renderGroundTruth(es);
-  const LightSet lights(scene.lights, pileSceneRadius(bin));
+  const LightSet lights(scene.lights);
   const TextureCache tex(scene);
   const ImageF img = renderPathTraced(shadingBvh, lights, tex, PathTracerSettings{});
   (void)img;

@@ -56,7 +56,8 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
     if (args->spp > 0) pts.spp = args->spp;
     if (args->exposureGiven) pts.exposure = args->exposure;
     pts.seed = deriveSeed(global.seedGiven ? global.seed : 0, 0, "render");
-    const LightSet lights(scene.lights);
+    const Aabb3d bounds = scene.worldBounds();
+    const LightSet lights(scene.lights, bounds.empty() ? Vec3d::Zero() : bounds.center());
     const TextureCache textures(scene);
     const auto t0 = std::chrono::steady_clock::now();
     EmbreeDevice device;

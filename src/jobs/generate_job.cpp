@@ -170,7 +170,7 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
     EmbreeDevice device;
     const EmbreeScene es(device, scene);  // watertight: ground truth
     const EmbreeScene shadingBvh(device, scene, BvhPrecision::Fast);
-    const LightSet lights(scene.lights, pileSceneRadius(cfg.bin));
+    const LightSet lights(scene.lights);  // the pile scene is centred on the bin floor (the origin)
     const TextureCache textures(scene);
     st.bvh += since(t0);
     BopSceneWriter writer(split / fmt::format("{:06d}", k), k, wo);

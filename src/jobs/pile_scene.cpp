@@ -31,10 +31,6 @@ Scene buildPileScene(const PartConfig& part, const BinSpec& bin, const std::vect
 
 Vec2d floorPlaneSize(const BinSpec& bin) { return {20 * bin.innerSize.x(), 20 * bin.innerSize.y()}; }
 
-double pileSceneRadius(const BinSpec& bin) {
-  return 0.5 * Vec2d(bin.innerSize.x() + 2 * bin.wall, bin.innerSize.y() + 2 * bin.wall).norm();
-}
-
 PinholeCamera overheadCamera(const BinSpec& bin, int width, int height, double heightMm) {
   PinholeCamera c;
   c.intrinsics.width = width;

@@ -18,9 +18,6 @@ Scene buildPileScene(const PartConfig& part, const BinSpec& bin, const std::vect
 // The floor plane under the bin (mm, centred): large enough to fill every view.
 Vec2d floorPlaneSize(const BinSpec& bin);
 
-// Radius of the bin's outer footprint (mm): the region the lights' power estimate is for.
-double pileSceneRadius(const BinSpec& bin);
-
 // Straight down from `height` mm above the bin floor, focal length fitting the inner bin.
 PinholeCamera overheadCamera(const BinSpec& bin, int width, int height, double heightMm);
 

@@ -31,19 +31,21 @@ void EnvironmentMap::build() {
   conditional_.assign(H, std::vector<double>(W + 1, 0.0));
   marginal_.assign(H + 1, 0.0);
   rowWeight_.assign(H, 0.0);
-  double solidAngleWeight = 0;
+  double solidAngleWeight = 0, upward = 0;
   for (int y = 0; y < H; ++y) {
-    const double sinTheta = std::sin(kPi * (y + 0.5) / H);
+    const double theta = kPi * (y + 0.5) / H, sinTheta = std::sin(theta), cosTheta = std::cos(theta);
     solidAngleWeight += W * sinTheta;
     for (int x = 0; x < W; ++x) {
       const Vec3d c(img_.at(x, y, 0), img_.at(x, y, 1), img_.at(x, y, 2));
       conditional_[y][x + 1] = conditional_[y][x] + luminance(c) * sinTheta + 1e-12;
+      if (cosTheta > 0) upward += luminance(c) * sinTheta * cosTheta;
     }
     rowWeight_[y] = conditional_[y][W];
     marginal_[y + 1] = marginal_[y] + rowWeight_[y];
   }
   total_ = marginal_[H];
   averageLuminance_ = solidAngleWeight > 0 ? total_ / solidAngleWeight : 0;
+  upwardIrradiance_ = upward * (kPi / H) * (2 * kPi / W);  // texel solid angle = sin(theta) dtheta dphi
 }
 
 Vec2d EnvironmentMap::toUv(const Vec3d& d) const {

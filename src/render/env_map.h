@@ -21,6 +21,8 @@ class EnvironmentMap {
   Vec3d sample(const Vec2d& u, double& pdf) const;
   double pdf(const Vec3d& dirWorld) const;
   double averageLuminance() const { return averageLuminance_; }  // over the sphere (solid angle)
+  // Luminance irradiance on a surface facing world +z: the integral of L max(0, cos) over the sphere.
+  double upwardIrradiance() const { return upwardIrradiance_; }
 
  private:
   void build();
@@ -33,6 +35,7 @@ class EnvironmentMap {
   std::vector<double> rowWeight_;
   double total_ = 0;
   double averageLuminance_ = 0;
+  double upwardIrradiance_ = 0;
 };
 
 }  // namespace binsynth

@@ -31,7 +31,7 @@ bool raySphere(const Vec3d& o, const Vec3d& d, const Vec3d& c, double r, double&
 }
 }  // namespace
 
-LightSet::LightSet(const std::vector<Light>& lights, double sceneRadiusMm, LightSelection selection) : lights_(lights) {
+LightSet::LightSet(const std::vector<Light>& lights, const Vec3d& sceneCenter, LightSelection selection) : lights_(lights) {
   for (size_t i = 0; i < lights_.size(); ++i) {
     emission_.push_back(lights_[i].color.cast<double>() * lights_[i].intensity);
     if (lights_[i].type == LightType::Environment) {
@@ -40,22 +40,27 @@ LightSet::LightSet(const std::vector<Light>& lights, double sceneRadiusMm, Light
       if (!lights_[i].envMap.empty()) envMap_ = std::make_unique<EnvironmentMap>(lights_[i].envMap, lights_[i].envRotationDeg);
     }
   }
-  // Estimated power (relative; lengths in metres, as the point lights' falloff).
+  // Estimated irradiance (luminance) on an upward-facing surface at the scene centre; lengths in
+  // metres, as the point lights' falloff. A light below the centre keeps a small share.
   const size_t n = lights_.size();
   std::vector<double> power(n, 0.0);
   for (size_t i = 0; i < n; ++i) {
     const Light& l = lights_[i];
     const double lum = luminance(emission_[i]);
+    const Vec3d toLight = (l.position - sceneCenter) * 1e-3;
+    const double d2 = std::max(1e-8, toLight.squaredNorm()), cosUp = std::max(0.05, toLight.z() / std::sqrt(d2));
     switch (l.type) {
-      case LightType::Point: power[i] = 4 * kPi * lum; break;
-      case LightType::Spot: power[i] = 2 * kPi * (1 - std::cos(l.spotAngleDeg * kPi / 180)) * lum; break;
-      case LightType::Rect: power[i] = kPi * lum * l.size.x() * l.size.y() * 1e-6; break;
-      case LightType::Sphere: power[i] = kPi * lum * 4 * kPi * l.radius * l.radius * 1e-6; break;
-      case LightType::Environment: {
-        const double r = sceneRadiusMm * 1e-3, avg = envMap_ && static_cast<int>(i) == envIndex_ ? envMap_->averageLuminance() * l.intensity : lum;
-        power[i] = kPi * avg * kPi * r * r;
+      case LightType::Point: power[i] = lum * cosUp / d2; break;
+      case LightType::Spot: power[i] = lum * spotFalloff(l, -toLight / std::sqrt(d2)) * cosUp / d2; break;
+      case LightType::Rect: {
+        const double cosLight = std::max(0.0, -l.direction.dot(toLight) / std::sqrt(d2));
+        power[i] = lum * std::min(2 * kPi, l.size.x() * l.size.y() * 1e-6 * cosLight / d2) * cosUp;
         break;
       }
+      case LightType::Sphere: power[i] = lum * std::min(2 * kPi, kPi * l.radius * l.radius * 1e-6 / d2) * cosUp; break;
+      case LightType::Environment:
+        power[i] = envMap_ && static_cast<int>(i) == envIndex_ ? envMap_->upwardIrradiance() * l.intensity : kPi * lum;
+        break;
     }
     if (!(power[i] >= 0) || !std::isfinite(power[i])) power[i] = 0;
   }

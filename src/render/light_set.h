@@ -25,9 +25,11 @@ struct LightHit {
   int light = -1;
 };
 
-// Next-event estimation picks a light with probability proportional to its estimated power
-// (90 %) mixed with uniform (10 %, so that no light starves when the estimate misleads, e.g. a
-// far light). The environment's power is taken over a disc of sceneRadius (mm).
+// Next-event estimation picks a light with probability proportional to an estimate of what it
+// contributes (90 %) mixed with uniform (10 %, so that no light starves when the estimate
+// misleads): the irradiance it gives an upward-facing (world +z) surface at sceneCenter, the
+// bin floor's centre in pile scenes, where the camera looks down on the parts' tops. A small
+// bright sun in a sky map counts with its real irradiance, not with the map's mean.
 //
 // Sampling: rect lights uniformly in the solid angle they subtend (spherical rectangles),
 // sphere lights in their cone, environment maps by luminance x sin(theta). A constant sky is
@@ -39,7 +41,8 @@ enum class LightSelection { Power, Uniform };
 class LightSet {
  public:
   // Loads environment maps.
-  explicit LightSet(const std::vector<Light>& lights, double sceneRadiusMm = 500, LightSelection selection = LightSelection::Power);
+  explicit LightSet(const std::vector<Light>& lights, const Vec3d& sceneCenter = Vec3d::Zero(),
+                    LightSelection selection = LightSelection::Power);
 
   bool empty() const { return lights_.empty(); }
   size_t size() const { return lights_.size(); }

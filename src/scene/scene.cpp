@@ -13,4 +13,13 @@ Instance& Scene::addInstance(const std::string& name, int modelIndex, const Rigi
   return instances.back();
 }
 
+Aabb3d Scene::worldBounds() const {
+  Aabb3d world;
+  for (const Instance& inst : instances) {
+    const Aabb3d b = models[inst.modelIndex]->bounds();
+    for (int c = 0; c < 8; ++c) world.extend(inst.worldFromModel * b.corner(c));
+  }
+  return world;
+}
+
 }  // namespace binsynth

@@ -35,6 +35,8 @@ struct Scene {
   }
   // Adds an instance of `modelIndex` with every part using `materialIndex`.
   Instance& addInstance(const std::string& name, int modelIndex, const Rigid3d& worldFromModel, int materialIndex, int objId = 0);
+  // Bounds of every instance's model bounds, in the world frame (empty without instances).
+  Aabb3d worldBounds() const;
 };
 
 }  // namespace binsynth

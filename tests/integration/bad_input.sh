@@ -72,4 +72,16 @@ check bad_render "$cam
 objects:
 $box
 render: {spp: 0}" "render.spp"
+check bad_denoise "$cam
+objects:
+$box
+render: {denoise: maybe}" "render.denoise"
+check bad_denoise_passes "$cam
+objects:
+$box
+render: {denoise: {passes: 0}}" "render.denoise.passes"
+check bad_denoise_key "$cam
+objects:
+$box
+render: {denoise: {sigma: 2}}" "unknown key 'sigma'"
 echo "bad input (path tracer): ok"

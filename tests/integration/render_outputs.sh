@@ -32,3 +32,33 @@ assert inst["bbox_obj"][0] < 0 and inst["bbox_visib"] == [0, 0, 79, 59], inst
 t = inst["cam_t_m2c"]; assert abs(t[2] - 412.3) < 1e-9, t
 print("render outputs: ok")
 PYEOF
+
+# render.denoise: the same lit plane at 8 spp, raw and denoised; the denoised one is smoother
+# (pixel-to-pixel differences, read back with pypng) and keeps the mean.
+for mode in false true; do
+  cat > "$T/lit_$mode.yaml" <<YAML
+camera:
+  resolution: [64, 48]
+  intrinsics: {fx: 200, fy: 200, cx: 31.5, cy: 23.5}
+  pose: {look_at: {eye: [0, -40, 200], target: [0, 0, 0], up: [0, 1, 0]}}
+objects:
+  - {name: floor, primitive: {type: plane, size: [1000, 1000]}, material: matte_floor}
+lights:
+  - {type: rect, position: [40, 20, 250], target: [40, 20, 0], size: [200, 200], intensity: 4}
+  - {type: environment, intensity: 0.2}
+render: {spp: 8, denoise: $mode}
+YAML
+  "$BINSYNTH" render "$T/lit_$mode.yaml" --out "$T/lit_$mode" 2>/dev/null
+done
+"$PY" - "$T/lit_false/rgb.png" "$T/lit_true/rgb.png" <<'PYEOF'
+import sys
+import numpy as np, png
+def load(p):
+    w, h, rows, _ = png.Reader(filename=p).read()
+    return np.array([list(r) for r in rows], dtype=float)
+raw, den = load(sys.argv[1]), load(sys.argv[2])
+rough = lambda a: np.abs(np.diff(a, axis=1)).mean()
+assert rough(den) < 0.5 * rough(raw), (rough(raw), rough(den))
+assert abs(den.mean() - raw.mean()) < 0.02 * raw.mean(), (raw.mean(), den.mean())
+print("denoise: roughness %.2f -> %.2f" % (rough(raw), rough(den)))
+PYEOF

@@ -25,7 +25,7 @@ struct Noisy {
 Noisy renderNoisy(const Scene& s) {
   EmbreeDevice dev;
   const EmbreeScene es(dev, s);
-  const LightSet lights(s.lights, 300);
+  const LightSet lights(s.lights);
   const TextureCache tex(s);
   PathTracerSettings st;
   st.spp = 16;
@@ -46,7 +46,7 @@ Noisy renderLayered(const Scene& s) {
   Noisy n = renderNoisy(s);
   EmbreeDevice dev;
   const EmbreeScene es(dev, s);
-  const LightSet lights(s.lights, 300);
+  const LightSet lights(s.lights);
   const TextureCache tex(s);
   PathTracerSettings st;
   st.spp = 16;

@@ -243,7 +243,7 @@ TEST(PathTracer, ImageDoesNotDependOnTheLightSelection) {
   double mean[2] = {0, 0};
   int i = 0;
   for (LightSelection sel : {LightSelection::Power, LightSelection::Uniform}) {
-    const LightSet lights(s.lights, 300, sel);
+    const LightSet lights(s.lights, Vec3d::Zero(), sel);
     const ImageF img = renderPathTraced(es, lights, tex, st);
     for (float v : img.pixels) mean[i] += v;
     mean[i] /= img.pixels.size();

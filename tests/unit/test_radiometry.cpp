@@ -1,7 +1,8 @@
 // The path tracer's mean image is fixed; only its noise may change. The expected means were
 // measured at 8192 spp with the integrator before the sampling changes of issue #11 (uniform
 // sphere sampling of the constant sky, area sampling of rect lights): a change of sampling
-// that moves them is a bias. The variance test pins how much noise 16 spp leaves.
+// that moves them is a bias (the tolerance, 0.3 %, is about 4 standard deviations of the mean).
+// The variance test pins how much noise 16 spp leaves.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,9 +22,10 @@ namespace {
 // the MSE of 16 spp (constant sky 0.00813607, sky map 0.00442122).
 constexpr double kConstMeanR = 0.278531077, kConstMeanG = 0.251399569, kConstMeanB = 0.224707089;
 constexpr double kMapMeanR = 0.445060801, kMapMeanG = 0.402853070, kMapMeanB = 0.361287284;
-// After: 0.0028304 and 0.00436147 (rect lights by solid angle, the constant sky handled as Cycles
-// does). A change of sampling that adds more than 5 % of noise fails.
-constexpr double kConstMse16 = 0.0028304 * 1.05, kMapMse16 = 0.00436147 * 1.05;
+// After: 0.00249352 and 0.00236168 (rect lights by solid angle, the constant sky handled as
+// Cycles does, lights picked by their irradiance at the scene centre). A change of sampling that
+// adds more than 5 % of noise fails.
+constexpr double kConstMse16 = 0.00249352 * 1.05, kMapMse16 = 0.00236168 * 1.05;
 
 // A floor, a grey sphere and a metal box lit by a rect light and a sphere light, under a
 // constant sky (BlenderProc's bounce limits: 3, no glossy continuation) or, with `skyMap`, an
@@ -73,7 +75,7 @@ PathTracerSettings radiometrySettings(bool skyMap, int spp, uint64_t seed) {
 ImageF render(const Scene& s, const PathTracerSettings& st) {
   EmbreeDevice dev;
   const EmbreeScene es(dev, s);
-  const LightSet lights(s.lights, 300);
+  const LightSet lights(s.lights);
   const TextureCache tex(s);
   return renderPathTraced(es, lights, tex, st);
 }

@@ -30,3 +30,5 @@ foreach(script ${CLI_TESTS})
   add_test(NAME cli.${name} COMMAND bash ${script})
   set_tests_properties(cli.${name} PROPERTIES ENVIRONMENT "${CLI_ENV}" TIMEOUT 900)
 endforeach()
+# Needs a tmpfs mount (root); 77 = skipped where it cannot mount one.
+set_tests_properties(cli.full_disk PROPERTIES SKIP_RETURN_CODE 77)

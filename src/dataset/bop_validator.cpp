@@ -73,6 +73,26 @@ static std::string notABopRoot(const fs::path& root) {
          "train_pbr/ with scene folders 000000/ holding scene_gt.json, scene_camera.json, rgb/, depth/, mask/, mask_visib/)" + hint;
 }
 
+// binsynth's own datasets say how many scenes they hold: every one must be there and complete
+// (its scene_gt.json is written last), else the dataset is an unfinished run or one shard's share.
+static void checkSceneCount(const fs::path& root, Checker& c) {
+  const fs::path meta = root / "binsynth_dataset.json";
+  if (!fs::exists(meta)) return;
+  json m;
+  if (!loadJson(meta, m, c) || !m.contains("scenes") || !m["scenes"].is_number_integer()) return;
+  const int asked = m["scenes"];
+  std::vector<std::string> missing;
+  for (int k = 0; k < asked; ++k)
+    if (!fs::exists(root / "train_pbr" / fmt::format("{:06d}", k) / "scene_gt.json")) missing.push_back(fmt::format("{:06d}", k));
+  if (missing.empty()) return;
+  std::string list;
+  for (size_t i = 0; i < std::min<size_t>(missing.size(), 5); ++i) list += (i ? ", " : "") + missing[i];
+  if (missing.size() > 5) list += ", ...";
+  c.add(fmt::format("{}: {} of {} scenes are missing or incomplete ({}): an unfinished run or one shard's share; run the same generate "
+                    "command (every shard) again to complete it",
+                    (root / "train_pbr").string(), missing.size(), asked, list));
+}
+
 ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {
   ValidationReport rep;
   Checker c{rep, maxProblems};
@@ -108,6 +128,7 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {
     if (e.is_directory() && e.path().filename() != "models" && e.path().filename() != "models_eval") splits.push_back(e.path());
   std::sort(splits.begin(), splits.end());
   if (splits.empty()) c.add(root.string() + ": no split folder (e.g. train_pbr/)");
+  checkSceneCount(root, c);
   EmbreeDevice device;
   for (const fs::path& split : splits) {
     const bool pbr = split.filename().string().find("pbr") != std::string::npos;

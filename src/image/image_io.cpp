@@ -1,9 +1,14 @@
 #include "image/image_io.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "core/atomic_file.h"
@@ -12,6 +17,24 @@
 namespace binsynth {
 namespace fs = std::filesystem;
 using namespace OIIO;
+
+// Every byte, or an error naming the file.
+static void writeBytes(const fs::path& tmp, const fs::path& file, const std::vector<unsigned char>& bytes) {
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + file.string() + ": " + std::strerror(errno));
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = errno;
+      ::close(fd);
+      throw std::runtime_error("writing " + file.string() + " failed (disk full?): " + std::strerror(n < 0 ? err : ENOSPC));
+    }
+    done += size_t(n);
+  }
+  if (::close(fd) != 0) throw std::runtime_error("closing " + file.string() + " failed (disk full?): " + std::strerror(errno));
+}
 
 template <class T>
 static void writeWith(const fs::path& file, const char* format, const Image<T>& img, TypeDesc type,
@@ -26,9 +49,16 @@ static void writeWith(const fs::path& file, const char* format, const Image<T>& 
     // The same pixels must give the same bytes: OpenImageIO's EXR writer stamps the current
     // time (capDate) unless DateTime is set, so it is set to a fixed, obviously synthetic value.
     if (std::string(format) == "openexr") spec.attribute("DateTime", "1970:01:01 00:00:00");
-    if (!out->open(tmp.string(), spec)) throw std::runtime_error("cannot write " + file.string() + ": " + out->geterror());
+    // Encoded in memory, then written with checked system calls: a writer that writes through
+    // stdio can lose a full disk's error at fclose and leave an empty file that looks complete.
+    const bool inMemory = out->supports("ioproxy");
+    OIIO::Filesystem::IOVecOutput memory;
+    if (inMemory && !out->set_ioproxy(&memory)) throw std::runtime_error("cannot write " + file.string() + ": " + out->geterror());
+    if (!out->open(inMemory ? file.filename().string() : tmp.string(), spec))
+      throw std::runtime_error("cannot write " + file.string() + ": " + out->geterror());
     if (!out->write_image(type, img.pixels.data())) throw std::runtime_error("writing " + file.string() + " failed (disk full?): " + out->geterror());
     if (!out->close()) throw std::runtime_error("closing " + file.string() + " failed (disk full?): " + out->geterror());
+    if (inMemory) writeBytes(tmp, file, memory.buffer());
   });
 }
 

@@ -1,0 +1,47 @@
+# A full disk: the job stops with one clear line and leaves no file under its final name that is
+# not complete (every PNG/JPEG/JSON left decodes with an independent reader), and no temporary
+# file. Needs a small tmpfs (root); without one the test is skipped (exit 77).
+source "$(dirname "$0")/common.sh"
+mnt="$T/tiny"
+mkdir -p "$mnt"
+if ! mount -t tmpfs -o size=300k tmpfs "$mnt" 2>/dev/null; then echo "cannot mount a tmpfs here: skipped"; exit 77; fi
+trap 'umount "$mnt" 2>/dev/null || true' EXIT
+cfg="$T/ds.yaml"
+cat > "$cfg" <<YAML
+seed: 3
+scenes: 3
+views: 3
+name: t
+part: {mesh: $SRC/scenes/models/channel.ply, units: mm, obj_id: 1}
+count: [20, 25]
+bin: {inner_size: [160, 120, 60], wall: 5}
+camera: {resolution: [320, 240], intrinsics: {fx: 300, fy: 300, cx: 159.5, cy: 119.5}, cap_angle_deg: 20, height_mm: [270, 330]}
+render: {spp: 1, max_bounces: 1}
+output: {rgb_format: png}
+YAML
+set +e
+"$BINSYNTH" generate "$cfg" --out "$mnt/ds" --cache "$T/cache" > "$T/out.txt" 2> "$T/err.txt"
+rc=$?
+set -e
+[ "$rc" -ne 0 ] || fail "a full disk went unnoticed"
+grep -q "No space left on device\|disk full" "$T/err.txt" || fail "no disk-full message: $(tail -3 "$T/err.txt")"
+[ "$(grep -c 'error' "$T/err.txt")" -eq 1 ] || fail "expected one error line: $(cat "$T/err.txt")"
+[ -z "$(find "$mnt" -name '.*partial')" ] || fail "temporary files left: $(find "$mnt" -name '.*partial' | head -3)"
+[ -z "$(find "$mnt" -type f -size 0)" ] || fail "empty files under final names: $(find "$mnt" -type f -size 0 | head -3)"
+"$PY" - "$mnt/ds" <<'PYEOF'
+import json, os, sys
+import png
+n = 0
+for d, _, files in os.walk(sys.argv[1]):
+    for f in files:
+        p = os.path.join(d, f)
+        if f.endswith(".png"):
+            w, h, rows, _ = png.Reader(filename=p).read()
+            assert sum(1 for _ in rows) == h, p  # every row decodes
+        elif f.endswith(".json"):
+            json.load(open(p))
+        n += 1
+assert n > 0
+print("full disk: %d files left, all complete" % n)
+PYEOF
+echo "full disk: ok"

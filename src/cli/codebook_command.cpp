@@ -19,7 +19,7 @@ Command addCodebookCommand(CLI::App& app, const GlobalOptions& global) {
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("codebook", "Render a part from rotations covering SO(3) (Augmented Autoencoder codebook)");
   sub->add_option("config", args->config, "Codebook config YAML (see docs/codebook.md); or use --model");
-  sub->add_option("--out", args->out, "Output folder")->required();
+  sub->add_option("--out", args->out, "Output folder")->required()->check(nonEmptyPath());
   sub->add_option("--model", args->model, "Shorthand: the part's mesh, with every other setting at its default");
   sub->add_option("--units", args->units, "Units of --model (mm, cm, m)");
   sub->add_option("--grid", args->grid, "Shorthand grid: icosphere (balanced), aae, healpix")->check(CLI::IsMember({"icosphere", "aae", "healpix"}));

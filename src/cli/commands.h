@@ -18,6 +18,11 @@ struct Command {
   std::function<int()> run;      // runs it after parsing; returns the exit code
 };
 
+// For --out: an empty path would write into the current folder.
+inline CLI::Validator nonEmptyPath() {
+  return CLI::Validator([](std::string& s) { return s.empty() ? std::string("must not be empty") : std::string(); }, "PATH");
+}
+
 // Where convex decompositions are cached by default ($XDG_CACHE_HOME or ~/.cache, /binsynth).
 std::filesystem::path defaultCacheDir();
 

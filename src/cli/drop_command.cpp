@@ -37,7 +37,7 @@ Command addDropCommand(CLI::App& app, const GlobalOptions& global) {
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("drop", "Drop N parts into a bin with Bullet until they settle; write poses (and a preview render)");
   sub->add_option("config", args->config, "Drop config YAML (see docs/physics.md)")->required();
-  sub->add_option("--out", args->out, "Output folder")->required();
+  sub->add_option("--out", args->out, "Output folder")->required()->check(nonEmptyPath());
   sub->add_option("--cache", args->cache, "Collision piece cache folder (default $XDG_CACHE_HOME/binsynth or ~/.cache/binsynth)");
   sub->add_flag("--no-cache", args->noCache, "Do not read or write the collision piece cache");
   sub->add_flag("--no-render", args->noRender, "Skip the preview render of the settled pile");
@@ -48,7 +48,7 @@ Command addDropCommand(CLI::App& app, const GlobalOptions& global) {
     std::string binMaterial;
     const BinSpec bin = parseBinSpec(root["bin"], &binMaterial);
     DropSpec spec;
-    const uint64_t seed = global.seedGiven ? global.seed : static_cast<uint64_t>(root.getInt("seed", 1));
+    const uint64_t seed = global.seedGiven ? global.seed : static_cast<uint64_t>(root.getIntIn("seed", 1, 0, INT64_MAX));
     const auto [lo, hi] = parseCountRange(root["count"]);
     Rng countRng(deriveSeed(seed, 0, "part-count"));
     spec.count = static_cast<int>(countRng.uniformInt(lo, hi));

@@ -22,9 +22,9 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("generate", "Generate a BOP (train_pbr) + COCO dataset from a config");
   sub->add_option("config", args->config, "Dataset config YAML (see docs/dataset.md)")->required();
-  sub->add_option("--out", args->out, "Dataset folder (re-running skips complete scenes)")->required();
+  sub->add_option("--out", args->out, "Dataset folder (re-running skips complete scenes)")->required()->check(nonEmptyPath());
   sub->add_option("--shard", args->shard, "i/N: make only scenes k with k % N == i (e.g. $SLURM_ARRAY_TASK_ID/N)");
-  sub->add_option("--only-scene", args->onlyScene, "Make only scene K");
+  sub->add_option("--only-scene", args->onlyScene, "Make only scene K")->check(CLI::Range(0, 1000000000));
   sub->add_option("--cache", args->cache, "Collision piece cache folder (default $XDG_CACHE_HOME/binsynth or ~/.cache/binsynth)");
   sub->add_option("--progress", args->progress, "bar (redrawn on stderr), log (a line per scene) or auto (bar on a terminal)")
       ->check(CLI::IsMember({"auto", "bar", "log"}));
@@ -42,6 +42,8 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
         throw InputError("--shard '" + args->shard + "': expected i/N, e.g. 0/4");
       }
     }
+    if (args->onlyScene >= cfg.scenes)
+      throw InputError("--only-scene " + std::to_string(args->onlyScene) + ": the config has scenes 0-" + std::to_string(cfg.scenes - 1));
     if (args->onlyScene >= 0) opts.onlyScene = args->onlyScene;
     opts.materialDirs = {fs::path(args->config).parent_path() / "materials", defaultMaterialsDir()};
     opts.cacheDir = args->cache.empty() ? defaultCacheDir() : fs::path(args->cache);

@@ -37,7 +37,7 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("render", "Render one scene file: RGB plus depth, masks, normals and gt.json");
   sub->add_option("scene", args->scene, "Scene YAML file")->required();
-  sub->add_option("--out", args->out, "Output folder (created if missing)")->required();
+  sub->add_option("--out", args->out, "Output folder (created if missing)")->required()->check(nonEmptyPath());
   sub->add_option("--materials", args->materials, "Extra folder of material presets (searched before the shipped ones)");
   sub->add_option("--depth-scale", args->depthScale, "mm per unit of the 16-bit depth PNG")->check(CLI::PositiveNumber);
   sub->add_flag("--no-amodal", args->noAmodal, "Skip the amodal (full) masks");

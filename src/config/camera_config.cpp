@@ -1,5 +1,8 @@
 #include "config/camera_config.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <cmath>
 
 #include "config/pose_config.h"
@@ -11,6 +14,14 @@ void checkIntrinsics(const PinholeIntrinsics& k, const YamlNode& where) {
     where.fail("image size must be positive, got " + std::to_string(k.width) + "x" + std::to_string(k.height));
   if (k.width > 32768 || k.height > 32768) where.fail("image size over 32768 pixels per side");
   if (!(k.fx > 0) || !(k.fy > 0)) where.fail("focal lengths fx and fy must be > 0");
+  // Beyond these a camera sees a fraction of a degree, or its principal point lies far off the
+  // image: a typo (a value in another unit), never a bin camera.
+  const double maxF = 100.0 * std::max(k.width, k.height);
+  if (k.fx > maxF || k.fy > maxF)
+    where.fail("focal lengths fx " + std::to_string(k.fx) + " and fy " + std::to_string(k.fy) + " px: at most 100 x the image size (" +
+               std::to_string(int(maxF)) + " px, a field of view under 0.6 degrees)");
+  if (std::abs(k.cx - 0.5 * (k.width - 1)) > k.width || std::abs(k.cy - 0.5 * (k.height - 1)) > k.height)
+    where.fail("principal point cx, cy more than one image size away from the image centre");
 }
 
 PinholeIntrinsics parseIntrinsics(const YamlNode& cam) {

@@ -167,7 +167,7 @@ CodebookJob parseCodebookConfig(const YamlNode& root, const std::vector<fs::path
     r.depth = rn->getBool("depth", false);
   }
   spec.contactSheet = root.getBool("contact_sheet", true);
-  spec.seed = static_cast<uint64_t>(root.getInt("seed", 1));
+  spec.seed = static_cast<uint64_t>(root.getIntIn("seed", 1, 0, INT64_MAX));
   spec.coveringProbes = static_cast<int>(root.getInt("covering_probes", spec.coveringProbes));
   return job;
 }

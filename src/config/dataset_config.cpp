@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <filesystem>
 
+#include <fmt/format.h>
+
 #include "config/camera_config.h"
 #include "config/mesh_config.h"
 #include "image/image_io.h"
@@ -33,7 +35,7 @@ DatasetConfig parseDatasetConfig(const std::string& file) {
   root.allowOnly({"seed", "scenes", "views", "name", "part", "count", "bin", "bin_appearance", "floor_material", "floor", "distractors", "drop", "simulation",
                   "decomposition", "camera", "lights", "materials", "render", "output"});
   DatasetConfig c;
-  c.seed = static_cast<uint64_t>(root.getInt("seed", 1));
+  c.seed = static_cast<uint64_t>(root.getIntIn("seed", 1, 0, INT64_MAX));
   if (auto v = root.optional("scenes")) {
     c.scenes = static_cast<int>(v->asInt());
     if (c.scenes < 1 || c.scenes > 1000000) v->fail("scenes must be in [1, 1e6]");
@@ -174,9 +176,21 @@ DatasetConfig parseDatasetConfig(const std::string& file) {
     o->allowOnly({"rgb_format", "jpeg_quality", "depth_scale", "visible_masks", "bop19_delta_mm"}, " for output");
     c.rgbFormat = o->getString("rgb_format", c.rgbFormat);
     if (c.rgbFormat != "jpg" && c.rgbFormat != "png") (*o)["rgb_format"].fail("rgb_format must be jpg (BOP PBR splits) or png");
-    c.jpegQuality = static_cast<int>(o->getInt("jpeg_quality", c.jpegQuality));
+    c.jpegQuality = static_cast<int>(o->getIntIn("jpeg_quality", c.jpegQuality, 1, 100));
     c.depthScale = o->getDouble("depth_scale", c.depthScale);
     if (!(c.depthScale > 0)) (*o)["depth_scale"].fail("must be > 0");
+    if (o->has("depth_scale")) {
+      // The 16-bit depth PNG holds z / depth_scale: the bin's surfaces (from its rim to about
+      // twice the camera height, for oblique rays to the floor) must neither saturate at 65535
+      // nor fall into a handful of levels.
+      const double nearMm = std::max(1.0, c.heightMin - c.bin.innerSize.z()), farMm = 2 * c.heightMax;
+      if (farMm / c.depthScale > 65535)
+        (*o)["depth_scale"].fail(fmt::format("{} mm per unit saturates the 16-bit depth at {:.0f} mm; the camera sees surfaces up to about {:.0f} mm",
+                                             c.depthScale, 65535 * c.depthScale, farMm));
+      if (nearMm / c.depthScale < 100)
+        (*o)["depth_scale"].fail(fmt::format("{} mm per unit leaves the nearest surfaces (about {:.0f} mm) fewer than 100 depth levels",
+                                             c.depthScale, nearMm));
+    }
     if (auto v = o->optional("visible_masks")) {
       const std::string m = v->asString();
       if (m == "exact") c.visibility.mode = VisibleMaskMode::Exact;

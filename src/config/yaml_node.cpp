@@ -1,6 +1,7 @@
 #include "config/yaml_node.h"
 
 #include <cmath>
+#include <map>
 #include <fstream>
 #include <sstream>
 
@@ -15,19 +16,46 @@ YamlNode::YamlNode(YAML::Node node, std::shared_ptr<const std::string> file, std
   }
 }
 
+static std::string markText(const std::string& name, const YAML::Mark& m) {
+  return m.line >= 0 ? name + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1) : name;
+}
+
+// YAML allows a key twice and yaml-cpp keeps the first value: a silent wrong config. Keys must be
+// plain scalars (a mistyped flow mapping can make a key a mapping).
+static void checkKeys(const YAML::Node& n, const std::string& name) {
+  if (n.IsMap()) {
+    std::map<std::string, YAML::Mark> seen;
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar()) throw InputError(markText(name, kv.first.Mark()) + ": a key is not a plain name (a mistyped flow mapping?)");
+      const std::string key = kv.first.Scalar();
+      const auto [it, fresh] = seen.emplace(key, kv.first.Mark());
+      if (!fresh)
+        throw InputError(markText(name, kv.first.Mark()) + ": key '" + key + "' appears twice in one mapping (first at line " +
+                         std::to_string(it->second.line + 1) + ")");
+      checkKeys(kv.second, name);
+    }
+  } else if (n.IsSequence()) {
+    for (const auto& e : n) checkKeys(e, name);
+  }
+}
+
 static YamlNode parseOrThrow(const std::string& text, const std::string& name) {
   auto file = std::make_shared<const std::string>(name);
   try {
     YAML::Node root = YAML::Load(text);
     if (!root.IsDefined() || root.IsNull()) throw InputError(name + ": the file is empty; expected a YAML mapping");
+    checkKeys(root, name);
     return YamlNode(root, file, "");
   } catch (const YAML::ParserException& e) {
-    throw InputError(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                     ": YAML syntax error: " + e.msg);
+    throw InputError(markText(name, e.mark) + ": YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw InputError(markText(name, e.mark) + ": YAML error: " + e.msg);
   }
 }
 
 YamlNode YamlNode::loadFile(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw InputError(file.string() + ": is a folder, not a YAML file");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ": cannot open the file (does it exist and is it readable?)");
   std::stringstream ss;
@@ -134,6 +162,13 @@ std::vector<double> YamlNode::asDoubles(size_t expectedCount) const {
 
 double YamlNode::getDouble(const std::string& key, double fallback) const { return has(key) ? (*this)[key].asDouble() : fallback; }
 int64_t YamlNode::getInt(const std::string& key, int64_t fallback) const { return has(key) ? (*this)[key].asInt() : fallback; }
+int64_t YamlNode::getIntIn(const std::string& key, int64_t fallback, int64_t lo, int64_t hi) const {
+  if (!has(key)) return fallback;
+  const YamlNode n = (*this)[key];
+  const int64_t v = n.asInt();
+  if (v < lo || v > hi) n.fail("must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+  return v;
+}
 bool YamlNode::getBool(const std::string& key, bool fallback) const { return has(key) ? (*this)[key].asBool() : fallback; }
 std::string YamlNode::getString(const std::string& key, const std::string& fallback) const {
   return has(key) ? (*this)[key].asString() : fallback;

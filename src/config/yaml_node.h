@@ -60,6 +60,8 @@ class YamlNode {
   // Convenience: value of an optional key or a default.
   double getDouble(const std::string& key, double fallback) const;
   int64_t getInt(const std::string& key, int64_t fallback) const;
+  // An integer in [lo, hi], or the fallback when the key is absent.
+  int64_t getIntIn(const std::string& key, int64_t fallback, int64_t lo, int64_t hi) const;
   bool getBool(const std::string& key, bool fallback) const;
   std::string getString(const std::string& key, const std::string& fallback) const;
 

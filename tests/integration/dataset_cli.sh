@@ -333,5 +333,32 @@ bin_appearance: {hue_jitter_deg: 400}" "hue_jitter_deg"
 bad bin_preset "$base
 count: 5
 bin_appearance: {materials: [no_such_bin]}" "no_such_bin"
+# Values that used to pass silently (a bad-input sweep): each is one clear line now.
+bad duplicate_key "$base
+count: 5
+count: 7" "key 'count' appears twice in one mapping (first at line 3)"
+bad negative_seed "$base
+count: 5
+seed: -1" "seed: must be an integer in [0, "
+bad jpeg_quality "$base
+count: 5
+output: {jpeg_quality: 500}" "output.jpeg_quality: must be an integer in [1, 100], got 500"
+bad depth_scale_tiny "$base
+count: 5
+output: {depth_scale: 0.001}" "saturates the 16-bit depth"
+bad depth_scale_huge "$base
+count: 5
+output: {depth_scale: 50}" "fewer than 100 depth levels"
+bad huge_fx "$base
+count: 5
+camera: {resolution: [160, 120], intrinsics: {fx: 1e308, fy: 150, cx: 79.5, cy: 59.5}}" "at most 100 x the image size"
+bad flow_typo "$base
+count: 5
+camera: {resolution: [160, 120], intrinsics: {fx: 150, fy: 150, cx: 79.5, {cy: 59.5}}}" "flow_typo.yaml:4:"
 expect_error 2 "--shard" -- "$BINSYNTH" generate "$cfg" --out "$T/x" --shard 3/2
+expect_error 2 "--only-scene" -- "$BINSYNTH" generate "$cfg" --out "$T/x" --only-scene -1
+expect_error 2 "--only-scene 3: the config has scenes 0-2" -- "$BINSYNTH" generate "$cfg" --out "$T/x" --only-scene 3
+expect_error 2 "--out: must not be empty" -- "$BINSYNTH" generate "$cfg" --out ""
+expect_error 2 "is a folder, not a YAML file" -- "$BINSYNTH" generate "$T" --out "$T/x"
+[ ! -e "$T/x" ] || fail "a rejected command wrote $T/x"
 echo "dataset cli: ok"

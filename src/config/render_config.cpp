@@ -2,11 +2,7 @@
 
 namespace binsynth {
 
-static int boundedInt(const YamlNode& n, int lo, int hi) {
-  const int64_t v = n.asInt();
-  if (v < lo || v > hi) n.fail("must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return static_cast<int>(v);
-}
+static int boundedInt(const YamlNode& n, int lo, int hi) { return static_cast<int>(n.asIntIn(lo, hi)); }
 
 // denoise: true | false | {passes, color_sigma, normal_power, depth_sigma, albedo_sigma}
 static DenoiseSettings parseDenoise(const YamlNode& node) {

@@ -139,6 +139,12 @@ int64_t YamlNode::asInt() const {
   return v;
 }
 
+int64_t YamlNode::asIntIn(int64_t lo, int64_t hi) const {
+  const int64_t v = asInt();
+  if (v < lo || v > hi) fail("must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+  return v;
+}
+
 bool YamlNode::asBool() const {
   if (!node_.IsScalar()) fail("expected true or false");
   bool v;
@@ -163,11 +169,7 @@ std::vector<double> YamlNode::asDoubles(size_t expectedCount) const {
 double YamlNode::getDouble(const std::string& key, double fallback) const { return has(key) ? (*this)[key].asDouble() : fallback; }
 int64_t YamlNode::getInt(const std::string& key, int64_t fallback) const { return has(key) ? (*this)[key].asInt() : fallback; }
 int64_t YamlNode::getIntIn(const std::string& key, int64_t fallback, int64_t lo, int64_t hi) const {
-  if (!has(key)) return fallback;
-  const YamlNode n = (*this)[key];
-  const int64_t v = n.asInt();
-  if (v < lo || v > hi) n.fail("must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
-  return v;
+  return has(key) ? (*this)[key].asIntIn(lo, hi) : fallback;
 }
 bool YamlNode::getBool(const std::string& key, bool fallback) const { return has(key) ? (*this)[key].asBool() : fallback; }
 std::string YamlNode::getString(const std::string& key, const std::string& fallback) const {

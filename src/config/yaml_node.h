@@ -47,6 +47,7 @@ class YamlNode {
 
   double asDouble() const;
   int64_t asInt() const;
+  int64_t asIntIn(int64_t lo, int64_t hi) const;  // an integer in [lo, hi]
   bool asBool() const;
   std::string asString() const;
   std::vector<double> asDoubles(size_t expectedCount) const;  // 0 = any length

@@ -311,9 +311,9 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
   path.skyOnly = skyOnly;
   if (skyOnly) {
     path.betaSky = beta;
-  } else if (lights.hasConstantSky() && ((present.diffuse && !cont.diffuse) || (present.glossy && !cont.glossy))) {
-    const BsdfValue f = bsdf.evalLobes(wo, bs.wi);
-    path.betaSky = path.beta.cwiseProduct(f.sum() - f.of(cont)) * (std::abs(bs.wi.z()) / bs.pdf);
+  } else if (const PrincipledBsdf::Lobes stuck{present.diffuse && !cont.diffuse, present.glossy && !cont.glossy};
+             lights.hasConstantSky() && stuck.any()) {
+    path.betaSky = path.beta.cwiseProduct(bsdf.eval(wo, bs.wi, stuck)) * (std::abs(bs.wi.z()) / bs.pdf);
     if (!path.betaSky.allFinite()) path.betaSky = Vec3d::Zero();
   }
   path.beta = skyOnly ? Vec3d::Zero() : beta;

@@ -21,40 +21,28 @@ struct Noisy {
   std::vector<int32_t> ids;
 };
 
-// 16 spp with features, a 4096-spp reference of another seed, and the ground truth's ids.
-Noisy renderNoisy(const Scene& s) {
+// 16 spp with features, a 2048-spp reference of another seed, and the ground truth's ids;
+// `layered`: the tracer splits each pixel's samples by those ids.
+Noisy renderNoisy(const Scene& s, bool layered = false) {
   EmbreeDevice dev;
   const EmbreeScene es(dev, s);
   const LightSet lights(s.lights);
   const TextureCache tex(s);
+  GroundTruth gt;
+  tracePrimary(es, gt);
+  Noisy n;
+  n.ids = gt.instance;
   PathTracerSettings st;
   st.spp = 16;
   st.seed = 1;
-  Noisy n;
+  if (layered) n.features.layerIds = n.ids;
   n.color = renderPathTraced(es, lights, tex, st, nullptr, &n.features);
+  if (layered) {
+    EXPECT_EQ(renderPathTraced(es, lights, tex, st).pixels, n.color.pixels) << "features do not change the image";
+  }
   st.spp = 2048;
   st.seed = 2;
   n.reference = renderPathTraced(es, lights, tex, st);
-  GroundTruth gt;
-  tracePrimary(es, gt);
-  n.ids = gt.instance;
-  return n;
-}
-
-// The same, with the tracer splitting each pixel's samples by the ground truth's ids.
-Noisy renderLayered(const Scene& s) {
-  Noisy n = renderNoisy(s);
-  EmbreeDevice dev;
-  const EmbreeScene es(dev, s);
-  const LightSet lights(s.lights);
-  const TextureCache tex(s);
-  PathTracerSettings st;
-  st.spp = 16;
-  st.seed = 1;
-  n.features = PixelFeatures{};
-  n.features.layerIds = n.ids;
-  const ImageF again = renderPathTraced(es, lights, tex, st, nullptr, &n.features);
-  EXPECT_EQ(again.pixels, n.color.pixels) << "features do not change the image";
   return n;
 }
 
@@ -111,7 +99,7 @@ TEST(Denoiser, AnInstanceEdgeStaysWithinHalfAPixel) {
   const int strip = addModel(s, makePlane(500, 1000));
   s.addInstance("bright", strip, pose({-250 + 3.3, 0, 0}), 0);
   s.addInstance("dark", strip, pose({250 + 3.3, 0, 0}), darkM);
-  const Noisy n = renderLayered(s);
+  const Noisy n = renderNoisy(s, true);
   const ImageF out = denoiseImage(n.color, n.features, n.ids, on());
   auto crossing = [](const ImageF& img, int y) {
     const double hi = img.at(2, y, 1), lo = img.at(img.width - 3, y, 1), mid = 0.5 * (hi + lo);

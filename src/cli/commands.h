@@ -32,5 +32,6 @@ Command addDropCommand(CLI::App& app, const GlobalOptions& global);
 Command addCodebookCommand(CLI::App& app, const GlobalOptions& global);
 Command addGenerateCommand(CLI::App& app, const GlobalOptions& global);
 Command addValidateCommand(CLI::App& app, const GlobalOptions& global);
+Command addFinalizeCommand(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace binsynth

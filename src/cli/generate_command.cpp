@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "config/material_library.h"
 #include "core/error.h"
+#include "dataset/dataset_coco.h"
 #include "jobs/generate_job.h"
 #include "jobs/progress.h"
 
@@ -61,6 +62,10 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
     spdlog::info("piles: {} bodies asked for, {} placed, {} removed{}{}; deepest render-mesh overlap kept {:.3f} mm; collision pieces {:.2f} s{}",
                  st.asked, st.placed, st.asked - st.placed, removed.empty() ? "" : ": ", removed, st.maxPenetration, st.collision,
                  st.warnings ? fmt::format("; {} scene(s) with a pile warning (see above)", st.warnings) : "");
+    if (st.cocoWritten) spdlog::info("all {} scenes complete: wrote {}/coco_annotations.json", cfg.scenes, args->out);
+    else
+      spdlog::info("{} of {} scenes not complete yet ({}): coco_annotations.json is written when the last one is (or by binsynth finalize {})",
+                   st.incomplete.size(), cfg.scenes, sceneList(st.incomplete), args->out);
     return 0;
   };
   return {sub, run};

@@ -4,12 +4,11 @@
 
 #include <sstream>
 
-#include "core/atomic_file.h"
 #include "physics/collision_geometry.h"
 
 namespace binsynth {
 
-void writeBopPly(const std::filesystem::path& file, const Model& model) {
+std::string bopPlyText(const Model& model) {
   size_t nv = 0, nf = 0;
   for (const auto& p : model.parts) nv += p.mesh.positions.size(), nf += p.mesh.triangles.size();
   std::ostringstream out;
@@ -27,7 +26,7 @@ void writeBopPly(const std::filesystem::path& file, const Model& model) {
     for (const auto& t : p.mesh.triangles) out << "3 " << t[0] + base << " " << t[1] + base << " " << t[2] + base << "\n";
     base += p.mesh.positions.size();
   }
-  writeTextFileAtomically(file, out.str());
+  return out.str();
 }
 
 nlohmann::json modelInfo(const Model& model) {

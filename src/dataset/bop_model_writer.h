@@ -1,7 +1,7 @@
 #pragma once
 // models/obj_XXXXXX.ply (ASCII, mm, float x y z nx ny nz, uchar-int face lists: the types
 // bop_toolkit's inout.load_ply accepts) and models_info.json entries.
-#include <filesystem>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -9,7 +9,8 @@
 
 namespace binsynth {
 
-void writeBopPly(const std::filesystem::path& file, const Model& model);
+// The PLY file's bytes.
+std::string bopPlyText(const Model& model);
 // diameter (max distance between vertices), min_x/y/z, size_x/y/z, in mm.
 nlohmann::json modelInfo(const Model& model);
 

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "assets/model_loader.h"
+#include "dataset/dataset_coco.h"
 #include "dataset/pile_check.h"
 #include "image/image_io.h"
 #include "render/embree_scene.h"
@@ -73,24 +74,37 @@ static std::string notABopRoot(const fs::path& root) {
          "train_pbr/ with scene folders 000000/ holding scene_gt.json, scene_camera.json, rgb/, depth/, mask/, mask_visib/)" + hint;
 }
 
-// binsynth's own datasets say how many scenes they hold: every one must be there and complete
-// (its scene_gt.json is written last), else the dataset is an unfinished run or one shard's share.
+// binsynth's own datasets say how many scenes and views they hold: every scene must be there and
+// complete (its scene_gt_coco.json is written last) with every view, else the dataset is an
+// unfinished run or one shard's share.
 static void checkSceneCount(const fs::path& root, Checker& c) {
   const fs::path meta = root / "binsynth_dataset.json";
   if (!fs::exists(meta)) return;
   json m;
   if (!loadJson(meta, m, c) || !m.contains("scenes") || !m["scenes"].is_number_integer()) return;
   const int asked = m["scenes"];
-  std::vector<std::string> missing;
-  for (int k = 0; k < asked; ++k)
-    if (!fs::exists(root / "train_pbr" / fmt::format("{:06d}", k) / "scene_gt.json")) missing.push_back(fmt::format("{:06d}", k));
-  if (missing.empty()) return;
-  std::string list;
-  for (size_t i = 0; i < std::min<size_t>(missing.size(), 5); ++i) list += (i ? ", " : "") + missing[i];
-  if (missing.size() > 5) list += ", ...";
-  c.add(fmt::format("{}: {} of {} scenes are missing or incomplete ({}): an unfinished run or one shard's share; run the same generate "
-                    "command (every shard) again to complete it",
-                    (root / "train_pbr").string(), missing.size(), asked, list));
+  const fs::path split = root / m.value("split", std::string("train_pbr"));
+  const std::vector<int> missing = incompleteScenes(split, asked);
+  if (!missing.empty())
+    c.add(fmt::format("{}: {} of {} scenes are missing or incomplete ({}): an unfinished run or one shard's share; run the same generate "
+                      "command (every shard) again to complete it",
+                      split.string(), missing.size(), asked, sceneList(missing)));
+  if (!m.contains("views") || !m["views"].is_number_integer()) return;
+  const size_t views = m["views"].get<size_t>();
+  for (int k = 0; k < asked; ++k) {
+    const fs::path sc = split / fmt::format("{:06d}", k) / "scene_camera.json";
+    json cam;
+    std::ifstream in(sc);
+    if (!in) continue;
+    try {
+      in >> cam;
+    } catch (const std::exception&) {
+      continue;  // reported by the scene checks
+    }
+    if (cam.size() != views) c.add(fmt::format("{}: {} views, binsynth_dataset.json says {}", sc.string(), cam.size(), views));
+  }
+  if (missing.empty() && !fs::is_regular_file(root / "coco_annotations.json"))
+    c.add((root / "coco_annotations.json").string() + ": missing although every scene is complete; run binsynth finalize " + root.string());
 }
 
 ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {

@@ -4,15 +4,17 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "config/material_library.h"
 #include "core/atomic_file.h"
+#include "core/disk_space.h"
+#include "core/file_lock.h"
 #include "core/error.h"
 #include "core/rng.h"
 #include "dataset/bop_model_writer.h"
 #include "dataset/bop_scene_writer.h"
+#include "dataset/dataset_coco.h"
 #include "jobs/distractors.h"
 #include "jobs/part_physics.h"
 #include "jobs/pile_scene.h"
@@ -23,8 +25,8 @@
 #include "render/light_set.h"
 #include "render/path_tracer.h"
 #include "render/render_rgb.h"
-#include "config/render_config.h"
 #include "render/texture.h"
+#include "config/render_config.h"
 
 namespace binsynth {
 namespace fs = std::filesystem;
@@ -70,6 +72,198 @@ json scenePhysicsRecord(const DropResult& drop, int partsAsked, int partsPlaced,
           {"simulated_seconds", drop.simulatedSeconds}};
 }
 
+
+// What every scene shares: materials and the part's collision pieces, all checked before
+// anything is written.
+struct JobAssets {
+  Material partMat, floorMat;
+  std::vector<Material> binPresets, distractorPresets;
+  PartPhysics phys;
+};
+
+JobAssets prepareAssets(const DatasetConfig& cfg, const GenerateOptions& opts, double& collisionSeconds) {
+  MaterialLibrary library(opts.materialDirs);
+  const YamlNode here = YamlNode::loadString("{}", "dataset config");
+  JobAssets a{library.preset(cfg.part.material, here), library.preset(cfg.floorMaterial, here), {}, {}, {}};
+  for (const std::string& name : cfg.binMaterials.empty() ? std::vector<std::string>{cfg.binMaterial} : cfg.binMaterials)
+    a.binPresets.push_back(library.preset(name, here));
+  if (cfg.distractors.any())
+    for (const std::string& name : cfg.distractors.materials) a.distractorPresets.push_back(library.preset(name, here));
+  checkModelFitsBin(*cfg.part.model, cfg.bin);
+  const auto t0 = Clock::now();
+  a.phys = makePartPhysics(cfg.part, cfg.decomposition, opts.cacheDir);
+  collisionSeconds = since(t0);
+  checkDropFits({{a.phys, cfg.count.second}}, cfg.bin);
+  return a;
+}
+
+// The dataset-root files, identical for every shard and every run of the same config.
+std::vector<std::pair<fs::path, std::string>> datasetRootFiles(const DatasetConfig& cfg, const fs::path& outDir) {
+  const PinholeIntrinsics& K = cfg.intrinsics;
+  const json camera{{"cx", K.cx}, {"cy", K.cy}, {"depth_scale", cfg.depthScale}, {"fx", K.fx}, {"fy", K.fy}, {"height", K.height}, {"width", K.width}};
+  const json record{{"generator", std::string("binsynth ") + BINSYNTH_VERSION},
+                    {"name", cfg.name},
+                    {"split", "train_pbr"},
+                    {"visible_mask_mode", visibleMaskModeName(cfg.visibility.mode)},
+                    {"visible_mask_rule", visibleMaskRuleText(cfg.visibility)},
+                    {"depth_scale", cfg.depthScale}, {"seed", cfg.seed}, {"scenes", cfg.scenes}, {"views", cfg.views},
+                    {"render", renderRecord(cfg.render)}};
+  return {{outDir / "camera.json", camera.dump(2) + "\n"},
+          {outDir / "models" / fmt::format("obj_{:06d}.ply", cfg.part.objId), bopPlyText(*cfg.part.model)},
+          {outDir / "models" / "models_info.json", json{{std::to_string(cfg.part.objId), modelInfo(*cfg.part.model)}}.dump(2) + "\n"},
+          {outDir / "binsynth_dataset.json", record.dump(2) + "\n"}};
+}
+
+// A scene's files can hardly be smaller than this: a quarter byte per pixel for RGB and depth
+// together, and 1.5 kB per instance and view for its two mask PNGs and JSON entries (a
+// 640 x 480 view of 105 parts measured 0.7 B/px and 3.5 kB per instance).
+uint64_t sceneBytesLowerBound(const DatasetConfig& cfg) {
+  const double perView = 0.25 * cfg.intrinsics.width * cfg.intrinsics.height + 1500.0 * cfg.count.first;
+  return static_cast<uint64_t>(perView * cfg.views);
+}
+
+void checkFreeSpace(const DatasetConfig& cfg, const fs::path& outDir) {
+  const std::optional<uint64_t> free = freeBytesFor(outDir);
+  const uint64_t need = sceneBytesLowerBound(cfg);
+  if (free && *free < need)
+    throw std::runtime_error(fmt::format("{}: {:.1f} MB free, but one scene of this config needs at least {:.1f} MB (disk full?)",
+                                         outDir.string(), *free / 1e6, need / 1e6));
+}
+
+// Every root file is checked before any is written: a folder holding another config's dataset
+// is refused without touching it.
+void writeDatasetRoot(const std::vector<std::pair<fs::path, std::string>>& files) {
+  for (const auto& [path, bytes] : files)
+    if (!fileAbsentOrHolds(path, bytes))
+      throw InputError(path.string() + " already exists with other content: the folder holds the output of another config or version; "
+                       "use a new --out, or remove the folder");
+  for (const auto& [path, bytes] : files) {
+    ensureDirectory(path.parent_path());
+    removeStalePartials(path.parent_path(), false);
+    writeFileOnce(path, bytes);
+  }
+}
+
+struct Pile {
+  DropResult drop;
+  std::vector<Distractor> distractors;
+  std::vector<Rigid3d> partPoses;
+  int partsAsked = 0;
+};
+
+Pile settlePile(int k, const DatasetConfig& cfg, const JobAssets& a) {
+  Pile p;
+  Rng countRng(deriveSeed(cfg.seed, k, "count"));
+  DropSpec spec = cfg.drop;
+  spec.count = p.partsAsked = static_cast<int>(countRng.uniformInt(cfg.count.first, cfg.count.second));
+  spec.seed = deriveSeed(cfg.seed, k, "drop");
+  Rng distractorRng(deriveSeed(cfg.seed, k, "distractors"));
+  p.distractors = drawDistractors(distractorRng, cfg.distractors, a.distractorPresets);
+  std::vector<DropKind> kinds{{a.phys, spec.count}};
+  for (const Distractor& d : p.distractors) kinds.push_back({d.physics, 1});
+  p.drop = dropMixed(kinds, cfg.bin, spec);
+  for (size_t i = 0; i < p.drop.worldFromModel.size(); ++i)
+    if (p.drop.kind[i] == 0) p.partPoses.push_back(p.drop.worldFromModel[i]);
+  if (!p.drop.removed.empty())
+    spdlog::warn("scene {}: {} of {} bodies removed after settling: {}", k, p.drop.removed.size(), p.drop.asked, removalSummary(p.drop.removed));
+  return p;
+}
+
+// The pile, bin and floor appearance, distractors, jittered part materials and lights.
+Scene dressScene(int k, const DatasetConfig& cfg, const JobAssets& a, const Pile& pile) {
+  Rng binRng(deriveSeed(cfg.seed, k, "bin-appearance"));
+  const Material binMat = drawBinMaterial(binRng, a.binPresets, cfg.binHueJitterDeg, cfg.binValueJitter);
+  Rng floorRng(deriveSeed(cfg.seed, k, "floor"));
+  const Material floor = drawFloorMaterial(floorRng, a.floorMat, cfg, floorPlaneSize(cfg.bin));
+  Scene scene = buildPileScene(cfg.part, cfg.bin, pile.partPoses, {a.partMat, binMat, floor}, PinholeCamera{cfg.intrinsics, Rigid3d::Identity()});
+  for (size_t i = 0; i < pile.drop.worldFromModel.size(); ++i) {
+    if (pile.drop.kind[i] == 0) continue;
+    const Distractor& d = pile.distractors[pile.drop.kind[i] - 1];
+    scene.models.push_back(d.model);
+    const int mat = scene.addMaterial(d.material);
+    scene.addInstance("distractor" + std::to_string(pile.drop.kind[i] - 1), static_cast<int>(scene.models.size()) - 1, pile.drop.worldFromModel[i], mat)
+        .annotated = false;
+  }
+  Rng matRng(deriveSeed(cfg.seed, k, "materials"));
+  for (Instance& inst : scene.instances)
+    if (inst.annotated)
+      for (int& m : inst.partMaterials) m = scene.addMaterial(jitterMaterial(matRng, a.partMat, cfg.albedoJitter, cfg.roughnessJitter));
+  Rng lightRng(deriveSeed(cfg.seed, k, "lights"));
+  scene.lights = sampleLights(lightRng, cfg);
+  return scene;
+}
+
+BopWriteOptions writeOptions(const DatasetConfig& cfg) {
+  BopWriteOptions wo;
+  wo.rgbFormat = cfg.rgbFormat;
+  wo.jpegQuality = cfg.jpegQuality;
+  wo.depthScale = cfg.depthScale;
+  wo.visibility = cfg.visibility;
+  wo.datasetName = cfg.name;
+  return wo;
+}
+
+// Scene k: physics, scene, then per view ground truth, RGB and files; the JSON files last.
+void makeScene(int k, const DatasetConfig& cfg, const JobAssets& a, const fs::path& sceneDir, StageSeconds& st, Progress& progress) {
+  auto t0 = Clock::now();
+  const Pile pile = settlePile(k, cfg, a);
+  st.physics += since(t0);
+  countPile(pile.drop, st);
+  Scene scene = dressScene(k, cfg, a, pile);
+  t0 = Clock::now();
+  EmbreeDevice device;
+  const EmbreeScene es(device, scene);  // watertight: ground truth
+  const EmbreeScene shadingBvh(device, scene, BvhPrecision::Fast);
+  const LightSet lights(scene.lights);  // the pile scene is centred on the bin floor (the origin)
+  const TextureCache textures(scene);
+  st.bvh += since(t0);
+  BopSceneWriter writer(sceneDir, k, writeOptions(cfg));
+  writer.addSceneFile("scene_physics.json", scenePhysicsRecord(pile.drop, pile.partsAsked, static_cast<int>(pile.partPoses.size()), cfg));
+  GroundTruthOptions gto;
+  gto.amodalDepth = cfg.visibility.mode == VisibleMaskMode::Bop19;
+  Rng camRng(deriveSeed(cfg.seed, k, "camera"));
+  for (int v = 0; v < cfg.views; ++v) {
+    scene.camera.worldFromCam = sampleCamera(camRng, cfg);
+    t0 = Clock::now();
+    const GroundTruth gt = renderGroundTruth(es, gto);
+    st.groundTruth += since(t0);
+    t0 = Clock::now();
+    PathTracerSettings pts = cfg.render;
+    pts.seed = deriveSeed(cfg.seed, static_cast<uint64_t>(k) * 1000 + v, "render");
+    const ImageF rgb = renderRgb(shadingBvh, lights, textures, pts, gt);
+    st.render += since(t0);
+    t0 = Clock::now();
+    writer.addView(v, scene, gt, rgb);
+    st.encodeWrite += since(t0);
+    ++st.images;
+    progress.imageDone();
+  }
+  t0 = Clock::now();
+  writer.finish();
+  st.encodeWrite += since(t0);
+  ++st.scenes;
+  progress.sceneDone(k, static_cast<int>(pile.partPoses.size()));
+}
+
+// Claims scene k (its lock), then makes it unless it is complete by now. Leftovers of a maker
+// that died are removed first: no live process writes into a scene folder it does not hold.
+void claimAndMake(int k, const DatasetConfig& cfg, const JobAssets& a, const fs::path& split, StageSeconds& st, Progress& progress) {
+  const fs::path dir = split / fmt::format("{:06d}", k);
+  std::optional<FileLock> lock = FileLock::tryLock(split / fmt::format(".{:06d}.lock", k));
+  if (!lock) {
+    ++st.claimedElsewhere;
+    progress.sceneSkipped();
+    return;
+  }
+  if (BopSceneWriter::complete(dir)) {
+    ++st.skipped;
+    progress.sceneSkipped();
+  } else {
+    for (const char* sub : {"", "rgb", "depth", "mask", "mask_visib"}) removeStalePartials(dir / sub, true);
+    makeScene(k, cfg, a, dir, st, progress);
+  }
+}
+
 }  // namespace
 
 StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const GenerateOptions& opts) {
@@ -77,151 +271,25 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
     throw InputError(fmt::format("--shard {}/{}: the index must be in [0, N)", opts.shardIndex, opts.shardCount));
   if (opts.onlyScene && (*opts.onlyScene < 0 || *opts.onlyScene >= cfg.scenes))
     throw InputError(fmt::format("--only-scene {}: the job has scenes 0..{}", *opts.onlyScene, cfg.scenes - 1));
-  MaterialLibrary library(opts.materialDirs);
-  const YamlNode here = YamlNode::loadString("{}", "dataset config");
-  const Material partMat = library.preset(cfg.part.material, here), floorMat = library.preset(cfg.floorMaterial, here);
-  std::vector<Material> binPresets;
-  for (const std::string& name : cfg.binMaterials.empty() ? std::vector<std::string>{cfg.binMaterial} : cfg.binMaterials)
-    binPresets.push_back(library.preset(name, here));
-  std::vector<Material> distractorPresets;
-  if (cfg.distractors.any())
-    for (const std::string& name : cfg.distractors.materials) distractorPresets.push_back(library.preset(name, here));
-  checkModelFitsBin(*cfg.part.model, cfg.bin);
-  const auto tCollision = Clock::now();
-  const PartPhysics phys = makePartPhysics(cfg.part, cfg.decomposition, opts.cacheDir);
-  const double collisionSeconds = since(tCollision);
-  checkDropFits({{phys, cfg.count.second}}, cfg.bin);  // before anything is written
-
-  // Dataset root: camera.json, models/ (identical for every shard: safe to rewrite).
-  const fs::path split = outDir / "train_pbr";
-  ensureDirectory(split);
-  ensureDirectory(outDir / "models");
-  const PinholeIntrinsics& K = cfg.intrinsics;
-  writeTextFileAtomically(outDir / "camera.json", json{{"cx", K.cx}, {"cy", K.cy}, {"depth_scale", cfg.depthScale}, {"fx", K.fx}, {"fy", K.fy},
-                                                       {"height", K.height}, {"width", K.width}}.dump(2) + "\n");
-  writeBopPly(outDir / "models" / fmt::format("obj_{:06d}.ply", cfg.part.objId), *cfg.part.model);
-  writeTextFileAtomically(outDir / "models" / "models_info.json", json{{std::to_string(cfg.part.objId), modelInfo(*cfg.part.model)}}.dump(2) + "\n");
-  writeTextFileAtomically(outDir / "binsynth_dataset.json",
-                          json{{"generator", std::string("binsynth ") + BINSYNTH_VERSION},
-                               {"visible_mask_mode", visibleMaskModeName(cfg.visibility.mode)},
-                               {"visible_mask_rule", visibleMaskRuleText(cfg.visibility)},
-                               {"depth_scale", cfg.depthScale}, {"seed", cfg.seed}, {"scenes", cfg.scenes}, {"views", cfg.views},
-                               {"render", renderRecord(cfg.render)}}
-                                  .dump(2) + "\n");
-
   StageSeconds st;
-  st.collision = collisionSeconds;
+  const JobAssets assets = prepareAssets(cfg, opts, st.collision);
+  const fs::path split = outDir / "train_pbr";
   std::vector<int> todo;
   for (int k = 0; k < cfg.scenes; ++k)
     if ((!opts.onlyScene || *opts.onlyScene == k) && sceneInShard(k, opts.shardIndex, opts.shardCount)) {
       if (BopSceneWriter::complete(split / fmt::format("{:06d}", k))) ++st.skipped;
       else todo.push_back(k);
     }
+  if (!todo.empty()) checkFreeSpace(cfg, outDir);
+  writeDatasetRoot(datasetRootFiles(cfg, outDir));  // after every input check: nothing is written before
+  ensureDirectory(split);
   if (st.skipped > 0) spdlog::info("{} scenes already complete in {}: skipped", st.skipped, outDir.string());
-  BopWriteOptions wo;
-  wo.rgbFormat = cfg.rgbFormat;
-  wo.jpegQuality = cfg.jpegQuality;
-  wo.depthScale = cfg.depthScale;
-  wo.visibility = cfg.visibility;
-  wo.datasetName = cfg.name;
-  GroundTruthOptions gto;
-  gto.amodalDepth = cfg.visibility.mode == VisibleMaskMode::Bop19;
   Progress progress(static_cast<int>(todo.size()), cfg.views, opts.progressBar);
-  for (const int k : todo) {
-    // Physics.
-    auto t0 = Clock::now();
-    Rng countRng(deriveSeed(cfg.seed, k, "count"));
-    DropSpec spec = cfg.drop;
-    spec.count = static_cast<int>(countRng.uniformInt(cfg.count.first, cfg.count.second));
-    spec.seed = deriveSeed(cfg.seed, k, "drop");
-    Rng distractorRng(deriveSeed(cfg.seed, k, "distractors"));
-    const std::vector<Distractor> distractors = drawDistractors(distractorRng, cfg.distractors, distractorPresets);
-    std::vector<DropKind> kinds{{phys, spec.count}};
-    for (const Distractor& d : distractors) kinds.push_back({d.physics, 1});
-    const DropResult drop = dropMixed(kinds, cfg.bin, spec);
-    std::vector<Rigid3d> partPoses;
-    for (size_t i = 0; i < drop.worldFromModel.size(); ++i)
-      if (drop.kind[i] == 0) partPoses.push_back(drop.worldFromModel[i]);
-    st.physics += since(t0);
-    countPile(drop, st);
-    if (!drop.removed.empty())
-      spdlog::warn("scene {}: {} of {} bodies removed after settling: {}", k, drop.removed.size(), drop.asked, removalSummary(drop.removed));
-    // Scene: pile, bin and floor appearance, jittered part materials, lights.
-    Rng binRng(deriveSeed(cfg.seed, k, "bin-appearance"));
-    const Material binMat = drawBinMaterial(binRng, binPresets, cfg.binHueJitterDeg, cfg.binValueJitter);
-    Rng floorRng(deriveSeed(cfg.seed, k, "floor"));
-    const Material floor = drawFloorMaterial(floorRng, floorMat, cfg, floorPlaneSize(cfg.bin));
-    Scene scene = buildPileScene(cfg.part, cfg.bin, partPoses, {partMat, binMat, floor}, PinholeCamera{K, Rigid3d::Identity()});
-    for (size_t i = 0; i < drop.worldFromModel.size(); ++i) {
-      if (drop.kind[i] == 0) continue;
-      const Distractor& d = distractors[drop.kind[i] - 1];
-      scene.models.push_back(d.model);
-      const int mat = scene.addMaterial(d.material);
-      scene.addInstance("distractor" + std::to_string(drop.kind[i] - 1), static_cast<int>(scene.models.size()) - 1, drop.worldFromModel[i], mat)
-          .annotated = false;
-    }
-    Rng matRng(deriveSeed(cfg.seed, k, "materials"));
-    for (Instance& inst : scene.instances)
-      if (inst.annotated)
-        for (int& m : inst.partMaterials) m = scene.addMaterial(jitterMaterial(matRng, partMat, cfg.albedoJitter, cfg.roughnessJitter));
-    Rng lightRng(deriveSeed(cfg.seed, k, "lights"));
-    scene.lights = sampleLights(lightRng, cfg);
-    t0 = Clock::now();
-    EmbreeDevice device;
-    const EmbreeScene es(device, scene);  // watertight: ground truth
-    const EmbreeScene shadingBvh(device, scene, BvhPrecision::Fast);
-    const LightSet lights(scene.lights);  // the pile scene is centred on the bin floor (the origin)
-    const TextureCache textures(scene);
-    st.bvh += since(t0);
-    BopSceneWriter writer(split / fmt::format("{:06d}", k), k, wo);
-    writer.addSceneFile("scene_physics.json", scenePhysicsRecord(drop, spec.count, static_cast<int>(partPoses.size()), cfg));
-    Rng camRng(deriveSeed(cfg.seed, k, "camera"));
-    for (int v = 0; v < cfg.views; ++v) {
-      scene.camera.worldFromCam = sampleCamera(camRng, cfg);
-      t0 = Clock::now();
-      const GroundTruth gt = renderGroundTruth(es, gto);
-      st.groundTruth += since(t0);
-      t0 = Clock::now();
-      PathTracerSettings pts = cfg.render;
-      pts.seed = deriveSeed(cfg.seed, static_cast<uint64_t>(k) * 1000 + v, "render");
-      const ImageF rgb = renderRgb(shadingBvh, lights, textures, pts, gt);
-      st.render += since(t0);
-      t0 = Clock::now();
-      writer.addView(v, scene, gt, rgb);
-      st.encodeWrite += since(t0);
-      ++st.images;
-      progress.imageDone();
-    }
-    // The JSON files last: their presence marks the scene complete.
-    t0 = Clock::now();
-    writer.finish();
-    st.encodeWrite += since(t0);
-    ++st.scenes;
-    progress.sceneDone(k, static_cast<int>(partPoses.size()));
-  }
-  // Dataset-level COCO over every complete scene folder present (all shards that share DIR).
-  json all = {{"info", {{"description", cfg.name}, {"generator", "binsynth"}}}, {"licenses", json::array()}, {"images", json::array()},
-              {"annotations", json::array()}, {"categories", json::array()}};
-  int globalAnn = 1;
-  for (int k = 0; k < cfg.scenes; ++k) {
-    const fs::path dir = split / fmt::format("{:06d}", k);
-    if (!BopSceneWriter::complete(dir)) continue;
-    std::ifstream in(dir / "scene_gt_coco.json");
-    const json sc = json::parse(in);
-    if (all["categories"].empty()) all["categories"] = sc["categories"];
-    for (json img : sc["images"]) {
-      const int local = img["id"];
-      img["id"] = k * 1000 + local;
-      img["file_name"] = fmt::format("train_pbr/{:06d}/", k) + img["file_name"].get<std::string>();
-      all["images"].push_back(img);
-    }
-    for (json a : sc["annotations"]) {
-      a["image_id"] = k * 1000 + a["image_id"].get<int>();
-      a["id"] = globalAnn++;
-      all["annotations"].push_back(a);
-    }
-  }
-  writeTextFileAtomically(outDir / "coco_annotations.json", all.dump() + "\n");
+  for (const int k : todo) claimAndMake(k, cfg, assets, split, st, progress);
+  if (st.claimedElsewhere > 0) spdlog::info("{} scenes were being made by another process: left to it", st.claimedElsewhere);
+  const FinalizeResult fin = finalizeDataset(outDir, "train_pbr", cfg.scenes, cfg.name);
+  st.cocoWritten = fin.written;
+  st.incomplete = fin.incomplete;
   return st;
 }
 

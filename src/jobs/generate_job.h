@@ -1,11 +1,15 @@
 #pragma once
 // The dataset job: S scenes x V views in the BOP train_pbr layout with COCO annotations.
 // Scene k's random draws come only from (job seed, k, purpose), so any scene can be made alone
-// (--only-scene) or in any shard with identical bytes.
+// (--only-scene) or in any shard with identical bytes. Several processes may share one output
+// folder: the dataset-root files are written once and compared by the others, each scene is
+// claimed with a lock (train_pbr/.NNNNNN.lock) that its maker holds while making it, and the
+// dataset-level COCO is written by whichever process sees every scene complete.
 #include <filesystem>
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "config/dataset_config.h"
 
@@ -23,6 +27,9 @@ struct StageSeconds {
   double collision = 0;  // building (or loading and checking) the collision pieces, once per job
   double physics = 0, bvh = 0, groundTruth = 0, render = 0, encodeWrite = 0;
   int scenes = 0, images = 0, skipped = 0;
+  int claimedElsewhere = 0;       // scenes another live process was making (its lock held)
+  bool cocoWritten = false;       // every scene complete: coco_annotations.json written
+  std::vector<int> incomplete;    // else the scenes still missing when this run ended
   // The piles of the scenes made: bodies asked for (parts and distractors), placed, removed by
   // reason, and the deepest render-mesh overlap kept (mm).
   int asked = 0, placed = 0;

@@ -79,6 +79,8 @@ void Progress::imageDone() {
     spdlog::info("scene {} of this run: {}/{} views, {} elapsed, ETA {}", scenesDone_ + 1, sceneImages_, views_, clock(elapsed()), clock(eta()));
 }
 
+void Progress::sceneSkipped() { scenes_ = std::max(scenesDone_, scenes_ - 1); }
+
 void Progress::sceneDone(int sceneIndex, int parts) {
   ++scenesDone_;
   sceneImages_ = 0;

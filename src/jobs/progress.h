@@ -14,6 +14,8 @@ class Progress {
   ~Progress();
   void imageDone();
   void sceneDone(int sceneIndex, int parts);
+  // A scene counted in the total that this run will not make (another process made or is making it).
+  void sceneSkipped();
 
  private:
   void drawBar();

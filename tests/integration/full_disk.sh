@@ -1,4 +1,5 @@
-# A full disk: the job stops with one clear line and leaves no file under its final name that is
+# A full disk: a job that clearly cannot fit one scene is refused before writing anything; one
+# that runs out of space midway stops with one clear line and leaves no file under its final name that is
 # not complete (every PNG/JPEG/JSON left decodes with an independent reader), and no temporary
 # file. Needs a small tmpfs (root); without one the test is skipped (exit 77).
 source "$(dirname "$0")/common.sh"
@@ -19,6 +20,11 @@ camera: {resolution: [320, 240], intrinsics: {fx: 300, fy: 300, cx: 159.5, cy: 1
 render: {spp: 1, max_bounces: 1}
 output: {rgb_format: png}
 YAML
+# Clearly too little space for one scene (1280 x 960 views): refused before anything is written.
+sed 's/resolution: \[320, 240\], intrinsics: {fx: 300, fy: 300, cx: 159.5, cy: 119.5}/resolution: [1280, 960], intrinsics: {fx: 1200, fy: 1200, cx: 639.5, cy: 479.5}/' "$cfg" > "$T/big.yaml"
+grep -q 1280 "$T/big.yaml" || fail "sed did not change the resolution"
+expect_error 1 "needs at least" -- "$BINSYNTH" generate "$T/big.yaml" --out "$mnt/big" --cache "$T/cache"
+[ ! -e "$mnt/big" ] || fail "a refused job wrote $(find "$mnt/big" | head -3)"
 set +e
 "$BINSYNTH" generate "$cfg" --out "$mnt/ds" --cache "$T/cache" > "$T/out.txt" 2> "$T/err.txt"
 rc=$?

@@ -1,0 +1,28 @@
+#pragma once
+// The dataset-level COCO file (coco_annotations.json at the dataset root): every scene's
+// scene_gt_coco.json merged in scene order, image ids k * 1000 + view and file names relative to
+// the root. It is written only when every scene the job asked for is complete, by whichever
+// process completes the last one or by `binsynth finalize`; its bytes depend only on the scene
+// files, never on which shard finished first.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace binsynth {
+
+// Scenes 0..scenes-1 of `split` that are missing or not complete (BopSceneWriter::complete).
+std::vector<int> incompleteScenes(const std::filesystem::path& split, int scenes);
+// "000001, 000003, ..." (the first five).
+std::string sceneList(const std::vector<int>& scenes);
+
+// The merged COCO text of scenes 0..scenes-1 (all complete).
+std::string datasetCocoText(const std::filesystem::path& root, const std::string& splitName, int scenes, const std::string& datasetName);
+
+struct FinalizeResult {
+  bool written = false;          // coco_annotations.json is now complete
+  std::vector<int> incomplete;   // else the scenes still missing
+};
+// Writes coco_annotations.json when all `scenes` scenes of root/splitName are complete.
+FinalizeResult finalizeDataset(const std::filesystem::path& root, const std::string& splitName, int scenes, const std::string& datasetName);
+
+}  // namespace binsynth

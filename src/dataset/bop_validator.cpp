@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -105,6 +106,96 @@ static void checkSceneCount(const fs::path& root, Checker& c) {
   }
   if (missing.empty() && !fs::is_regular_file(root / "coco_annotations.json"))
     c.add((root / "coco_annotations.json").string() + ": missing although every scene is complete; run binsynth finalize " + root.string());
+}
+
+// The model alone at camFromModel, traced with intrinsics K (its own small scene).
+static void renderAlone(const EmbreeDevice& device, const std::shared_ptr<const Model>& m, const Rigid3d& camFromModel,
+                        const PinholeIntrinsics& K, GroundTruth& out) {
+  Scene scene;
+  scene.camera.intrinsics = K;
+  scene.models.push_back(m);
+  scene.addMaterial(Material{});
+  scene.addInstance("object", 0, camFromModel, 0);
+  EmbreeScene es(device, scene);
+  tracePrimary(es, out);
+}
+
+// bbox_obj the way the BOP toolkit makes it: the box of the pixels the posed model covers on a
+// canvas three times the image's size (x in [-W, 2W), y in [-H, 2H)), traced only inside the
+// rectangle of its projected vertices. Inclusive pixel bounds {xmin, ymin, xmax, ymax}; false
+// when the model reaches behind the camera or covers no pixel.
+static bool amodalBox(const EmbreeDevice& device, const std::shared_ptr<const Model>& m, const Rigid3d& camFromModel,
+                      const PinholeIntrinsics& K, int box[4]) {
+  double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+  for (const auto& part : m->parts)
+    for (const auto& v : part.mesh.positions) {
+      const Vec3d pc = camFromModel * v.cast<double>();
+      if (pc.z() <= 0) return false;
+      const Vec2d uv = K.project(pc);
+      for (int a = 0; a < 2; ++a) lo[a] = std::min(lo[a], uv[a]), hi[a] = std::max(hi[a], uv[a]);
+    }
+  const int x0 = std::max(-K.width, static_cast<int>(std::floor(std::max(lo[0], -1e7))) - 2);
+  const int y0 = std::max(-K.height, static_cast<int>(std::floor(std::max(lo[1], -1e7))) - 2);
+  const int x1 = std::min(2 * K.width - 1, static_cast<int>(std::ceil(std::min(hi[0], 1e7))) + 2);
+  const int y1 = std::min(2 * K.height - 1, static_cast<int>(std::ceil(std::min(hi[1], 1e7))) + 2);
+  if (x1 < x0 || y1 < y0) return false;
+  PinholeIntrinsics crop = K;
+  crop.cx = K.cx - x0;
+  crop.cy = K.cy - y0;
+  crop.width = x1 - x0 + 1;
+  crop.height = y1 - y0 + 1;
+  GroundTruth g;
+  renderAlone(device, m, camFromModel, crop, g);
+  box[0] = box[1] = std::numeric_limits<int>::max();
+  box[2] = box[3] = std::numeric_limits<int>::min();
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x)
+      if (g.depth[g.index(x, y)] > 0) {
+        box[0] = std::min(box[0], x0 + x), box[1] = std::min(box[1], y0 + y);
+        box[2] = std::max(box[2], x0 + x), box[3] = std::max(box[3], y0 + y);
+      }
+  return box[0] <= box[2];
+}
+// The posed model rendered alone with the same K, against mask, depth and bbox_obj: an
+// independent render, not the writer's amodal pass.
+static void checkInstanceGeometry(const EmbreeDevice& device, const std::shared_ptr<const Model>& m, const Mat3d& R, const Vec3d& t,
+                                  const PinholeIntrinsics& K, const ImageU8& mask, const ImageU8& visib, const ImageU16& depth,
+                                  double depthScale, const json* gtInfo, const std::string& w, Checker& c) {
+  Rigid3d camFromModel = Rigid3d::Identity();
+  camFromModel.linear() = R;
+  camFromModel.translation() = t;
+  GroundTruth alone;
+  renderAlone(device, m, camFromModel, K, alone);
+  int64_t inter = 0, uni = 0, depthBad = 0, depthChecked = 0;
+  for (size_t p = 0; p < mask.pixels.size(); ++p) {
+    const bool a = alone.depth[p] > 0, b = mask.pixels[p] > 0;
+    inter += a && b;
+    uni += a || b;
+    if (visib.pixels[p] > 0 && depth.pixels[p] > 0 && alone.depth[p] > 0) {
+      // At a visible pixel the scene surface is the model's, or (bop19 masks) another surface
+      // at most delta in front of it (15 mm, the largest delta BOP uses).
+      ++depthChecked;
+      const double behind = depth.pixels[p] * depthScale - alone.depth[p];
+      if (behind > std::max(1.0, 2 * depthScale) || behind < -15.0 - std::max(1.0, 2 * depthScale)) ++depthBad;
+    }
+  }
+  if (uni > 0 && double(inter) / double(uni) < 0.9)
+    c.add(w + fmt::format(": mask and the posed model's silhouette disagree (IoU {:.2f}); wrong pose, units or mask?", double(inter) / double(uni)));
+  if (depthChecked > 20 && depthBad > depthChecked / 10)
+    c.add(w + fmt::format(": depth at {} of {} visible pixels lies behind the posed model by > {:.1f} mm or in front by > 15 mm (depth_scale or pose wrong?)",
+                          depthBad, depthChecked, std::max(1.0, 2 * depthScale)));
+  if (!gtInfo) return;
+  const json& bb = gtInfo->value("bbox_obj", json());
+  if (!numbers(bb, 4) || bb[0].get<int>() == -1) return;
+  int box[4];
+  if (!amodalBox(device, m, camFromModel, K, box)) return;
+  const int want[4] = {bb[0].get<int>(), bb[1].get<int>(), bb[0].get<int>() + bb[2].get<int>(), bb[1].get<int>() + bb[3].get<int>()};
+  for (int i = 0; i < 4; ++i)
+    if (std::abs(box[i] - want[i]) > 1) {
+      c.add(w + fmt::format(": bbox_obj [{}, {}, {}, {}] differs from the posed model's silhouette on the 3x canvas [{}, {}, {}, {}] by more than 1 px",
+                            want[0], want[1], want[2] - want[0], want[3] - want[1], box[0], box[1], box[2] - box[0], box[3] - box[1]));
+      return;
+    }
 }
 
 ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {
@@ -237,52 +328,8 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {
           }
           const auto m = model(objId);
           if (!m || depth.width == 0) continue;
-          // Geometry: the posed model, rendered alone with the same K, against mask and depth.
-          Scene scene;
-          scene.camera.intrinsics = K;
-          scene.models.push_back(m);
-          scene.addMaterial(Material{});
-          Rigid3d camFromModel = Rigid3d::Identity();
-          camFromModel.linear() = R;
-          camFromModel.translation() = t;
-          scene.addInstance("object", 0, camFromModel, 0);
-          EmbreeScene es(device, scene);
-          GroundTruth alone;
-          tracePrimary(es, alone);
-          int64_t inter = 0, uni = 0, depthBad = 0, depthChecked = 0;
-          for (size_t p = 0; p < mask.pixels.size(); ++p) {
-            const bool a = alone.depth[p] > 0, b = mask.pixels[p] > 0;
-            inter += a && b;
-            uni += a || b;
-            if (visib.pixels[p] > 0 && depth.pixels[p] > 0 && alone.depth[p] > 0) {
-              // At a visible pixel the scene surface is the model's, or (bop19 masks) another
-              // surface at most delta in front of it (15 mm, the largest delta BOP uses).
-              ++depthChecked;
-              const double behind = depth.pixels[p] * depthScale - alone.depth[p];
-              if (behind > std::max(1.0, 2 * depthScale) || behind < -15.0 - std::max(1.0, 2 * depthScale)) ++depthBad;
-            }
-          }
-          if (uni > 0 && double(inter) / double(uni) < 0.9)
-            c.add(w + fmt::format(": mask and the posed model's silhouette disagree (IoU {:.2f}); wrong pose, units or mask?", double(inter) / double(uni)));
-          if (depthChecked > 20 && depthBad > depthChecked / 10)
-            c.add(w + fmt::format(": depth at {} of {} visible pixels lies behind the posed model by > {:.1f} mm or in front by > 15 mm (depth_scale or pose wrong?)",
-                                  depthBad, depthChecked, std::max(1.0, 2 * depthScale)));
-          if (haveInfo && info.contains(key) && g < info[key].size()) {
-            const json& bb = info[key][g].value("bbox_obj", json());
-            if (numbers(bb, 4) && bb[0].get<int>() != -1) {
-              int64_t in = 0, tot = 0;
-              for (const auto& part : m->parts)
-                for (size_t vi = 0; vi < part.mesh.positions.size(); vi += 7) {
-                  const Vec3d pc = camFromModel * part.mesh.positions[vi].cast<double>();
-                  if (pc.z() <= 0) continue;
-                  const Vec2d uv = K.project(pc);
-                  ++tot;
-                  in += uv.x() >= bb[0].get<double>() - 1.5 && uv.x() <= bb[0].get<double>() + bb[2].get<double>() + 1.5 &&
-                        uv.y() >= bb[1].get<double>() - 1.5 && uv.y() <= bb[1].get<double>() + bb[3].get<double>() + 1.5;
-                }
-              if (tot > 0 && in < tot * 0.99) c.add(w + fmt::format(": {} of {} projected model vertices fall outside bbox_obj", tot - in, tot));
-            }
-          }
+          const json* bb = haveInfo && info.contains(key) && g < info[key].size() ? &info[key][g] : nullptr;
+          checkInstanceGeometry(device, m, R, t, K, mask, visib, depth, depthScale, bb, w, c);
         }
       }
       if (!fs::is_regular_file(sd / "scene_gt_coco.json")) c.add(S + "/scene_gt_coco.json: missing");

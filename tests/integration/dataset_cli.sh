@@ -146,6 +146,13 @@ for kind in ("mask", "mask_visib"):
     a = np.roll(a, 6, axis=1)
     png.Writer(w, h, greyscale=True, bitdepth=8).write(open(p, "wb"), a.tolist())'
 breakcopy missing_file 'os.remove(d + "/depth/000001.png")'
+# bbox_obj 2 px too narrow: the re-rendered 3x-canvas silhouette disagrees.
+breakcopy narrow_bbox_obj '
+i = json.load(open(d + "/scene_gt_info.json"))
+e = next(e for e in i["0"] if e["bbox_obj"][0] != -1)
+e["bbox_obj"][2] -= 2
+json.dump(i, open(d + "/scene_gt_info.json", "w"))'
+grep -q "bbox_obj .* differs from the posed model" "$T/broken_narrow_bbox_obj.txt" || fail "$(cat "$T/broken_narrow_bbox_obj.txt")"
 # Two parts pushed into each other in scene_gt: the re-measured render-mesh overlap is caught.
 breakcopy overlapping_parts '
 g = json.load(open(d + "/scene_gt.json"))
@@ -361,4 +368,13 @@ expect_error 2 "--only-scene 3: the config has scenes 0-2" -- "$BINSYNTH" genera
 expect_error 2 "--out: must not be empty" -- "$BINSYNTH" generate "$cfg" --out ""
 expect_error 2 "is a folder, not a YAML file" -- "$BINSYNTH" generate "$T" --out "$T/x"
 [ ! -e "$T/x" ] || fail "a rejected command wrote $T/x"
+# Strongly anisotropic K (pixels 17x wider than tall, and the other way): parts a pixel or less
+# thick in one direction; bbox_obj follows the BOP toolkit's pixel-centre rule and validates.
+for k in "fx: 1001, fy: 60" "fx: 60, fy: 1001"; do
+  sed "s/fx: 150, fy: 151/$k/" "$cfg" > "$T/aniso.yaml"
+  grep -q "$k" "$T/aniso.yaml" || fail "sed did not set $k"
+  rm -rf "$T/aniso"
+  "$BINSYNTH" generate "$T/aniso.yaml" --out "$T/aniso" --cache "$T/cache" 2>/dev/null
+  "$BINSYNTH" validate "$T/aniso" > "$T/aniso.txt" || fail "$k: $(head -3 "$T/aniso.txt")"
+done
 echo "dataset cli: ok"

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <tbb/task_arena.h>
 
+#include <chrono>
 #include <filesystem>
 
 #include "cli/commands.h"
@@ -30,7 +31,9 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
   sub->add_option("--progress", args->progress, "bar (redrawn on stderr), log (a line per scene) or auto (bar on a terminal)")
       ->check(CLI::IsMember({"auto", "bar", "log"}));
   auto run = [args, &global]() -> int {
+    const auto t0 = std::chrono::steady_clock::now();
     DatasetConfig cfg = parseDatasetConfig(args->config);
+    const double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (global.seedGiven) cfg.seed = global.seed;
     GenerateOptions opts;
     if (!args->shard.empty()) {
@@ -49,9 +52,9 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
     opts.materialDirs = {fs::path(args->config).parent_path() / "materials", defaultMaterialsDir()};
     opts.cacheDir = args->cache.empty() ? defaultCacheDir() : fs::path(args->cache);
     opts.progressBar = args->progress == "bar" || (args->progress == "auto" && stderrIsTerminal());
-    spdlog::info("generate {} -> {}: {} scenes x {} views{}{}, {} threads", args->config, args->out, cfg.scenes, cfg.views,
+    spdlog::info("generate {} -> {}: {} scenes x {} views{}{}, {} threads; config and meshes loaded in {:.2f} s", args->config, args->out, cfg.scenes, cfg.views,
                  opts.shardCount > 1 ? fmt::format(", shard {}/{}", opts.shardIndex, opts.shardCount) : "",
-                 opts.onlyScene ? fmt::format(", only scene {}", *opts.onlyScene) : "", tbb::this_task_arena::max_concurrency());
+                 opts.onlyScene ? fmt::format(", only scene {}", *opts.onlyScene) : "", tbb::this_task_arena::max_concurrency(), loadSeconds);
     const StageSeconds st = runGenerate(cfg, args->out, opts);
     const double total = st.physics + st.bvh + st.groundTruth + st.render + st.encodeWrite;
     spdlog::info("generated {} scenes / {} images ({} complete scenes skipped) in {:.1f} s: physics {:.2f} s, bvh {:.2f} s, ground truth {:.2f} s, "
@@ -59,8 +62,8 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
                  st.scenes, st.images, st.skipped, total, st.physics, st.bvh, st.groundTruth, st.render, st.encodeWrite);
     std::string removed;
     for (const auto& [reason, n] : st.removedBy) removed += fmt::format("{}{} {}", removed.empty() ? "" : ", ", n, reason);
-    spdlog::info("piles: {} bodies asked for, {} placed, {} removed{}{}; deepest render-mesh overlap kept {:.3f} mm; collision pieces {:.2f} s{}",
-                 st.asked, st.placed, st.asked - st.placed, removed.empty() ? "" : ": ", removed, st.maxPenetration, st.collision,
+    spdlog::info("piles: {} bodies asked for, {} placed, {} removed{}{}; deepest render-mesh overlap kept {:.3f} mm; collision pieces {:.2f} s; dataset root (models) {:.2f} s{}",
+                 st.asked, st.placed, st.asked - st.placed, removed.empty() ? "" : ": ", removed, st.maxPenetration, st.collision, st.datasetRoot,
                  st.warnings ? fmt::format("; {} scene(s) with a pile warning (see above)", st.warnings) : "");
     if (st.cocoWritten) spdlog::info("all {} scenes complete: wrote {}/coco_annotations.json", cfg.scenes, args->out);
     else

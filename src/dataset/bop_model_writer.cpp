@@ -2,6 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include <cmath>
+#include <tuple>
 #include <sstream>
 
 #include "physics/collision_geometry.h"
@@ -29,6 +34,78 @@ std::string bopPlyText(const Model& model) {
   return out.str();
 }
 
+namespace {
+
+double farthestFrom(const std::vector<Vec3d>& pts, const Vec3d& p, size_t& at) {
+  double best = -1;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    const double d2 = (pts[i] - p).squaredNorm();
+    if (d2 > best) best = d2, at = i;
+  }
+  return best;
+}
+
+}  // namespace
+
+// Exact (all pairs) for up to kExactDiameterPoints hull vertices. Above, the largest width over
+// the directions through the cell centres of a 32 x 32 grid on three faces of the cube (width is
+// the same along u and -u): every unit vector lies within asin(sqrt(2)/32) of one of them, so the
+// largest width W satisfies W <= D <= W / cos(asin(sqrt(2)/32)) = 1.00098 W. The pair that
+// gives W is then improved by farthest-point steps (each end replaced by the vertex farthest from
+// the other) until no step lengthens it. The result is a distance between two vertices, at most
+// 0.098 % below the true diameter; O(3072 n) instead of O(n^2).
+double vertexDiameter(const std::vector<Vec3d>& pts) {
+  const size_t n = pts.size();
+  double d2 = 0;
+  if (n <= kExactDiameterPoints) {
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = i + 1; j < n; ++j) d2 = std::max(d2, (pts[i] - pts[j]).squaredNorm());
+    return std::sqrt(d2);
+  }
+  constexpr int kGrid = 32;
+  std::vector<Vec3d> dirs;
+  for (int face = 0; face < 3; ++face)
+    for (int a = 0; a < kGrid; ++a)
+      for (int b = 0; b < kGrid; ++b) {
+        const double u = -1 + (2 * a + 1.0) / kGrid, v = -1 + (2 * b + 1.0) / kGrid;
+        Vec3d d = face == 0 ? Vec3d(1, u, v) : face == 1 ? Vec3d(u, 1, v) : Vec3d(u, v, 1);
+        dirs.push_back(d.normalized());
+      }
+  struct Best {
+    double width = -1;
+    size_t lo = 0, hi = 0;
+  };
+  const Best best = tbb::parallel_reduce(
+      tbb::blocked_range<size_t>(0, dirs.size()), Best{},
+      [&](const tbb::blocked_range<size_t>& r, Best b) {
+        for (size_t k = r.begin(); k != r.end(); ++k) {
+          double mn = 1e300, mx = -1e300;
+          size_t imn = 0, imx = 0;
+          for (size_t i = 0; i < n; ++i) {
+            const double x = pts[i].dot(dirs[k]);
+            if (x < mn) mn = x, imn = i;
+            if (x > mx) mx = x, imx = i;
+          }
+          if (mx - mn > b.width) b = {mx - mn, imn, imx};
+        }
+        return b;
+      },
+      [](const Best& a, const Best& b) {  // a total order: the same pair whatever the split
+        return std::tie(b.width, a.lo, a.hi) > std::tie(a.width, b.lo, b.hi) ? b : a;
+      });
+  size_t p = best.lo, q = best.hi;
+  d2 = (pts[p] - pts[q]).squaredNorm();
+  for (int step = 0; step < 100; ++step) {
+    size_t q2 = q, p2 = p;
+    const double a = farthestFrom(pts, pts[p], q2);
+    const double b = farthestFrom(pts, pts[q2], p2);
+    if (std::max(a, b) <= d2) break;
+    d2 = std::max(a, b);
+    p = p2, q = q2;
+  }
+  return std::sqrt(d2);
+}
+
 nlohmann::json modelInfo(const Model& model) {
   std::vector<Vec3d> pts;
   for (const auto& p : model.parts)
@@ -41,10 +118,7 @@ nlohmann::json modelInfo(const Model& model) {
   } catch (const std::exception&) {
     hull = pts;
   }
-  double d2 = 0;
-  for (size_t i = 0; i < hull.size(); ++i)
-    for (size_t j = i + 1; j < hull.size(); ++j) d2 = std::max(d2, (hull[i] - hull[j]).squaredNorm());
-  return {{"diameter", std::sqrt(d2)}, {"min_x", b.lo.x()}, {"min_y", b.lo.y()}, {"min_z", b.lo.z()},
+  return {{"diameter", vertexDiameter(hull)}, {"min_x", b.lo.x()}, {"min_y", b.lo.y()}, {"min_z", b.lo.z()},
           {"size_x", b.size().x()}, {"size_y", b.size().y()}, {"size_z", b.size().z()}};
 }
 

@@ -2,6 +2,7 @@
 // models/obj_XXXXXX.ply (ASCII, mm, float x y z nx ny nz, uchar-int face lists: the types
 // bop_toolkit's inout.load_ply accepts) and models_info.json entries.
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -13,5 +14,10 @@ namespace binsynth {
 std::string bopPlyText(const Model& model);
 // diameter (max distance between vertices), min_x/y/z, size_x/y/z, in mm.
 nlohmann::json modelInfo(const Model& model);
+
+// The largest distance between two of `points`: exact up to kExactDiameterPoints points, above
+// that at most 0.098 % below it (see the .cpp), in O(n) passes.
+constexpr size_t kExactDiameterPoints = 6144;
+double vertexDiameter(const std::vector<Vec3d>& points);
 
 }  // namespace binsynth

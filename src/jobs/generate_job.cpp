@@ -281,7 +281,9 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
       else todo.push_back(k);
     }
   if (!todo.empty()) checkFreeSpace(cfg, outDir);
+  const auto t0 = Clock::now();
   writeDatasetRoot(datasetRootFiles(cfg, outDir));  // after every input check: nothing is written before
+  st.datasetRoot = since(t0);
   ensureDirectory(split);
   if (st.skipped > 0) spdlog::info("{} scenes already complete in {}: skipped", st.skipped, outDir.string());
   Progress progress(static_cast<int>(todo.size()), cfg.views, opts.progressBar);

@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "assets/procedural_texture.h"
+#include "core/rng.h"
+#include "dataset/bop_model_writer.h"
 #include "dataset/encode.h"
 #include "dataset/gt_info.h"
 #include "dataset/visibility.h"
@@ -193,6 +195,44 @@ TEST(SceneRandomizer, FloorTexturesRepeatPerTile) {
   const Material plain = drawFloorMaterial(rng, base, c, Vec2d(5000, 2500));
   EXPECT_FALSE(plain.baseColorImage);
   EXPECT_TRUE(plain.baseColorTexture.empty());
+}
+
+}  // namespace binsynth
+
+namespace binsynth {
+
+static double bruteDiameter(const std::vector<Vec3d>& p) {
+  double d2 = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    for (size_t j = i + 1; j < p.size(); ++j) d2 = std::max(d2, (p[i] - p[j]).squaredNorm());
+  return std::sqrt(d2);
+}
+
+// Exact up to kExactDiameterPoints; above, never longer than the truth and at most 0.098 % short,
+// on the hardest input (points on a sphere, where every antipodal pair is nearly a diameter) and
+// on an elongated, tilted cloud.
+TEST(ModelInfo, DiameterIsExactForSmallSetsAndWithinItsBoundForLargeOnes) {
+  Rng rng(7);
+  auto sphere = [&](size_t n, double r) {
+    std::vector<Vec3d> p;
+    while (p.size() < n) {
+      const Vec3d v(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+      if (v.norm() > 0.1 && v.norm() <= 1) p.push_back(v.normalized() * r);
+    }
+    return p;
+  };
+  const std::vector<Vec3d> small = sphere(3000, 25);
+  EXPECT_DOUBLE_EQ(vertexDiameter(small), bruteDiameter(small));
+  for (int shape = 0; shape < 2; ++shape) {
+    std::vector<Vec3d> p = sphere(20000, 25);
+    if (shape == 1) {
+      const Mat3d R = Eigen::AngleAxisd(0.7, Vec3d(1, 2, 3).normalized()).toRotationMatrix();
+      for (Vec3d& v : p) v = R * Vec3d(v.x() * 3, v.y() * 0.5, v.z() * 0.2) + Vec3d(100, -40, 7);
+    }
+    const double exact = bruteDiameter(p), got = vertexDiameter(p);
+    EXPECT_LE(got, exact + 1e-9) << shape;
+    EXPECT_GE(got, exact * (1 - 0.00098)) << shape;
+  }
 }
 
 }  // namespace binsynth

@@ -247,6 +247,7 @@ void makeScene(int k, const DatasetConfig& cfg, const JobAssets& a, const fs::pa
 
 // Claims scene k (its lock), then makes it unless it is complete by now. Leftovers of a maker
 // that died are removed first: no live process writes into a scene folder it does not hold.
+// A scene that fails is removed whole.
 void claimAndMake(int k, const DatasetConfig& cfg, const JobAssets& a, const fs::path& split, StageSeconds& st, Progress& progress) {
   const fs::path dir = split / fmt::format("{:06d}", k);
   std::optional<FileLock> lock = FileLock::tryLock(split / fmt::format(".{:06d}.lock", k));
@@ -260,7 +261,15 @@ void claimAndMake(int k, const DatasetConfig& cfg, const JobAssets& a, const fs:
     progress.sceneSkipped();
   } else {
     for (const char* sub : {"", "rgb", "depth", "mask", "mask_visib"}) removeStalePartials(dir / sub, true);
-    makeScene(k, cfg, a, dir, st, progress);
+    try {
+      makeScene(k, cfg, a, dir, st, progress);
+    } catch (...) {
+      // A failed scene (disk full, an I/O error) leaves nothing under a final name: its images
+      // alone would look like part of a dataset. Still under the lock.
+      std::error_code ignored;
+      fs::remove_all(dir, ignored);
+      throw;
+    }
   }
 }
 

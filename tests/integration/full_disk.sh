@@ -1,7 +1,7 @@
 # A full disk: a job that clearly cannot fit one scene is refused before writing anything; one
-# that runs out of space midway stops with one clear line and leaves no file under its final name that is
-# not complete (every PNG/JPEG/JSON left decodes with an independent reader), and no temporary
-# file. Needs a small tmpfs (root); without one the test is skipped (exit 77).
+# that runs out of space midway stops with one clear line, removes the scene it was making, and
+# leaves no file under its final name that is not complete (every PNG/JPEG/JSON left decodes
+# with an independent reader), and no temporary file. Needs a small tmpfs (root); without one the test is skipped (exit 77).
 source "$(dirname "$0")/common.sh"
 mnt="$T/tiny"
 mkdir -p "$mnt"
@@ -37,6 +37,9 @@ grep -q "No space left on device\|disk full" "$T/err.txt" || fail "no disk-full 
 "$PY" - "$mnt/ds" <<'PYEOF'
 import json, os, sys
 import png
+split = os.path.join(sys.argv[1], "train_pbr")
+for s in os.listdir(split):  # the scene that failed was removed whole
+    assert s.startswith(".") or os.path.exists(os.path.join(split, s, "scene_gt_coco.json")), "incomplete scene left: " + s
 n = 0
 for d, _, files in os.walk(sys.argv[1]):
     for f in files:

@@ -185,7 +185,7 @@ BenchScene makeBenchScene(const std::string& name, const PartConfig& part, const
   } else {
     throw std::runtime_error("unknown scene " + name);
   }
-  b.scene = buildPileScene(part, bin, poses, {partM, binM, floorM}, overheadCamera(bin, 640, 480, 300));
+  b.scene = buildPileScene({part.model, part.objId, partM}, poses, bin, binM, floorM, overheadCamera(bin, 640, 480, 300));
   b.scene.lights = lights;
   b.window[0] = 240, b.window[1] = 180, b.window[2] = 160, b.window[3] = 120;
   return b;

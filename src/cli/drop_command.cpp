@@ -59,8 +59,8 @@ Command addDropCommand(CLI::App& app, const GlobalOptions& global) {
     auto decNode = root.optional("decomposition");
     const DecompositionParams dec = parseDecomposition(decNode ? &*decNode : nullptr);
     MaterialLibrary library({fs::path(args->config).parent_path() / "materials", defaultMaterialsDir()});
-    PileSceneMaterials mats{library.preset(part.material, root["part"]), library.preset(binMaterial, root["bin"]),
-                            library.preset("matte_floor", root)};
+    const Material partMat = library.preset(part.material, root["part"]), binMat = library.preset(binMaterial, root["bin"]),
+                   floorMat = library.preset("matte_floor", root);
     PinholeCamera camera = overheadCamera(bin, 640, 480, 300.0);
     if (auto r = root.optional("render")) {
       r->allowOnly({"camera"}, " for render");
@@ -107,7 +107,7 @@ Command addDropCommand(CLI::App& app, const GlobalOptions& global) {
                   {"collision_method", phys.geometry.method}, {"collision_pieces", phys.geometry.pieces.size()},
                   {"collision_coverage_worst_mm", phys.geometry.coverage.worst}, {"warnings", res.warnings}};
     if (!args->noRender) {
-      const Scene scene = buildPileScene(part, bin, res.worldFromModel, mats, camera);
+      const Scene scene = buildPileScene({part.model, part.objId, partMat}, res.worldFromModel, bin, binMat, floorMat, camera);
       EmbreeDevice device;
       EmbreeScene es(device, scene);
       const GroundTruth gt = renderGroundTruth(es);

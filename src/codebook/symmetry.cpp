@@ -7,8 +7,8 @@ namespace binsynth {
 std::vector<Mat3d> symmetryGroup(const SymmetrySpec& spec) {
   std::vector<Mat3d> gens;
   for (const Mat4d& m : spec.discrete) gens.push_back(m.topLeftCorner<3, 3>());
-  for (const Vec3d& a : spec.continuousAxes)
-    gens.push_back(Eigen::AngleAxisd(2 * 3.14159265358979323846 / spec.continuousSteps, a.normalized()).toRotationMatrix());
+  for (const ContinuousSymmetry& c : spec.continuous)
+    gens.push_back(Eigen::AngleAxisd(2 * 3.14159265358979323846 / spec.continuousSteps, c.axis.normalized()).toRotationMatrix());
   std::vector<Mat3d> group = {Mat3d::Identity()};
   auto contains = [&](const Mat3d& r) {
     for (const Mat3d& g : group)

@@ -7,35 +7,10 @@
 #include "config/material_library.h"
 #include "config/pose_config.h"
 #include "config/render_config.h"
+#include "config/symmetry_config.h"
 
 namespace binsynth {
 namespace fs = std::filesystem;
-
-SymmetrySpec symmetriesFromModelsInfo(const fs::path& file, int objId) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file.string() + ": cannot open models_info.json");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const std::exception& e) {
-    throw InputError(file.string() + ": not valid JSON: " + e.what());
-  }
-  const std::string key = std::to_string(objId);
-  if (!j.contains(key)) throw InputError(file.string() + ": no entry for obj_id " + key);
-  SymmetrySpec s;
-  const auto& e = j[key];
-  if (e.contains("symmetries_discrete"))
-    for (const auto& m : e["symmetries_discrete"]) {
-      if (!m.is_array() || m.size() != 16) throw InputError(file.string() + ": symmetries_discrete entries must have 16 numbers");
-      Mat4d t;
-      for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) t(r, c) = m[r * 4 + c].get<double>();  // row-major
-      s.discrete.push_back(t);
-    }
-  if (e.contains("symmetries_continuous"))
-    for (const auto& c : e["symmetries_continuous"]) s.continuousAxes.emplace_back(c["axis"][0].get<double>(), c["axis"][1].get<double>(), c["axis"][2].get<double>());
-  return s;
-}
 
 CodebookJob parseCodebookConfig(const YamlNode& root, const std::vector<fs::path>& materialDirs) {
   root.allowOnly({"model", "grid", "symmetry", "render", "contact_sheet", "seed", "covering_probes"});
@@ -83,39 +58,7 @@ CodebookJob parseCodebookConfig(const YamlNode& root, const std::vector<fs::path
   else if (frequency > 0) spec.grid = icosphereGrid(frequency, inPlane, quirk);
   else spec.grid = gridForSpacing("icosphere", spacing, count);
   // Symmetry.
-  if (auto s = root.optional("symmetry")) {
-    s->allowOnly({"discrete", "continuous", "models_info", "obj_id", "continuous_steps"}, " for symmetry");
-    if (auto mi = s->optional("models_info"))
-      spec.symmetry = symmetriesFromModelsInfo((fs::path(root.file()).parent_path() / mi->asString()).lexically_normal(),
-                                               static_cast<int>(s->getInt("obj_id", 1)));
-    if (auto d = s->optional("discrete")) {
-      d->expectSequence();
-      for (size_t i = 0; i < d->size(); ++i) {
-        const auto v = d->at(i).asDoubles(16);
-        Mat4d t;
-        for (int r = 0; r < 4; ++r)
-          for (int c = 0; c < 4; ++c) t(r, c) = v[r * 4 + c];
-        const Mat3d rot = t.topLeftCorner<3, 3>();
-        if ((rot * rot.transpose() - Mat3d::Identity()).cwiseAbs().maxCoeff() > 1e-4 || std::abs(rot.determinant() - 1) > 1e-4)
-          d->at(i).fail("not a rigid transform (row-major 4x4 with a rotation in the top-left 3x3)");
-        spec.symmetry.discrete.push_back(t);
-      }
-    }
-    if (auto c = s->optional("continuous")) {
-      c->expectSequence();
-      for (size_t i = 0; i < c->size(); ++i) {
-        const YamlNode e = c->at(i);
-        e.allowOnly({"axis", "offset"}, " for a continuous symmetry");
-        const Vec3d a = parseVec3(e["axis"]);
-        if (a.norm() < 1e-9) e["axis"].fail("axis has zero length");
-        spec.symmetry.continuousAxes.push_back(a);
-      }
-    }
-    if (auto v = s->optional("continuous_steps")) {
-      spec.symmetry.continuousSteps = static_cast<int>(v->asInt());
-      if (spec.symmetry.continuousSteps < 2 || spec.symmetry.continuousSteps > 720) v->fail("continuous_steps must be in [2, 720]");
-    }
-  }
+  if (auto s = root.optional("symmetry")) spec.symmetry = parseSymmetry(*s);
   // Rendering.
   CodebookRenderSettings& r = spec.render;
   if (auto rn = root.optional("render")) {

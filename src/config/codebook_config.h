@@ -15,7 +15,4 @@ struct CodebookJob {
 
 CodebookJob parseCodebookConfig(const YamlNode& root, const std::vector<std::filesystem::path>& materialDirs);
 
-// Symmetries from a BOP models_info.json entry (symmetries_discrete / symmetries_continuous).
-SymmetrySpec symmetriesFromModelsInfo(const std::filesystem::path& file, int objId);
-
 }  // namespace binsynth

@@ -9,6 +9,7 @@
 #include "config/mesh_config.h"
 #include "image/image_io.h"
 #include "config/render_config.h"
+#include "config/symmetry_config.h"
 
 namespace binsynth {
 namespace fs = std::filesystem;
@@ -30,9 +31,72 @@ static std::pair<double, double> range(const YamlNode& n, double lo, double hi) 
   return {v[0], v[1]};
 }
 
+// A declared symmetry must map the model onto itself (within 1 % of its diameter: tessellated
+// curved surfaces are not exact), or every symmetry-aware metric would be computed wrongly.
+static void checkSymmetryFits(const YamlNode& node, const Model& model, const SymmetrySpec& spec) {
+  const Aabb3d box = model.bounds();
+  for (const std::string& p : symmetryProblems(spec, box.lo, box.hi)) node.fail(p);
+  const double tol = 0.01 * box.size().norm();
+  const std::vector<double> misfit = symmetryMisfit(model, spec);
+  for (size_t i = 0; i < misfit.size(); ++i)
+    if (misfit[i] > tol) {
+      const bool discrete = i < spec.discrete.size();
+      node[discrete ? "discrete" : "continuous"].fail(fmt::format(
+          "{} symmetry {} does not map the model onto itself: transformed vertices lie up to {:.3f} mm off its surface (limit {:.3f} mm)",
+          discrete ? "discrete" : "continuous", discrete ? i + 1 : i - spec.discrete.size() + 1, misfit[i], tol));
+    }
+}
+
+// `part: {...}` (one type, the older form) or `parts: [{...}, ...]`; obj_ids unique (default:
+// position in the list + 1); `count` at the top level for the types without one of their own.
+static void parsePartTypes(const YamlNode& root, DatasetConfig& c) {
+  if (root.has("part") && root.has("parts")) root["parts"].fail("give either part (one type) or parts (a list), not both");
+  if (!root.has("part") && !root.has("parts")) root.fail("missing key 'parts' (a list of part types) or 'part' (one)");
+  std::vector<YamlNode> nodes;
+  if (root.has("part")) {
+    const YamlNode p = root["part"];
+    if (p.isSequence()) p.fail("a list of part types goes under 'parts:'");
+    nodes.push_back(p);
+  } else {
+    const YamlNode list = root["parts"];
+    list.expectSequence();
+    if (list.size() == 0) list.fail("parts needs at least one part type");
+    for (size_t i = 0; i < list.size(); ++i) nodes.push_back(list.at(i));
+  }
+  const bool isList = root.has("parts");
+  for (size_t i = 0; i < nodes.size(); ++i) {
+    const YamlNode& n = nodes[i];
+    std::vector<std::string> extra{"name", "symmetry"};
+    if (isList) extra.insert(extra.end(), {"weight", "count"});
+    PartType t;
+    t.part = parsePartConfig(n, extra);
+    if (!n.has("obj_id")) t.part.objId = static_cast<int>(i) + 1;
+    for (size_t j = 0; j < i; ++j)
+      if (c.parts[j].part.objId == t.part.objId)
+        (n.has("obj_id") ? n["obj_id"] : n).fail(fmt::format("obj_id {} is already used by part type {} (each type needs its own)", t.part.objId, j + 1));
+    t.name = n.getString("name", std::to_string(t.part.objId));
+    if (auto s = n.optional("symmetry")) {
+      t.symmetry = parseSymmetry(*s);
+      checkSymmetryFits(*s, *t.part.model, t.symmetry);
+    }
+    if (auto w = n.optional("weight")) {
+      t.weight = w->asDouble();
+      if (!(t.weight > 0 && t.weight < 1e9)) w->fail("weight must be > 0");
+      if (n.has("count")) w->fail("give a type either its own count or a weight (a share of the scene's count), not both");
+    }
+    if (auto v = n.optional("count")) t.count = parseCountRange(*v);
+    c.parts.push_back(std::move(t));
+  }
+  if (c.anySharedCount()) {
+    c.count = parseCountRange(root["count"]);
+  } else if (root.has("count")) {
+    root["count"].fail("every part type gives its own count: remove the top-level count");
+  }
+}
+
 DatasetConfig parseDatasetConfig(const std::string& file) {
   const YamlNode root = YamlNode::loadFile(file);
-  root.allowOnly({"seed", "scenes", "views", "name", "part", "count", "bin", "bin_appearance", "floor_material", "floor", "distractors", "drop", "simulation",
+  root.allowOnly({"seed", "scenes", "views", "name", "part", "parts", "count", "bin", "bin_appearance", "floor_material", "floor", "distractors", "drop", "simulation",
                   "decomposition", "camera", "lights", "materials", "render", "output"});
   DatasetConfig c;
   c.seed = static_cast<uint64_t>(root.getIntIn("seed", 1, 0, INT64_MAX));
@@ -45,8 +109,7 @@ DatasetConfig parseDatasetConfig(const std::string& file) {
     if (c.views < 1 || c.views > 1000) v->fail("views must be in [1, 1000] (one scene folder holds at most 1000 images)");
   }
   c.name = root.getString("name", c.name);
-  c.part = parsePartConfig(root["part"]);
-  c.count = parseCountRange(root["count"]);
+  parsePartTypes(root, c);
   c.bin = parseBinSpec(root["bin"], &c.binMaterial);
   c.floorMaterial = root.getString("floor_material", c.floorMaterial);
   if (auto b = root.optional("bin_appearance")) {

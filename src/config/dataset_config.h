@@ -1,8 +1,10 @@
 #pragma once
 // YAML -> dataset job (docs/dataset.md lists every key with its default).
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "assets/symmetry.h"
 #include "config/physics_config.h"
 #include "dataset/visibility.h"
 #include "render/path_tracer.h"
@@ -22,12 +24,28 @@ struct DistractorConfig {
   bool any() const { return count.second > 0; }
 };
 
+// One type of annotated part: its mesh and physics, its COCO category name, its symmetries (for
+// models_info.json), and how many go into a scene: a [min, max] of its own, or a share, by
+// weight, of the scene's `count`.
+struct PartType {
+  PartConfig part;
+  std::string name;  // COCO category name; default: the obj_id
+  SymmetrySpec symmetry;
+  double weight = 1;
+  std::optional<std::pair<int, int>> count;
+};
+
 struct DatasetConfig {
   uint64_t seed = 1;
   int scenes = 1, views = 5;
   std::string name = "binsynth";
-  PartConfig part;
-  std::pair<int, int> count{30, 30};
+  std::vector<PartType> parts;        // `part:` (one type) or `parts:` (a list)
+  std::pair<int, int> count{30, 30};  // parts per scene shared by the types without a count of their own
+  bool anySharedCount() const {
+    for (const PartType& t : parts)
+      if (!t.count) return true;
+    return false;
+  }
   BinSpec bin;
   std::string binMaterial = "blue_bin", floorMaterial = "matte_floor";
   // Bin appearance, one draw per scene: a preset from the list (empty = binMaterial), then its

@@ -19,9 +19,10 @@ static double nonNegative(const YamlNode& n) {
   return v;
 }
 
-PartConfig parsePartConfig(const YamlNode& node) {
-  node.allowOnly({"mesh", "units", "repair", "collision", "collision_mesh", "friction", "restitution", "density", "material", "obj_id"},
-                 " for a part");
+PartConfig parsePartConfig(const YamlNode& node, const std::vector<std::string>& extraKeys) {
+  std::vector<std::string> keys{"mesh", "units", "repair", "collision", "collision_mesh", "friction", "restitution", "density", "material", "obj_id"};
+  keys.insert(keys.end(), extraKeys.begin(), extraKeys.end());
+  node.allowOnly(keys, " for a part");
   PartConfig p;
   p.model = loadMeshNode(node, "mesh");
   if (auto c = node.optional("collision")) {

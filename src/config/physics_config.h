@@ -8,6 +8,7 @@
 //   decomposition: {concavity, max_pieces, max_vertices_per_hull}
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "assets/triangle_mesh.h"
 #include "config/yaml_node.h"
@@ -24,7 +25,8 @@ struct PartConfig {
   double friction = 0.5, restitution = 0.05, density = 1.05;
 };
 
-PartConfig parsePartConfig(const YamlNode& node);
+// `extraKeys`: further keys the caller reads from the same mapping (a dataset's part types).
+PartConfig parsePartConfig(const YamlNode& node, const std::vector<std::string>& extraKeys = {});
 BinSpec parseBinSpec(const YamlNode& node, std::string* material);
 void parseDropSettings(const YamlNode* drop, const YamlNode* simulation, DropSpec& spec);
 DecompositionParams parseDecomposition(const YamlNode* node);

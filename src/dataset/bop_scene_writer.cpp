@@ -41,6 +41,7 @@ BopSceneWriter::BopSceneWriter(fs::path dir, int sceneIndex, const BopWriteOptio
   gtInfo_ = json::object();
   coco_ = {{"info", {{"description", opts_.datasetName + " scene " + std::to_string(sceneIndex_)}, {"generator", "binsynth"}}},
            {"licenses", json::array()}, {"categories", json::array()}, {"images", json::array()}, {"annotations", json::array()}};
+  for (const auto& [id, name] : opts_.categories) coco_["categories"].push_back({{"id", id}, {"name", name}, {"supercategory", opts_.datasetName}});
 }
 
 bool BopSceneWriter::complete(const fs::path& dir) {

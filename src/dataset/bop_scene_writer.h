@@ -21,6 +21,9 @@ struct BopWriteOptions {
   double depthScale = 0.1;        // mm per depth PNG unit
   VisibilityRule visibility;
   std::string datasetName = "binsynth";
+  // COCO categories (obj_id, name) of every part type, listed in each scene file whether or not
+  // the scene shows them; empty: the obj_ids seen, named by their number.
+  std::vector<std::pair<int, std::string>> categories;
 };
 
 class BopSceneWriter {

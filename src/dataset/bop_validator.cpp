@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "assets/model_loader.h"
+#include "dataset/bop_symmetry.h"
 #include "dataset/dataset_coco.h"
 #include "dataset/pile_check.h"
 #include "image/image_io.h"
@@ -198,6 +199,38 @@ static void checkInstanceGeometry(const EmbreeDevice& device, const std::shared_
     }
 }
 
+// models_info's symmetries: well formed (proper rotations, about the model), and mapping the
+// model onto itself within 1 % of its diameter (tessellated curved surfaces are not exact).
+template <typename ModelOf>
+static void checkSymmetries(const fs::path& root, const json& modelsInfo, ModelOf&& model, Checker& c) {
+  if (!modelsInfo.is_object()) return;
+  for (auto it = modelsInfo.begin(); it != modelsInfo.end(); ++it) {
+    const json& e = it.value();
+    if (!e.is_object() || (!e.contains("symmetries_discrete") && !e.contains("symmetries_continuous"))) continue;
+    const std::string where = (root / "models" / "models_info.json").string() + " obj_id " + it.key();
+    SymmetrySpec spec;
+    try {
+      spec = symmetriesFromJson(e, where);
+    } catch (const std::exception& ex) {
+      c.add(ex.what());
+      continue;
+    }
+    const Vec3d lo(e.value("min_x", 0.0), e.value("min_y", 0.0), e.value("min_z", 0.0));
+    const Vec3d hi = lo + Vec3d(e.value("size_x", 0.0), e.value("size_y", 0.0), e.value("size_z", 0.0));
+    const std::vector<std::string> problems = symmetryProblems(spec, lo, hi);
+    for (const std::string& p : problems) c.add(where + ": " + p);
+    const auto m = model(std::atoi(it.key().c_str()));
+    if (!problems.empty() || !m) continue;
+    const double tol = 0.01 * e.value("diameter", (hi - lo).norm());
+    const std::vector<double> misfit = symmetryMisfit(*m, spec);
+    for (size_t i = 0; i < misfit.size(); ++i)
+      if (misfit[i] > tol)
+        c.add(where + fmt::format(": {}[{}] does not map the model onto itself: transformed vertices lie up to {:.3f} mm off its surface (limit {:.3f})",
+                                  i < spec.discrete.size() ? "symmetries_discrete" : "symmetries_continuous",
+                                  i < spec.discrete.size() ? i : i - spec.discrete.size(), misfit[i], tol));
+  }
+}
+
 ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {
   ValidationReport rep;
   Checker c{rep, maxProblems};
@@ -220,6 +253,7 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {
     }
     return models[id] = m;
   };
+  checkSymmetries(root, modelsInfo, model, c);
   std::map<int, std::shared_ptr<const PartSurface>> surfaces;
   auto surfaceOf = [&](int id) -> std::shared_ptr<const PartSurface> {
     auto it = surfaces.find(id);

@@ -15,6 +15,7 @@
 #include "dataset/bop_model_writer.h"
 #include "dataset/bop_scene_writer.h"
 #include "dataset/dataset_coco.h"
+#include "config/symmetry_config.h"
 #include "jobs/distractors.h"
 #include "jobs/part_physics.h"
 #include "jobs/pile_scene.h"
@@ -47,53 +48,38 @@ void countPile(const DropResult& drop, StageSeconds& st) {
   st.warnings += !drop.warnings.empty();
 }
 
-// What the drop did, for scene_physics.json: `binsynth validate` re-measures the overlaps from
-// scene_gt and the models against it.
-json scenePhysicsRecord(const DropResult& drop, int partsAsked, int partsPlaced, const DatasetConfig& cfg) {
-  json removed = json::array();
-  for (const auto& r : drop.removed) removed.push_back({{"spawn_index", r.spawnIndex}, {"reason", r.reason}});
-  return {{"bodies_asked", drop.asked},
-          {"bodies_placed", drop.worldFromModel.size()},
-          {"parts_asked", partsAsked},
-          {"parts_placed", partsPlaced},
-          {"removed", removed},
-          {"penetration_measured_on", "posed render meshes"},
-          {"max_penetration_limit_mm", cfg.drop.sim.maxPenetration},
-          {"max_penetration_part_part_mm", drop.maxPenetrationParts},
-          {"p99_penetration_part_part_mm", drop.p99PenetrationParts},
-          {"max_penetration_part_bin_mm", drop.maxPenetrationBin},
-          {"pile_top_mm", drop.pileTop},
-          {"bin", {{"inner_size_mm", {cfg.bin.innerSize.x(), cfg.bin.innerSize.y(), cfg.bin.innerSize.z()}},
-                   {"wall_mm", cfg.bin.wall},
-                   {"mesh", bool(cfg.bin.mesh)},
-                   {"frame", "world: floor top at z = 0, centred on the origin; scene_camera's cam_R_w2c / cam_t_w2c map it to the camera"}}},
-          {"warnings", drop.warnings},
-          {"settled", drop.settled},
-          {"simulated_seconds", drop.simulatedSeconds}};
-}
-
-
-// What every scene shares: materials and the part's collision pieces, all checked before
+// What every scene shares: materials and each part type's collision pieces, all checked before
 // anything is written.
 struct JobAssets {
-  Material partMat, floorMat;
+  std::vector<Material> typeMats;
+  std::vector<PartPhysics> typePhys;
+  Material floorMat;
   std::vector<Material> binPresets, distractorPresets;
-  PartPhysics phys;
 };
 
 JobAssets prepareAssets(const DatasetConfig& cfg, const GenerateOptions& opts, double& collisionSeconds) {
   MaterialLibrary library(opts.materialDirs);
   const YamlNode here = YamlNode::loadString("{}", "dataset config");
-  JobAssets a{library.preset(cfg.part.material, here), library.preset(cfg.floorMaterial, here), {}, {}, {}};
+  JobAssets a;
+  for (const PartType& t : cfg.parts) a.typeMats.push_back(library.preset(t.part.material, here));
+  a.floorMat = library.preset(cfg.floorMaterial, here);
   for (const std::string& name : cfg.binMaterials.empty() ? std::vector<std::string>{cfg.binMaterial} : cfg.binMaterials)
     a.binPresets.push_back(library.preset(name, here));
   if (cfg.distractors.any())
     for (const std::string& name : cfg.distractors.materials) a.distractorPresets.push_back(library.preset(name, here));
-  checkModelFitsBin(*cfg.part.model, cfg.bin);
+  for (const PartType& t : cfg.parts) checkModelFitsBin(*t.part.model, cfg.bin);
   const auto t0 = Clock::now();
-  a.phys = makePartPhysics(cfg.part, cfg.decomposition, opts.cacheDir);
+  for (const PartType& t : cfg.parts) a.typePhys.push_back(makePartPhysics(t.part, cfg.decomposition, opts.cacheDir));
   collisionSeconds = since(t0);
-  checkDropFits({{a.phys, cfg.count.second}}, cfg.bin);
+  // The fullest scene the config can ask for: every type at its maximum (shared counts split by weight).
+  double shared = 0;
+  for (const PartType& t : cfg.parts) shared += t.count ? 0 : t.weight;
+  std::vector<DropKind> most;
+  for (size_t i = 0; i < cfg.parts.size(); ++i) {
+    const PartType& t = cfg.parts[i];
+    most.push_back({a.typePhys[i], t.count ? t.count->second : static_cast<int>(std::ceil(cfg.count.second * t.weight / shared))});
+  }
+  checkDropFits(most, cfg.bin);
   return a;
 }
 
@@ -108,17 +94,26 @@ std::vector<std::pair<fs::path, std::string>> datasetRootFiles(const DatasetConf
                     {"visible_mask_rule", visibleMaskRuleText(cfg.visibility)},
                     {"depth_scale", cfg.depthScale}, {"seed", cfg.seed}, {"scenes", cfg.scenes}, {"views", cfg.views},
                     {"render", renderRecord(cfg.render)}};
-  return {{outDir / "camera.json", camera.dump(2) + "\n"},
-          {outDir / "models" / fmt::format("obj_{:06d}.ply", cfg.part.objId), bopPlyText(*cfg.part.model)},
-          {outDir / "models" / "models_info.json", json{{std::to_string(cfg.part.objId), modelInfo(*cfg.part.model)}}.dump(2) + "\n"},
-          {outDir / "binsynth_dataset.json", record.dump(2) + "\n"}};
+  std::vector<std::pair<fs::path, std::string>> files{{outDir / "camera.json", camera.dump(2) + "\n"}};
+  json info = json::object();
+  for (const PartType& t : cfg.parts) {
+    files.push_back({outDir / "models" / fmt::format("obj_{:06d}.ply", t.part.objId), bopPlyText(*t.part.model)});
+    json entry = modelInfo(*t.part.model);
+    addSymmetryFields(t.symmetry, entry);
+    info[std::to_string(t.part.objId)] = entry;
+  }
+  files.push_back({outDir / "models" / "models_info.json", info.dump(2) + "\n"});
+  files.push_back({outDir / "binsynth_dataset.json", record.dump(2) + "\n"});
+  return files;
 }
 
 // A scene's files can hardly be smaller than this: a quarter byte per pixel for RGB and depth
 // together, and 1.5 kB per instance and view for its two mask PNGs and JSON entries (a
 // 640 x 480 view of 105 parts measured 0.7 B/px and 3.5 kB per instance).
 uint64_t sceneBytesLowerBound(const DatasetConfig& cfg) {
-  const double perView = 0.25 * cfg.intrinsics.width * cfg.intrinsics.height + 1500.0 * cfg.count.first;
+  int fewest = cfg.anySharedCount() ? cfg.count.first : 0;
+  for (const PartType& t : cfg.parts) fewest += t.count ? t.count->first : 0;
+  const double perView = 0.25 * cfg.intrinsics.width * cfg.intrinsics.height + 1500.0 * fewest;
   return static_cast<uint64_t>(perView * cfg.views);
 }
 
@@ -144,30 +139,70 @@ void writeDatasetRoot(const std::vector<std::pair<fs::path, std::string>>& files
   }
 }
 
+// The settled bodies of a scene: drop kinds 0..T-1 are the part types, kind T + j is distractor j.
 struct Pile {
   DropResult drop;
   std::vector<Distractor> distractors;
-  std::vector<Rigid3d> partPoses;
+  std::vector<PlacedPart> parts;
+  std::vector<int> asked, placed;  // per part type
   int partsAsked = 0;
 };
 
 Pile settlePile(int k, const DatasetConfig& cfg, const JobAssets& a) {
   Pile p;
   Rng countRng(deriveSeed(cfg.seed, k, "count"));
+  p.asked = drawPartCounts(countRng, cfg);
+  p.placed.assign(cfg.parts.size(), 0);
   DropSpec spec = cfg.drop;
-  spec.count = p.partsAsked = static_cast<int>(countRng.uniformInt(cfg.count.first, cfg.count.second));
   spec.seed = deriveSeed(cfg.seed, k, "drop");
   Rng distractorRng(deriveSeed(cfg.seed, k, "distractors"));
   p.distractors = drawDistractors(distractorRng, cfg.distractors, a.distractorPresets);
-  std::vector<DropKind> kinds{{a.phys, spec.count}};
+  std::vector<DropKind> kinds;
+  for (size_t t = 0; t < cfg.parts.size(); ++t) kinds.push_back({a.typePhys[t], p.asked[t]}), p.partsAsked += p.asked[t];
+  spec.count = p.partsAsked;
   for (const Distractor& d : p.distractors) kinds.push_back({d.physics, 1});
   p.drop = dropMixed(kinds, cfg.bin, spec);
+  const int types = static_cast<int>(cfg.parts.size());
   for (size_t i = 0; i < p.drop.worldFromModel.size(); ++i)
-    if (p.drop.kind[i] == 0) p.partPoses.push_back(p.drop.worldFromModel[i]);
+    if (p.drop.kind[i] < types) p.parts.push_back({p.drop.kind[i], p.drop.worldFromModel[i]}), ++p.placed[p.drop.kind[i]];
   if (!p.drop.removed.empty())
     spdlog::warn("scene {}: {} of {} bodies removed after settling: {}", k, p.drop.removed.size(), p.drop.asked, removalSummary(p.drop.removed));
   return p;
 }
+
+// What the drop did, for scene_physics.json: `binsynth validate` re-measures the overlaps from
+// scene_gt and the models against it.
+json scenePhysicsRecord(const Pile& pile, const DatasetConfig& cfg) {
+  const DropResult& drop = pile.drop;
+  json removed = json::array();
+  for (const auto& r : drop.removed) removed.push_back({{"spawn_index", r.spawnIndex}, {"reason", r.reason}});
+  json rec = {{"bodies_asked", drop.asked},
+          {"bodies_placed", drop.worldFromModel.size()},
+          {"parts_asked", pile.partsAsked},
+          {"parts_placed", pile.parts.size()},
+          {"removed", removed},
+          {"penetration_measured_on", "posed render meshes"},
+          {"max_penetration_limit_mm", cfg.drop.sim.maxPenetration},
+          {"max_penetration_part_part_mm", drop.maxPenetrationParts},
+          {"p99_penetration_part_part_mm", drop.p99PenetrationParts},
+          {"max_penetration_part_bin_mm", drop.maxPenetrationBin},
+          {"pile_top_mm", drop.pileTop},
+          {"bin", {{"inner_size_mm", {cfg.bin.innerSize.x(), cfg.bin.innerSize.y(), cfg.bin.innerSize.z()}},
+                   {"wall_mm", cfg.bin.wall},
+                   {"mesh", bool(cfg.bin.mesh)},
+                   {"frame", "world: floor top at z = 0, centred on the origin; scene_camera's cam_R_w2c / cam_t_w2c map it to the camera"}}},
+          {"warnings", drop.warnings},
+          {"settled", drop.settled},
+          {"simulated_seconds", drop.simulatedSeconds}};
+  if (cfg.parts.size() > 1) {
+    json perType = json::array();
+    for (size_t t = 0; t < cfg.parts.size(); ++t)
+      perType.push_back({{"obj_id", cfg.parts[t].part.objId}, {"asked", pile.asked[t]}, {"placed", pile.placed[t]}});
+    rec["parts_per_type"] = perType;
+  }
+  return rec;
+}
+
 
 // The pile, bin and floor appearance, distractors, jittered part materials and lights.
 Scene dressScene(int k, const DatasetConfig& cfg, const JobAssets& a, const Pile& pile) {
@@ -175,19 +210,26 @@ Scene dressScene(int k, const DatasetConfig& cfg, const JobAssets& a, const Pile
   const Material binMat = drawBinMaterial(binRng, a.binPresets, cfg.binHueJitterDeg, cfg.binValueJitter);
   Rng floorRng(deriveSeed(cfg.seed, k, "floor"));
   const Material floor = drawFloorMaterial(floorRng, a.floorMat, cfg, floorPlaneSize(cfg.bin));
-  Scene scene = buildPileScene(cfg.part, cfg.bin, pile.partPoses, {a.partMat, binMat, floor}, PinholeCamera{cfg.intrinsics, Rigid3d::Identity()});
+  std::vector<PileModel> types;
+  for (size_t t = 0; t < cfg.parts.size(); ++t) types.push_back({cfg.parts[t].part.model, cfg.parts[t].part.objId, a.typeMats[t]});
+  Scene scene = buildPileScene(types, pile.parts, cfg.bin, binMat, floor, PinholeCamera{cfg.intrinsics, Rigid3d::Identity()});
+  const int nTypes = static_cast<int>(cfg.parts.size());
   for (size_t i = 0; i < pile.drop.worldFromModel.size(); ++i) {
-    if (pile.drop.kind[i] == 0) continue;
-    const Distractor& d = pile.distractors[pile.drop.kind[i] - 1];
+    const int j = pile.drop.kind[i] - nTypes;
+    if (j < 0) continue;
+    const Distractor& d = pile.distractors[j];
     scene.models.push_back(d.model);
     const int mat = scene.addMaterial(d.material);
-    scene.addInstance("distractor" + std::to_string(pile.drop.kind[i] - 1), static_cast<int>(scene.models.size()) - 1, pile.drop.worldFromModel[i], mat)
-        .annotated = false;
+    scene.addInstance("distractor" + std::to_string(j), static_cast<int>(scene.models.size()) - 1, pile.drop.worldFromModel[i], mat).annotated = false;
   }
+  // Each part's material: its type's preset, jittered.
   Rng matRng(deriveSeed(cfg.seed, k, "materials"));
   for (Instance& inst : scene.instances)
     if (inst.annotated)
-      for (int& m : inst.partMaterials) m = scene.addMaterial(jitterMaterial(matRng, a.partMat, cfg.albedoJitter, cfg.roughnessJitter));
+      for (int& m : inst.partMaterials) {
+        const Material base = scene.materials[m];
+        m = scene.addMaterial(jitterMaterial(matRng, base, cfg.albedoJitter, cfg.roughnessJitter));
+      }
   Rng lightRng(deriveSeed(cfg.seed, k, "lights"));
   scene.lights = sampleLights(lightRng, cfg);
   return scene;
@@ -200,6 +242,7 @@ BopWriteOptions writeOptions(const DatasetConfig& cfg) {
   wo.depthScale = cfg.depthScale;
   wo.visibility = cfg.visibility;
   wo.datasetName = cfg.name;
+  for (const PartType& t : cfg.parts) wo.categories.push_back({t.part.objId, t.name});
   return wo;
 }
 
@@ -218,7 +261,7 @@ void makeScene(int k, const DatasetConfig& cfg, const JobAssets& a, const fs::pa
   const TextureCache textures(scene);
   st.bvh += since(t0);
   BopSceneWriter writer(sceneDir, k, writeOptions(cfg));
-  writer.addSceneFile("scene_physics.json", scenePhysicsRecord(pile.drop, pile.partsAsked, static_cast<int>(pile.partPoses.size()), cfg));
+  writer.addSceneFile("scene_physics.json", scenePhysicsRecord(pile, cfg));
   GroundTruthOptions gto;
   gto.amodalDepth = cfg.visibility.mode == VisibleMaskMode::Bop19;
   Rng camRng(deriveSeed(cfg.seed, k, "camera"));
@@ -242,7 +285,7 @@ void makeScene(int k, const DatasetConfig& cfg, const JobAssets& a, const fs::pa
   writer.finish();
   st.encodeWrite += since(t0);
   ++st.scenes;
-  progress.sceneDone(k, static_cast<int>(pile.partPoses.size()));
+  progress.sceneDone(k, static_cast<int>(pile.parts.size()));
 }
 
 // Claims scene k (its lock), then makes it unless it is complete by now. Leftovers of a maker

@@ -4,13 +4,14 @@
 
 namespace binsynth {
 
-Scene buildPileScene(const PartConfig& part, const BinSpec& bin, const std::vector<Rigid3d>& worldFromModel,
-                     const PileSceneMaterials& materials, const PinholeCamera& camera) {
+Scene buildPileScene(const std::vector<PileModel>& types, const std::vector<PlacedPart>& parts, const BinSpec& bin,
+                     const Material& binMaterial, const Material& floorMaterial, const PinholeCamera& camera) {
   Scene s;
   s.camera = camera;
-  const int partMat = s.addMaterial(materials.part);
-  const int binMat = s.addMaterial(materials.bin);
-  const int floorMat = s.addMaterial(materials.floor);
+  std::vector<int> typeMat;
+  for (const PileModel& t : types) typeMat.push_back(s.addMaterial(t.material));
+  const int binMat = s.addMaterial(binMaterial);
+  const int floorMat = s.addMaterial(floorMaterial);
   auto primitive = [](TriangleMesh mesh, const char* name) {
     Model m;
     m.source = std::string("primitive:") + name;
@@ -20,13 +21,23 @@ Scene buildPileScene(const PartConfig& part, const BinSpec& bin, const std::vect
   s.models.push_back(bin.mesh ? bin.mesh : primitive(makeBin(bin.innerSize, bin.wall), "bin"));
   const Vec2d floor = floorPlaneSize(bin);
   s.models.push_back(primitive(makePlane(floor.x(), floor.y()), "plane"));
-  s.models.push_back(part.model);
+  for (const PileModel& t : types) s.models.push_back(t.model);
   s.addInstance("bin", 0, Rigid3d::Identity(), binMat).annotated = false;
   Rigid3d floorPose = Rigid3d::Identity();
   floorPose.translation().z() = -bin.wall;
   s.addInstance("floor", 1, floorPose, floorMat).annotated = false;
-  for (size_t i = 0; i < worldFromModel.size(); ++i) s.addInstance("part" + std::to_string(i), 2, worldFromModel[i], partMat, part.objId);
+  for (size_t i = 0; i < parts.size(); ++i) {
+    const int t = parts[i].type;
+    s.addInstance("part" + std::to_string(i), 2 + t, parts[i].worldFromModel, typeMat[t], types[t].objId);
+  }
   return s;
+}
+
+Scene buildPileScene(const PileModel& type, const std::vector<Rigid3d>& worldFromModel, const BinSpec& bin, const Material& binMaterial,
+                     const Material& floorMaterial, const PinholeCamera& camera) {
+  std::vector<PlacedPart> parts;
+  for (const Rigid3d& pose : worldFromModel) parts.push_back({0, pose});
+  return buildPileScene({type}, parts, bin, binMaterial, floorMaterial, camera);
 }
 
 Vec2d floorPlaneSize(const BinSpec& bin) { return {20 * bin.innerSize.x(), 20 * bin.innerSize.y()}; }

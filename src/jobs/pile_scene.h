@@ -8,12 +8,25 @@
 
 namespace binsynth {
 
-struct PileSceneMaterials {
-  Material part, bin, floor;
+// A part type as the scene shows it, and one settled part.
+struct PileModel {
+  std::shared_ptr<const Model> model;
+  int objId = 0;
+  Material material;
+};
+struct PlacedPart {
+  int type = 0;  // index into the PileModel list
+  Rigid3d worldFromModel = Rigid3d::Identity();
 };
 
-Scene buildPileScene(const PartConfig& part, const BinSpec& bin, const std::vector<Rigid3d>& worldFromModel,
-                     const PileSceneMaterials& materials, const PinholeCamera& camera);
+// Models: the bin, the floor plane, then one per type; materials: one per type, then bin and
+// floor; instances: bin, floor, then the parts in the given order (annotated, with their obj_id).
+Scene buildPileScene(const std::vector<PileModel>& types, const std::vector<PlacedPart>& parts, const BinSpec& bin,
+                     const Material& binMaterial, const Material& floorMaterial, const PinholeCamera& camera);
+
+// One part type: every pose is a part of it.
+Scene buildPileScene(const PileModel& type, const std::vector<Rigid3d>& worldFromModel, const BinSpec& bin, const Material& binMaterial,
+                     const Material& floorMaterial, const PinholeCamera& camera);
 
 // The floor plane under the bin (mm, centred): large enough to fill every view.
 Vec2d floorPlaneSize(const BinSpec& bin);

@@ -14,6 +14,34 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
+std::vector<int> drawPartCounts(Rng& rng, const DatasetConfig& c) {
+  std::vector<int> n(c.parts.size(), 0);
+  const int shared = c.anySharedCount() ? static_cast<int>(rng.uniformInt(c.count.first, c.count.second)) : 0;
+  std::vector<size_t> sharing;
+  double total = 0;
+  for (size_t t = 0; t < c.parts.size(); ++t) {
+    if (c.parts[t].count) n[t] = static_cast<int>(rng.uniformInt(c.parts[t].count->first, c.parts[t].count->second));
+    else sharing.push_back(t), total += c.parts[t].weight;
+  }
+  if (sharing.size() == 1) {
+    n[sharing[0]] = shared;
+    return n;
+  }
+  for (int i = 0; i < shared; ++i) {
+    double u = rng.uniform() * total;
+    size_t pick = sharing.back();
+    for (size_t t : sharing) {
+      if (u < c.parts[t].weight) {
+        pick = t;
+        break;
+      }
+      u -= c.parts[t].weight;
+    }
+    ++n[pick];
+  }
+  return n;
+}
+
 Rigid3d sampleCamera(Rng& rng, const DatasetConfig& c) {
   const double cosMax = std::cos(c.capAngleDeg * kPi / 180);
   const double cosT = 1 - rng.uniform() * (1 - cosMax), sinT = std::sqrt(std::max(0.0, 1 - cosT * cosT));

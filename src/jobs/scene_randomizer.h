@@ -10,6 +10,11 @@
 
 namespace binsynth {
 
+// How many parts of each type go into the scene: the scene's `count` is drawn first (when some
+// type shares it), then each type's own range, then every shared part picks its type by weight.
+// With one type this is the single draw uniformInt(count).
+std::vector<int> drawPartCounts(Rng& rng, const DatasetConfig& c);
+
 // Camera on a cap within capAngle of the vertical above the bin centre, height above the floor
 // in [heightMin, heightMax], looking at the bin centre plus a jitter, with a random roll.
 Rigid3d sampleCamera(Rng& rng, const DatasetConfig& c);

@@ -236,3 +236,51 @@ TEST(ModelInfo, DiameterIsExactForSmallSetsAndWithinItsBoundForLargeOnes) {
 }
 
 }  // namespace binsynth
+
+#include "assets/model_loader.h"
+#include "dataset/bop_symmetry.h"
+
+namespace binsynth {
+
+static Mat4d rot180(int axis) {
+  Mat4d m = Mat4d::Identity();
+  for (int a = 0; a < 3; ++a)
+    if (a != axis) m(a, a) = -1;
+  return m;
+}
+
+// The symmetry round trip: declared transforms map the shipped parts onto themselves (every
+// sampled vertex within 1e-6 of the diameter from the surface); a wrong one is far off; the
+// models_info form survives writing and reading back.
+TEST(Symmetry, DeclaredTransformsMapThePartsOntoThemselves) {
+  const std::string models = std::string(BINSYNTH_TEST_DATA) + "/../scenes/models/";
+  const Model plate = loadModel(models + "plate.ply", {}), channel = loadModel(models + "channel.ply", {});
+  SymmetrySpec plateSym, channelSym, wrong;
+  plateSym.discrete = {rot180(0)};    // the plate: 180 degrees about x (the hole lies on the x axis)
+  channelSym.discrete = {rot180(2)};  // the U-channel: 180 degrees about z
+  wrong.discrete = {rot180(2)};       // not the plate's: the off-centre hole moves
+  const double dPlate = plate.bounds().size().norm(), dChannel = channel.bounds().size().norm();
+  for (double m : symmetryMisfit(plate, plateSym)) EXPECT_LE(m, 1e-6 * dPlate);
+  for (double m : symmetryMisfit(channel, channelSym)) EXPECT_LE(m, 1e-6 * dChannel);
+  EXPECT_GT(symmetryMisfit(plate, wrong)[0], 1.0);
+  const Aabb3d box = plate.bounds();
+  EXPECT_TRUE(symmetryProblems(plateSym, box.lo, box.hi).empty());
+  SymmetrySpec shifted = plateSym;
+  shifted.discrete[0](0, 3) = 500;  // a translation in the wrong units
+  EXPECT_EQ(symmetryProblems(shifted, box.lo, box.hi).size(), 1u);
+  SymmetrySpec mirror;
+  mirror.discrete = {Mat4d::Identity()};
+  mirror.discrete[0](0, 0) = -1;  // a reflection is no rigid motion
+  EXPECT_EQ(symmetryProblems(mirror, box.lo, box.hi).size(), 1u);
+  SymmetrySpec both = plateSym;
+  both.continuous.push_back({Vec3d(0, 0, 1), Vec3d(1, 2, 0)});
+  nlohmann::json entry;
+  addSymmetryFields(both, entry);
+  const SymmetrySpec back = symmetriesFromJson(entry, "test");
+  ASSERT_EQ(back.discrete.size(), 1u);
+  ASSERT_EQ(back.continuous.size(), 1u);
+  EXPECT_EQ(back.discrete[0], both.discrete[0]);
+  EXPECT_EQ(back.continuous[0].offset, Vec3d(1, 2, 0));
+}
+
+}  // namespace binsynth

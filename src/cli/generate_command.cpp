@@ -19,14 +19,18 @@ namespace fs = std::filesystem;
 Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
   struct Args {
     std::string config, out, shard, cache, progress = "auto";
-    int onlyScene = -1;
+    int onlyScene = -1, firstScene = -1;
+    bool overwrite = false;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("generate", "Generate a BOP (train_pbr) + COCO dataset from a config");
   sub->add_option("config", args->config, "Dataset config YAML (see docs/dataset.md)")->required();
   sub->add_option("--out", args->out, "Dataset folder (re-running skips complete scenes)")->required()->check(nonEmptyPath());
   sub->add_option("--shard", args->shard, "i/N: make only scenes k with k % N == i (e.g. $SLURM_ARRAY_TASK_ID/N)");
-  sub->add_option("--only-scene", args->onlyScene, "Make only scene K")->check(CLI::Range(0, 1000000000));
+  sub->add_option("--only-scene", args->onlyScene, "Make only scene K (its folder id)")->check(CLI::Range(0, 1000000000));
+  sub->add_option("--first-scene", args->firstScene, "Number the scene folders from F (overrides first_scene; several jobs, one dataset)")
+      ->check(CLI::Range(0, 999000000));
+  sub->add_flag("--overwrite", args->overwrite, "Replace this job's scenes in DIR when its config changed (default: refuse)");
   sub->add_option("--cache", args->cache, "Collision piece cache folder (default $XDG_CACHE_HOME/binsynth or ~/.cache/binsynth)");
   sub->add_option("--progress", args->progress, "bar (redrawn on stderr), log (a line per scene) or auto (bar on a terminal)")
       ->check(CLI::IsMember({"auto", "bar", "log"}));
@@ -35,6 +39,7 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
     DatasetConfig cfg = parseDatasetConfig(args->config);
     const double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (global.seedGiven) cfg.seed = global.seed;
+    if (args->firstScene >= 0) cfg.firstScene = args->firstScene;
     GenerateOptions opts;
     if (!args->shard.empty()) {
       const auto slash = args->shard.find('/');
@@ -46,9 +51,10 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
         throw InputError("--shard '" + args->shard + "': expected i/N, e.g. 0/4");
       }
     }
-    if (args->onlyScene >= cfg.scenes)
-      throw InputError("--only-scene " + std::to_string(args->onlyScene) + ": the config has scenes 0-" + std::to_string(cfg.scenes - 1));
+    if (args->onlyScene >= 0 && (args->onlyScene < cfg.firstScene || args->onlyScene >= cfg.firstScene + cfg.scenes))
+      throw InputError(fmt::format("--only-scene {}: the config has scenes {}-{}", args->onlyScene, cfg.firstScene, cfg.firstScene + cfg.scenes - 1));
     if (args->onlyScene >= 0) opts.onlyScene = args->onlyScene;
+    opts.overwrite = args->overwrite;
     opts.materialDirs = {fs::path(args->config).parent_path() / "materials", defaultMaterialsDir()};
     opts.cacheDir = args->cache.empty() ? defaultCacheDir() : fs::path(args->cache);
     opts.progressBar = args->progress == "bar" || (args->progress == "auto" && stderrIsTerminal());
@@ -65,10 +71,10 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
     spdlog::info("piles: {} bodies asked for, {} placed, {} removed{}{}; deepest render-mesh overlap kept {:.3f} mm; collision pieces {:.2f} s; dataset root (models) {:.2f} s{}",
                  st.asked, st.placed, st.asked - st.placed, removed.empty() ? "" : ": ", removed, st.maxPenetration, st.collision, st.datasetRoot,
                  st.warnings ? fmt::format("; {} scene(s) with a pile warning (see above)", st.warnings) : "");
-    if (st.cocoWritten) spdlog::info("all {} scenes complete: wrote {}/coco_annotations.json", cfg.scenes, args->out);
+    if (st.cocoWritten) spdlog::info("all scenes complete: wrote {}/coco_annotations.json", args->out);
     else
-      spdlog::info("{} of {} scenes not complete yet ({}): coco_annotations.json is written when the last one is (or by binsynth finalize {})",
-                   st.incomplete.size(), cfg.scenes, sceneList(st.incomplete), args->out);
+      spdlog::info("{} scenes of the dataset not complete yet ({}): coco_annotations.json is written when the last one is (or by binsynth finalize {})",
+                   st.incomplete.size(), sceneList(st.incomplete), args->out);
     return 0;
   };
   return {sub, run};

@@ -96,7 +96,7 @@ static void parsePartTypes(const YamlNode& root, DatasetConfig& c) {
 
 DatasetConfig parseDatasetConfig(const std::string& file) {
   const YamlNode root = YamlNode::loadFile(file);
-  root.allowOnly({"seed", "scenes", "views", "name", "part", "parts", "count", "bin", "bin_appearance", "floor_material", "floor", "distractors", "drop", "simulation",
+  root.allowOnly({"seed", "scenes", "views", "name", "first_scene", "part", "parts", "count", "bin", "bin_appearance", "floor_material", "floor", "distractors", "drop", "simulation",
                   "decomposition", "camera", "lights", "materials", "render", "output"});
   DatasetConfig c;
   c.seed = static_cast<uint64_t>(root.getIntIn("seed", 1, 0, INT64_MAX));
@@ -109,6 +109,8 @@ DatasetConfig parseDatasetConfig(const std::string& file) {
     if (c.views < 1 || c.views > 1000) v->fail("views must be in [1, 1000] (one scene folder holds at most 1000 images)");
   }
   c.name = root.getString("name", c.name);
+  c.firstScene = static_cast<int>(root.getIntIn("first_scene", 0, 0, 999000000));
+  c.configJson = root.toJson();
   parsePartTypes(root, c);
   c.bin = parseBinSpec(root["bin"], &c.binMaterial);
   c.floorMaterial = root.getString("floor_material", c.floorMaterial);

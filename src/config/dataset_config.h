@@ -1,5 +1,6 @@
 #pragma once
 // YAML -> dataset job (docs/dataset.md lists every key with its default).
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -39,6 +40,8 @@ struct DatasetConfig {
   uint64_t seed = 1;
   int scenes = 1, views = 5;
   std::string name = "binsynth";
+  int firstScene = 0;                 // scene folder ids start here (several jobs, one dataset)
+  nlohmann::json configJson;          // the file as written (YamlNode::toJson), for the job's record
   std::vector<PartType> parts;        // `part:` (one type) or `parts:` (a list)
   std::pair<int, int> count{30, 30};  // parts per scene shared by the types without a count of their own
   bool anySharedCount() const {

@@ -176,4 +176,21 @@ std::string YamlNode::getString(const std::string& key, const std::string& fallb
   return has(key) ? (*this)[key].asString() : fallback;
 }
 
+static nlohmann::json toJsonTree(const YAML::Node& n) {
+  if (n.IsMap()) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& kv : n) j[kv.first.as<std::string>()] = toJsonTree(kv.second);
+    return j;
+  }
+  if (n.IsSequence()) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& v : n) j.push_back(toJsonTree(v));
+    return j;
+  }
+  if (n.IsScalar()) return n.Scalar();
+  return nullptr;
+}
+
+nlohmann::json YamlNode::toJson() const { return toJsonTree(node_); }
+
 }  // namespace binsynth

@@ -1,6 +1,7 @@
 #pragma once
 // A YAML node that remembers where it came from, so that every error names the file, the line,
 // the column and the dotted field path ("scene.yaml:12:7: camera.intrinsics.fx: must be > 0").
+#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <array>
@@ -67,6 +68,9 @@ class YamlNode {
   std::string getString(const std::string& key, const std::string& fallback) const;
 
   const YAML::Node& raw() const { return node_; }
+  // The tree as JSON (scalars as their YAML text, mappings with sorted keys): a canonical record
+  // of what the file said.
+  nlohmann::json toJson() const;
 
  private:
   YAML::Node node_;

@@ -12,11 +12,15 @@
 namespace binsynth {
 namespace fs = std::filesystem;
 
-std::optional<FileLock> FileLock::tryLock(const fs::path& file) {
+std::optional<FileLock> FileLock::tryLock(const fs::path& file) { return acquire(file, false); }
+
+FileLock FileLock::lock(const fs::path& file) { return std::move(*acquire(file, true)); }
+
+std::optional<FileLock> FileLock::acquire(const fs::path& file, bool wait) {
   for (;;) {
     const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd < 0) throw std::runtime_error("cannot create lock file " + file.string() + ": " + std::strerror(errno));
-    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    if (::flock(fd, wait ? LOCK_EX : LOCK_EX | LOCK_NB) != 0) {
       const int err = errno;
       ::close(fd);
       if (err == EWOULDBLOCK) return std::nullopt;

@@ -14,6 +14,8 @@ class FileLock {
   // Creates `file` if needed and takes an exclusive lock on it without waiting; nullopt when
   // another process holds it. Throws when the file cannot be created.
   static std::optional<FileLock> tryLock(const std::filesystem::path& file);
+  // The same, waiting for the lock (short critical sections: a dataset's root files).
+  static FileLock lock(const std::filesystem::path& file);
   FileLock(FileLock&& other) noexcept;
   FileLock& operator=(FileLock&&) = delete;
   FileLock(const FileLock&) = delete;
@@ -23,6 +25,7 @@ class FileLock {
   ~FileLock();
 
  private:
+  static std::optional<FileLock> acquire(const std::filesystem::path& file, bool wait);
   FileLock(std::filesystem::path file, int fd) : file_(std::move(file)), fd_(fd) {}
   std::filesystem::path file_;
   int fd_ = -1;

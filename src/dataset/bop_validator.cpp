@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "assets/model_loader.h"
+#include "dataset/bop_dataset_writer.h"
 #include "dataset/bop_symmetry.h"
 #include "dataset/dataset_coco.h"
 #include "dataset/pile_check.h"
@@ -83,17 +84,17 @@ static void checkSceneCount(const fs::path& root, Checker& c) {
   const fs::path meta = root / "binsynth_dataset.json";
   if (!fs::exists(meta)) return;
   json m;
-  if (!loadJson(meta, m, c) || !m.contains("scenes") || !m["scenes"].is_number_integer()) return;
-  const int asked = m["scenes"];
+  if (!loadJson(meta, m, c)) return;
+  const std::vector<std::pair<int, int>> scenes = datasetScenesAndViews(m);
   const fs::path split = root / m.value("split", std::string("train_pbr"));
-  const std::vector<int> missing = incompleteScenes(split, asked);
+  std::vector<int> ids;
+  for (const auto& [k, views] : scenes) ids.push_back(k);
+  const std::vector<int> missing = incompleteScenes(split, ids);
   if (!missing.empty())
     c.add(fmt::format("{}: {} of {} scenes are missing or incomplete ({}): an unfinished run or one shard's share; run the same generate "
                       "command (every shard) again to complete it",
-                      split.string(), missing.size(), asked, sceneList(missing)));
-  if (!m.contains("views") || !m["views"].is_number_integer()) return;
-  const size_t views = m["views"].get<size_t>();
-  for (int k = 0; k < asked; ++k) {
+                      split.string(), missing.size(), ids.size(), sceneList(missing)));
+  for (const auto& [k, views] : scenes) {
     const fs::path sc = split / fmt::format("{:06d}", k) / "scene_camera.json";
     json cam;
     std::ifstream in(sc);
@@ -103,9 +104,9 @@ static void checkSceneCount(const fs::path& root, Checker& c) {
     } catch (const std::exception&) {
       continue;  // reported by the scene checks
     }
-    if (cam.size() != views) c.add(fmt::format("{}: {} views, binsynth_dataset.json says {}", sc.string(), cam.size(), views));
+    if (static_cast<int>(cam.size()) != views) c.add(fmt::format("{}: {} views, binsynth_dataset.json says {}", sc.string(), cam.size(), views));
   }
-  if (missing.empty() && !fs::is_regular_file(root / "coco_annotations.json"))
+  if (!ids.empty() && missing.empty() && !fs::is_regular_file(root / "coco_annotations.json"))
     c.add((root / "coco_annotations.json").string() + ": missing although every scene is complete; run binsynth finalize " + root.string());
 }
 

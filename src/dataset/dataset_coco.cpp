@@ -14,9 +14,9 @@ namespace binsynth {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::vector<int> incompleteScenes(const fs::path& split, int scenes) {
+std::vector<int> incompleteScenes(const fs::path& split, const std::vector<int>& scenes) {
   std::vector<int> missing;
-  for (int k = 0; k < scenes; ++k)
+  for (const int k : scenes)
     if (!BopSceneWriter::complete(split / fmt::format("{:06d}", k))) missing.push_back(k);
   return missing;
 }
@@ -28,11 +28,11 @@ std::string sceneList(const std::vector<int>& scenes) {
   return list;
 }
 
-std::string datasetCocoText(const fs::path& root, const std::string& splitName, int scenes, const std::string& datasetName) {
+std::string datasetCocoText(const fs::path& root, const std::string& splitName, const std::vector<int>& scenes, const std::string& datasetName) {
   json all = {{"info", {{"description", datasetName}, {"generator", "binsynth"}}}, {"licenses", json::array()}, {"images", json::array()},
               {"annotations", json::array()}, {"categories", json::array()}};
   int globalAnn = 1;
-  for (int k = 0; k < scenes; ++k) {
+  for (const int k : scenes) {
     const fs::path file = root / splitName / fmt::format("{:06d}", k) / "scene_gt_coco.json";
     std::ifstream in(file);
     if (!in) throw std::runtime_error("cannot read " + file.string());
@@ -62,8 +62,9 @@ std::string datasetCocoText(const fs::path& root, const std::string& splitName, 
   return all.dump() + "\n";
 }
 
-FinalizeResult finalizeDataset(const fs::path& root, const std::string& splitName, int scenes, const std::string& datasetName) {
+FinalizeResult finalizeDataset(const fs::path& root, const std::string& splitName, const std::vector<int>& scenes, const std::string& datasetName) {
   FinalizeResult r;
+  r.scenes = static_cast<int>(scenes.size());
   r.incomplete = incompleteScenes(root / splitName, scenes);
   if (!r.incomplete.empty()) return r;
   // Several processes may get here at once: each writes the same bytes, atomically.

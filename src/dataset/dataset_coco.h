@@ -10,19 +10,22 @@
 
 namespace binsynth {
 
-// Scenes 0..scenes-1 of `split` that are missing or not complete (BopSceneWriter::complete).
-std::vector<int> incompleteScenes(const std::filesystem::path& split, int scenes);
+// The scenes of `split` (ids) that are missing or not complete (BopSceneWriter::complete).
+std::vector<int> incompleteScenes(const std::filesystem::path& split, const std::vector<int>& scenes);
 // "000001, 000003, ..." (the first five).
 std::string sceneList(const std::vector<int>& scenes);
 
-// The merged COCO text of scenes 0..scenes-1 (all complete).
-std::string datasetCocoText(const std::filesystem::path& root, const std::string& splitName, int scenes, const std::string& datasetName);
+// The merged COCO text of the scenes (ids, all complete).
+std::string datasetCocoText(const std::filesystem::path& root, const std::string& splitName, const std::vector<int>& scenes,
+                            const std::string& datasetName);
 
 struct FinalizeResult {
   bool written = false;          // coco_annotations.json is now complete
   std::vector<int> incomplete;   // else the scenes still missing
+  int scenes = 0;                // how many the dataset holds
 };
-// Writes coco_annotations.json when all `scenes` scenes of root/splitName are complete.
-FinalizeResult finalizeDataset(const std::filesystem::path& root, const std::string& splitName, int scenes, const std::string& datasetName);
+// Writes coco_annotations.json when all the scenes (ids) of root/splitName are complete.
+FinalizeResult finalizeDataset(const std::filesystem::path& root, const std::string& splitName, const std::vector<int>& scenes,
+                               const std::string& datasetName);
 
 }  // namespace binsynth

@@ -14,7 +14,9 @@
 #include "core/rng.h"
 #include "dataset/bop_model_writer.h"
 #include "dataset/bop_scene_writer.h"
+#include "dataset/bop_dataset_writer.h"
 #include "dataset/dataset_coco.h"
+#include "core/hash.h"
 #include "config/symmetry_config.h"
 #include "jobs/distractors.h"
 #include "jobs/part_physics.h"
@@ -83,28 +85,43 @@ JobAssets prepareAssets(const DatasetConfig& cfg, const GenerateOptions& opts, d
   return a;
 }
 
-// The dataset-root files, identical for every shard and every run of the same config.
-std::vector<std::pair<fs::path, std::string>> datasetRootFiles(const DatasetConfig& cfg, const fs::path& outDir) {
+uint64_t modelHash(const Model& m, uint64_t h = 0xcbf29ce484222325ull) {
+  for (const auto& p : m.parts) {
+    h = fnv1a64(p.mesh.positions.data(), p.mesh.positions.size() * sizeof(Vec3f), h);
+    h = fnv1a64(p.mesh.triangles.data(), p.mesh.triangles.size() * sizeof(p.mesh.triangles[0]), h);
+  }
+  return h;
+}
+
+// What the dataset folder gets from this job: camera.json, one model per part type, the
+// dataset-wide settings, and the job's record (its scenes, the config as written with the seed
+// and first_scene it ran with, the content hashes of its meshes, and a hash over all of it).
+DatasetJobContent datasetContent(const DatasetConfig& cfg) {
+  DatasetJobContent c;
   const PinholeIntrinsics& K = cfg.intrinsics;
-  const json camera{{"cx", K.cx}, {"cy", K.cy}, {"depth_scale", cfg.depthScale}, {"fx", K.fx}, {"fy", K.fy}, {"height", K.height}, {"width", K.width}};
-  const json record{{"generator", std::string("binsynth ") + BINSYNTH_VERSION},
-                    {"name", cfg.name},
-                    {"split", "train_pbr"},
-                    {"visible_mask_mode", visibleMaskModeName(cfg.visibility.mode)},
-                    {"visible_mask_rule", visibleMaskRuleText(cfg.visibility)},
-                    {"depth_scale", cfg.depthScale}, {"seed", cfg.seed}, {"scenes", cfg.scenes}, {"views", cfg.views},
-                    {"render", renderRecord(cfg.render)}};
-  std::vector<std::pair<fs::path, std::string>> files{{outDir / "camera.json", camera.dump(2) + "\n"}};
-  json info = json::object();
+  c.cameraJson = json{{"cx", K.cx}, {"cy", K.cy}, {"depth_scale", cfg.depthScale}, {"fx", K.fx}, {"fy", K.fy}, {"height", K.height}, {"width", K.width}}
+                     .dump(2) + "\n";
   for (const PartType& t : cfg.parts) {
-    files.push_back({outDir / "models" / fmt::format("obj_{:06d}.ply", t.part.objId), bopPlyText(*t.part.model)});
     json entry = modelInfo(*t.part.model);
     addSymmetryFields(t.symmetry, entry);
-    info[std::to_string(t.part.objId)] = entry;
+    c.models.push_back({t.part.objId, bopPlyText(*t.part.model), entry});
   }
-  files.push_back({outDir / "models" / "models_info.json", info.dump(2) + "\n"});
-  files.push_back({outDir / "binsynth_dataset.json", record.dump(2) + "\n"});
-  return files;
+  c.datasetFields = {{"name", cfg.name}, {"split", "train_pbr"}, {"visible_mask_mode", visibleMaskModeName(cfg.visibility.mode)},
+                     {"visible_mask_rule", visibleMaskRuleText(cfg.visibility)}, {"depth_scale", cfg.depthScale}};
+  json meshes = json::object();
+  auto addMesh = [&](const std::shared_ptr<const Model>& m) {
+    if (m) meshes[m->source] = fmt::format("{:016x}", modelHash(*m));
+  };
+  for (const PartType& t : cfg.parts) addMesh(t.part.model), addMesh(t.part.collisionMesh);
+  addMesh(cfg.bin.mesh);
+  for (const auto& m : cfg.distractors.meshes) addMesh(m);
+  json config = cfg.configJson;
+  config["seed"] = std::to_string(cfg.seed);  // as run (--seed may override the file)
+  config["first_scene"] = std::to_string(cfg.firstScene);
+  c.job = {{"generator", std::string("binsynth ") + BINSYNTH_VERSION}, {"first_scene", cfg.firstScene}, {"scenes", cfg.scenes}, {"views", cfg.views},
+           {"seed", cfg.seed}, {"render", renderRecord(cfg.render)}, {"config", config}, {"meshes", meshes}};
+  c.job["config_hash"] = fmt::format("{:016x}", fnv1a64(c.job.dump() + c.cameraJson + c.datasetFields.dump()));
+  return c;
 }
 
 // A scene's files can hardly be smaller than this: a quarter byte per pixel for RGB and depth
@@ -123,20 +140,6 @@ void checkFreeSpace(const DatasetConfig& cfg, const fs::path& outDir) {
   if (free && *free < need)
     throw std::runtime_error(fmt::format("{}: {:.1f} MB free, but one scene of this config needs at least {:.1f} MB (disk full?)",
                                          outDir.string(), *free / 1e6, need / 1e6));
-}
-
-// Every root file is checked before any is written: a folder holding another config's dataset
-// is refused without touching it.
-void writeDatasetRoot(const std::vector<std::pair<fs::path, std::string>>& files) {
-  for (const auto& [path, bytes] : files)
-    if (!fileAbsentOrHolds(path, bytes))
-      throw InputError(path.string() + " already exists with other content: the folder holds the output of another config or version; "
-                       "use a new --out, or remove the folder");
-  for (const auto& [path, bytes] : files) {
-    ensureDirectory(path.parent_path());
-    removeStalePartials(path.parent_path(), false);
-    writeFileOnce(path, bytes);
-  }
 }
 
 // The settled bodies of a scene: drop kinds 0..T-1 are the part types, kind T + j is distractor j.
@@ -291,9 +294,9 @@ void makeScene(int k, const DatasetConfig& cfg, const JobAssets& a, const fs::pa
 // Claims scene k (its lock), then makes it unless it is complete by now. Leftovers of a maker
 // that died are removed first: no live process writes into a scene folder it does not hold.
 // A scene that fails is removed whole.
-void claimAndMake(int k, const DatasetConfig& cfg, const JobAssets& a, const fs::path& split, StageSeconds& st, Progress& progress) {
-  const fs::path dir = split / fmt::format("{:06d}", k);
-  std::optional<FileLock> lock = FileLock::tryLock(split / fmt::format(".{:06d}.lock", k));
+void claimAndMake(int k, const DatasetConfig& cfg, const JobAssets& a, const BopDatasetWriter& out, StageSeconds& st, Progress& progress) {
+  const fs::path dir = out.sceneDir(k);
+  std::optional<FileLock> lock = out.claimScene(k);
   if (!lock) {
     ++st.claimedElsewhere;
     progress.sceneSkipped();
@@ -316,32 +319,42 @@ void claimAndMake(int k, const DatasetConfig& cfg, const JobAssets& a, const fs:
   }
 }
 
+// The job's scene ids (first_scene + k) in this shard, or the one --only-scene names.
+std::vector<int> shardScenes(const DatasetConfig& cfg, const GenerateOptions& opts) {
+  std::vector<int> ids;
+  for (int k = 0; k < cfg.scenes; ++k) {
+    const int id = cfg.firstScene + k;
+    if ((!opts.onlyScene || *opts.onlyScene == id) && sceneInShard(k, opts.shardIndex, opts.shardCount)) ids.push_back(id);
+  }
+  return ids;
+}
+
 }  // namespace
 
 StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const GenerateOptions& opts) {
   if (opts.shardCount < 1 || opts.shardIndex < 0 || opts.shardIndex >= opts.shardCount)
     throw InputError(fmt::format("--shard {}/{}: the index must be in [0, N)", opts.shardIndex, opts.shardCount));
-  if (opts.onlyScene && (*opts.onlyScene < 0 || *opts.onlyScene >= cfg.scenes))
-    throw InputError(fmt::format("--only-scene {}: the job has scenes 0..{}", *opts.onlyScene, cfg.scenes - 1));
+  if (opts.onlyScene && (*opts.onlyScene < cfg.firstScene || *opts.onlyScene >= cfg.firstScene + cfg.scenes))
+    throw InputError(fmt::format("--only-scene {}: the job has scenes {}..{}", *opts.onlyScene, cfg.firstScene, cfg.firstScene + cfg.scenes - 1));
   StageSeconds st;
   const JobAssets assets = prepareAssets(cfg, opts, st.collision);
-  const fs::path split = outDir / "train_pbr";
-  std::vector<int> todo;
-  for (int k = 0; k < cfg.scenes; ++k)
-    if ((!opts.onlyScene || *opts.onlyScene == k) && sceneInShard(k, opts.shardIndex, opts.shardCount)) {
-      if (BopSceneWriter::complete(split / fmt::format("{:06d}", k))) ++st.skipped;
-      else todo.push_back(k);
-    }
-  if (!todo.empty()) checkFreeSpace(cfg, outDir);
+  const std::vector<int> ids = shardScenes(cfg, opts);
+  bool anyMissing = false;
+  for (const int id : ids) anyMissing = anyMissing || !BopSceneWriter::complete(outDir / "train_pbr" / fmt::format("{:06d}", id));
+  if (anyMissing || opts.overwrite) checkFreeSpace(cfg, outDir);
   const auto t0 = Clock::now();
-  writeDatasetRoot(datasetRootFiles(cfg, outDir));  // after every input check: nothing is written before
+  const BopDatasetWriter out(outDir, datasetContent(cfg), opts.overwrite);  // after every input check: nothing is written before
   st.datasetRoot = since(t0);
-  ensureDirectory(split);
+  std::vector<int> todo;
+  for (const int id : ids) {
+    if (BopSceneWriter::complete(out.sceneDir(id))) ++st.skipped;
+    else todo.push_back(id);
+  }
   if (st.skipped > 0) spdlog::info("{} scenes already complete in {}: skipped", st.skipped, outDir.string());
   Progress progress(static_cast<int>(todo.size()), cfg.views, opts.progressBar);
-  for (const int k : todo) claimAndMake(k, cfg, assets, split, st, progress);
+  for (const int k : todo) claimAndMake(k, cfg, assets, out, st, progress);
   if (st.claimedElsewhere > 0) spdlog::info("{} scenes were being made by another process: left to it", st.claimedElsewhere);
-  const FinalizeResult fin = finalizeDataset(outDir, "train_pbr", cfg.scenes, cfg.name);
+  const FinalizeResult fin = out.finalize();
   st.cocoWritten = fin.written;
   st.incomplete = fin.incomplete;
   return st;

@@ -17,7 +17,8 @@ namespace binsynth {
 
 struct GenerateOptions {
   int shardIndex = 0, shardCount = 1;
-  std::optional<int> onlyScene;
+  std::optional<int> onlyScene;  // a scene id (first_scene + k)
+  bool overwrite = false;         // replace this job's scenes when its config changed
   std::vector<std::filesystem::path> materialDirs;
   std::filesystem::path cacheDir;  // convex decomposition cache
   bool progressBar = false;        // redraw a bar on stderr (a terminal) instead of log lines

@@ -1,5 +1,7 @@
 #include "physics/collision_geometry.h"
 
+#include "core/hash.h"
+
 #include <LinearMath/btConvexHullComputer.h>
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -142,18 +144,13 @@ static std::vector<Vec3d> allPoints(const TriangleMesh& m) {
   return pts;
 }
 
-static uint64_t fnv(const void* data, size_t n, uint64_t h = 0xcbf29ce484222325ull) {
-  const auto* b = static_cast<const unsigned char*>(data);
-  for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 0x100000001b3ull;
-  return h;
-}
 
 static std::string cacheKey(const TriangleMesh& mesh, const DecompositionParams& p) {
-  uint64_t h = fnv(mesh.positions.data(), mesh.positions.size() * sizeof(Vec3f));
-  h = fnv(mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]), h);
+  uint64_t h = fnv1a64(mesh.positions.data(), mesh.positions.size() * sizeof(Vec3f));
+  h = fnv1a64(mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]), h);
   const PatchParams& q = p.patches;
   const std::string params = fmt::format("patches-v1|{}|{}|{}|{}", q.maxExcess, q.maxDepth, q.maxNormalAngleDeg, q.maxHullVertices);
-  h = fnv(params.data(), params.size(), h);
+  h = fnv1a64(params, h);
   return fmt::format("{:016x}", h);
 }
 

@@ -61,7 +61,7 @@ wait $holder 2>/dev/null || true
 same_as_alone "$T/held" "after a lock holder was killed"
 # One shard's share alone: validate and finalize name what is missing; no COCO file yet.
 "$BINSYNTH" generate "$cfg" --out "$T/half" --cache "$T/cache" --shard 0/2 2>"$T/half.log"
-grep -q "2 of 4 scenes not complete yet (000001, 000003)" "$T/half.log" || fail "$(tail -2 "$T/half.log")"
+grep -q "2 scenes of the dataset not complete yet (000001, 000003)" "$T/half.log" || fail "$(tail -2 "$T/half.log")"
 [ ! -e "$T/half/coco_annotations.json" ] || fail "one shard's share wrote a dataset-level COCO file"
 set +e
 "$BINSYNTH" validate "$T/half" > "$T/half.txt" 2>&1
@@ -80,6 +80,6 @@ same_as_alone "$T/half" "two shards one after the other, then finalize"
 expect_error 2 "binsynth_dataset.json: missing" -- "$BINSYNTH" finalize "$T"
 # Another config into the same folder: refused, nothing changed.
 sed 's/seed: 5/seed: 6/' "$cfg" > "$T/other.yaml"
-expect_error 2 "binsynth_dataset.json already exists with other content" -- "$BINSYNTH" generate "$T/other.yaml" --out "$T/alone" --cache "$T/cache"
+expect_error 2 "scenes 0-3 were made with another config (seed 5 -> 6); use a new --out, or --overwrite" -- "$BINSYNTH" generate "$T/other.yaml" --out "$T/alone" --cache "$T/cache"
 same_as_alone "$T/alone" "after a refused job of another config"
 echo "concurrent jobs: ok"

@@ -254,7 +254,9 @@ import numpy as np, png
 root = sys.argv[1]
 meta = json.load(open(root + "/binsynth_dataset.json"))
 assert meta["visible_mask_mode"] == "bop19" and "5 mm" in meta["visible_mask_rule"], meta
-assert meta["render"]["spp"] > 0 and meta["render"]["denoise"]["enabled"] in (True, False), meta["render"]
+job = meta["jobs"][0]
+assert job["render"]["spp"] > 0 and job["render"]["denoise"]["enabled"] in (True, False), job["render"]
+assert len(job["config_hash"]) == 16 and job["first_scene"] == 0 and job["scenes"] == 2, job
 def load(p):
     w, h, rows, _ = png.Reader(filename=p).read()
     return np.array([list(r) for r in rows])

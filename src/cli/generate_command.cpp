@@ -36,7 +36,8 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
       ->check(CLI::IsMember({"auto", "bar", "log"}));
   auto run = [args, &global]() -> int {
     const auto t0 = std::chrono::steady_clock::now();
-    DatasetConfig cfg = parseDatasetConfig(args->config);
+    const std::vector<fs::path> materialDirs{fs::path(args->config).parent_path() / "materials", defaultMaterialsDir()};
+    DatasetConfig cfg = parseDatasetConfig(args->config, materialDirs);
     const double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (global.seedGiven) cfg.seed = global.seed;
     if (args->firstScene >= 0) cfg.firstScene = args->firstScene;
@@ -55,7 +56,7 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
       throw InputError(fmt::format("--only-scene {}: the config has scenes {}-{}", args->onlyScene, cfg.firstScene, cfg.firstScene + cfg.scenes - 1));
     if (args->onlyScene >= 0) opts.onlyScene = args->onlyScene;
     opts.overwrite = args->overwrite;
-    opts.materialDirs = {fs::path(args->config).parent_path() / "materials", defaultMaterialsDir()};
+    opts.materialDirs = materialDirs;
     opts.cacheDir = args->cache.empty() ? defaultCacheDir() : fs::path(args->cache);
     opts.progressBar = args->progress == "bar" || (args->progress == "auto" && stderrIsTerminal());
     spdlog::info("generate {} -> {}: {} scenes x {} views{}{}, {} threads; config and meshes loaded in {:.2f} s", args->config, args->out, cfg.scenes, cfg.views,

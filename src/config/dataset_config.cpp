@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "config/camera_config.h"
+#include "config/material_library.h"
 #include "config/mesh_config.h"
 #include "image/image_io.h"
 #include "config/render_config.h"
@@ -94,7 +95,27 @@ static void parsePartTypes(const YamlNode& root, DatasetConfig& c) {
   }
 }
 
-DatasetConfig parseDatasetConfig(const std::string& file) {
+// Every material name the config uses, resolved now at its node (a dataset config has no
+// inline materials: presets come from materials/ beside it or binsynth's own).
+static void checkMaterialNames(const YamlNode& root, const std::vector<fs::path>& dirs) {
+  const MaterialLibrary library(dirs);
+  const std::string hint = "or add materials/NAME.yaml beside the config";
+  auto check = [&](const YamlNode& n) { library.preset(n.asString(), n, hint); };
+  auto checkList = [&](const YamlNode& list) {
+    for (size_t i = 0; i < list.size(); ++i) check(list.at(i));
+  };
+  if (auto p = root.optional("part"); p && p->has("material")) check((*p)["material"]);
+  if (auto ps = root.optional("parts"))
+    for (size_t i = 0; i < ps->size(); ++i)
+      if (ps->at(i).has("material")) check(ps->at(i)["material"]);
+  if (auto b = root.optional("bin"); b && b->has("material")) check((*b)["material"]);
+  if (auto b = root.optional("bin_appearance"); b && b->has("materials")) checkList((*b)["materials"]);
+  if (auto f = root.optional("floor_material")) check(*f);
+  if (auto f = root.optional("floor"); f && f->has("material")) check((*f)["material"]);
+  if (auto d = root.optional("distractors"); d && d->has("materials")) checkList((*d)["materials"]);
+}
+
+DatasetConfig parseDatasetConfig(const std::string& file, const std::vector<fs::path>& materialDirs) {
   const YamlNode root = YamlNode::loadFile(file);
   root.allowOnly({"seed", "scenes", "views", "name", "first_scene", "part", "parts", "count", "bin", "bin_appearance", "floor_material", "floor", "distractors", "drop", "simulation",
                   "decomposition", "camera", "lights", "materials", "render", "output"});
@@ -268,6 +289,7 @@ DatasetConfig parseDatasetConfig(const std::string& file) {
       if (!(c.visibility.deltaMm >= 0 && c.visibility.deltaMm <= 1000)) v->fail("bop19_delta_mm must be in [0, 1000]");
     }
   }
+  checkMaterialNames(root, materialDirs);
   return c;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 // YAML -> dataset job (docs/dataset.md lists every key with its default).
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -80,7 +81,9 @@ struct DatasetConfig {
   VisibilityRule visibility;  // mask_visib rule: exact (default) or bop19
 };
 
-DatasetConfig parseDatasetConfig(const std::string& file);
+// Material preset names are looked up in `materialDirs` now, so that an unknown one is reported
+// at its place in the file.
+DatasetConfig parseDatasetConfig(const std::string& file, const std::vector<std::filesystem::path>& materialDirs);
 
 // Known sensors, for `camera: {preset: NAME}`.
 bool intrinsicsPreset(const std::string& name, PinholeIntrinsics& k);

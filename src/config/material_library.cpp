@@ -33,7 +33,7 @@ std::vector<std::string> MaterialLibrary::presetNames() const {
   return names;
 }
 
-Material MaterialLibrary::preset(const std::string& name, const YamlNode& where) const {
+Material MaterialLibrary::preset(const std::string& name, const YamlNode& where, const std::string& hint) const {
   if (auto it = cache_.find(name); it != cache_.end()) return it->second;
   for (const auto& d : dirs_) {
     const fs::path file = d / (name + ".yaml");
@@ -46,8 +46,7 @@ Material MaterialLibrary::preset(const std::string& name, const YamlNode& where)
   }
   std::string list;
   for (const auto& n : presetNames()) list += (list.empty() ? "" : ", ") + n;
-  where.fail("unknown material '" + name + "' (presets: " + (list.empty() ? "none found" : list) +
-             "; or define it under 'materials:' in the scene file)");
+  where.fail("unknown material '" + name + "' (presets: " + (list.empty() ? "none found" : list) + "; " + hint + ")");
 }
 
 static float unitInterval(const YamlNode& n) {

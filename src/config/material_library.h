@@ -15,8 +15,10 @@ class MaterialLibrary {
  public:
   explicit MaterialLibrary(std::vector<std::filesystem::path> searchDirs);
 
-  // The preset NAME, or an InputError at `where` that lists the presets that exist.
-  Material preset(const std::string& name, const YamlNode& where) const;
+  // The preset NAME, or an InputError at `where` that lists the presets that exist and ends with
+  // `hint` (where else a material can come from, in that kind of file).
+  Material preset(const std::string& name, const YamlNode& where,
+                  const std::string& hint = "or define it under 'materials:' in the scene file") const;
   bool hasPreset(const std::string& name) const;
   std::vector<std::string> presetNames() const;
 

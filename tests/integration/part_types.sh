@@ -81,4 +81,8 @@ bad weight_and_count "parts:
 bad no_count "parts:
   - {mesh: $SRC/scenes/models/channel.ply}
   - {mesh: $SRC/scenes/models/plate.ply, count: 2}" "missing required key 'count'"
+bad unknown_material "parts:
+  - {mesh: $SRC/scenes/models/channel.ply, material: brushd_steel}
+count: 5" "parts[0].material: unknown material 'brushd_steel' (presets: "
+grep -q "mix.yaml\|unknown_material.yaml:6:" "$T/stderr" || fail "no file:line for the material: $(cat "$T/stderr")"
 echo "part types: ok"

@@ -57,6 +57,7 @@ static void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4&
       // Fan triangulation of polygons (CAD exports have convex faces); lines/points are skipped.
       for (unsigned k = 2; k < face.mNumIndices; ++k) mesh.triangles.push_back({face.mIndices[0], face.mIndices[k - 1], face.mIndices[k]});
     }
+    if (am->HasVertexColors(0)) model.vertexColors = true;
     model.parts.push_back(std::move(part));
   }
   for (unsigned c = 0; c < node->mNumChildren; ++c) collect(scene, node->mChildren[c], xf, model);

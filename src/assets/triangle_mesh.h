@@ -29,6 +29,7 @@ struct Model {
   std::string source;              // file the model came from (or "primitive:box" ...)
   std::vector<Part> parts;
   std::vector<Material> materials;  // materials the file itself carries (glTF PBR, OBJ mtl)
+  bool vertexColors = false;        // the file has per-vertex colours (not rendered by binsynth)
 
   Aabb3d bounds() const;
   size_t triangleCount() const;

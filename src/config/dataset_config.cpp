@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 
 #include <fmt/format.h>
 
@@ -32,27 +33,102 @@ static std::pair<double, double> range(const YamlNode& n, double lo, double hi) 
   return {v[0], v[1]};
 }
 
-// A declared symmetry must map the model onto itself (within 1 % of its diameter: tessellated
+// A declared symmetry must map the model onto itself (within 1 % of its box diagonal: tessellated
 // curved surfaces are not exact), or every symmetry-aware metric would be computed wrongly.
-static void checkSymmetryFits(const YamlNode& node, const Model& model, const SymmetrySpec& spec) {
+// Returns "" or what is wrong, and sets `key` to the symmetry list it concerns.
+static std::string symmetryFitProblem(const Model& model, const SymmetrySpec& spec, std::string& key) {
   const Aabb3d box = model.bounds();
-  for (const std::string& p : symmetryProblems(spec, box.lo, box.hi)) node.fail(p);
+  key = "discrete";
+  for (const std::string& p : symmetryProblems(spec, box.lo, box.hi)) return p;
   const double tol = 0.01 * box.size().norm();
   const std::vector<double> misfit = symmetryMisfit(model, spec);
   for (size_t i = 0; i < misfit.size(); ++i)
     if (misfit[i] > tol) {
       const bool discrete = i < spec.discrete.size();
-      node[discrete ? "discrete" : "continuous"].fail(fmt::format(
-          "{} symmetry {} does not map the model onto itself: transformed vertices lie up to {:.3f} mm off its surface (limit {:.3f} mm)",
-          discrete ? "discrete" : "continuous", discrete ? i + 1 : i - spec.discrete.size() + 1, misfit[i], tol));
+      key = discrete ? "discrete" : "continuous";
+      return fmt::format("{} symmetry {} does not map the model onto itself: transformed vertices lie up to {:.3f} mm off its surface (limit {:.3f} mm)",
+                         key, discrete ? i + 1 : i - spec.discrete.size() + 1, misfit[i], tol);
     }
+  return "";
 }
 
-// `part: {...}` (one type, the older form) or `parts: [{...}, ...]`; obj_ids unique (default:
-// position in the list + 1); `count` at the top level for the types without one of their own.
+static void checkSymmetryFits(const YamlNode& node, const Model& model, const SymmetrySpec& spec) {
+  std::string key;
+  const std::string p = symmetryFitProblem(model, spec, key);
+  if (!p.empty()) (node.has(key) ? node[key] : node).fail(p);
+}
+
+// parts_from: {bop_models: DIR, obj_ids: [...], sample: k, material, vertex_colors, + physics keys}:
+// every chosen model of a BOP models folder (models_info.json and obj_XXXXXX.ply, mm) becomes a
+// part type with weight 1, its models_info symmetries and the shared settings.
+static void parsePartsFrom(const YamlNode& n, DatasetConfig& c) {
+  n.allowOnly({"bop_models", "obj_ids", "sample", "material", "vertex_colors", "collision", "friction", "restitution", "density"}, " for parts_from");
+  const YamlNode dirNode = n["bop_models"];
+  const fs::path dir = (fs::path(n.file()).parent_path() / dirNode.asString()).lexically_normal();
+  const fs::path infoFile = dir / "models_info.json";
+  if (!fs::is_regular_file(infoFile)) dirNode.fail("'" + dir.string() + "' holds no models_info.json (give a BOP models folder)");
+  std::ifstream in(infoFile);
+  nlohmann::json info;
+  try {
+    info = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    dirNode.fail(infoFile.string() + ": not valid JSON: " + e.what());
+  }
+  std::vector<int> ids;
+  if (auto v = n.optional("obj_ids")) {
+    v->expectSequence();
+    for (size_t i = 0; i < v->size(); ++i) {
+      const int id = static_cast<int>(v->at(i).asIntIn(1, 999999));
+      if (!info.contains(std::to_string(id))) v->at(i).fail(fmt::format("obj_id {} is not in {}", id, infoFile.string()));
+      ids.push_back(id);
+    }
+  } else {
+    for (auto it = info.begin(); it != info.end(); ++it) ids.push_back(std::atoi(it.key().c_str()));
+    std::sort(ids.begin(), ids.end());
+  }
+  if (ids.empty()) n.fail("no models to use");
+  const std::string colors = n.getString("vertex_colors", "reject");
+  if (colors != "reject" && colors != "ignore") n["vertex_colors"].fail("vertex_colors must be reject or ignore (render with the material preset)");
+  for (const int id : ids) {
+    const std::string key = std::to_string(id);
+    YAML::Node spec;  // the same keys as a part: entry, so that one parser checks them
+    spec["mesh"] = (dir / fmt::format("obj_{:06d}.ply", id)).string();
+    spec["units"] = "mm";
+    spec["obj_id"] = id;
+    for (const char* k : {"material", "collision", "friction", "restitution", "density"})
+      if (n.has(k)) spec[k] = n[k].raw();
+    PartType t;
+    try {
+      t.part = parsePartConfig(YamlNode(spec, std::make_shared<const std::string>(n.file()), n.path()));
+    } catch (const InputError& e) {
+      dirNode.fail(fmt::format("obj_id {}: {}", id, e.what()));
+    }
+    if (t.part.model->vertexColors && colors == "reject")
+      dirNode.fail(fmt::format("obj_{:06d}.ply has vertex colours, which binsynth does not render; set vertex_colors: ignore to render it with "
+                               "the material preset", id));
+    t.name = fmt::format("obj_{:06d}", id);
+    try {
+      t.symmetry = symmetriesFromJson(info[key], infoFile.string() + " obj_id " + key);
+    } catch (const InputError& e) {
+      dirNode.fail(e.what());
+    }
+    std::string which;
+    if (const std::string p = symmetryFitProblem(*t.part.model, t.symmetry, which); !p.empty())
+      dirNode.fail(fmt::format("{} obj_id {}: symmetries_{}: {}", infoFile.string(), id, which, p));
+    c.parts.push_back(std::move(t));
+  }
+  if (auto v = n.optional("sample")) c.sampleTypes = static_cast<int>(v->asIntIn(1, static_cast<int64_t>(ids.size())));
+}
+
 static void parsePartTypes(const YamlNode& root, DatasetConfig& c) {
-  if (root.has("part") && root.has("parts")) root["parts"].fail("give either part (one type) or parts (a list), not both");
-  if (!root.has("part") && !root.has("parts")) root.fail("missing key 'parts' (a list of part types) or 'part' (one)");
+  const int forms = root.has("part") + root.has("parts") + root.has("parts_from");
+  if (forms > 1) root.fail("give one of part (one type), parts (a list) or parts_from (a BOP models folder)");
+  if (forms == 0) root.fail("missing key 'parts' (a list of part types), 'part' (one) or 'parts_from' (a BOP models folder)");
+  if (root.has("parts_from")) {
+    parsePartsFrom(root["parts_from"], c);
+    c.count = parseCountRange(root["count"]);
+    return;
+  }
   std::vector<YamlNode> nodes;
   if (root.has("part")) {
     const YamlNode p = root["part"];
@@ -117,7 +193,7 @@ static void checkMaterialNames(const YamlNode& root, const std::vector<fs::path>
 
 DatasetConfig parseDatasetConfig(const std::string& file, const std::vector<fs::path>& materialDirs) {
   const YamlNode root = YamlNode::loadFile(file);
-  root.allowOnly({"seed", "scenes", "views", "name", "first_scene", "part", "parts", "count", "bin", "bin_appearance", "floor_material", "floor", "distractors", "drop", "simulation",
+  root.allowOnly({"seed", "scenes", "views", "name", "first_scene", "part", "parts", "parts_from", "count", "bin", "bin_appearance", "floor_material", "floor", "distractors", "drop", "simulation",
                   "decomposition", "camera", "lights", "materials", "render", "output"});
   DatasetConfig c;
   c.seed = static_cast<uint64_t>(root.getIntIn("seed", 1, 0, INT64_MAX));

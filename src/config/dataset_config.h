@@ -45,6 +45,7 @@ struct DatasetConfig {
   nlohmann::json configJson;          // the file as written (YamlNode::toJson), for the job's record
   std::vector<PartType> parts;        // `part:` (one type) or `parts:` (a list)
   std::pair<int, int> count{30, 30};  // parts per scene shared by the types without a count of their own
+  int sampleTypes = 0;                // > 0: each scene uses this many of the types, drawn per scene
   bool anySharedCount() const {
     for (const PartType& t : parts)
       if (!t.count) return true;

@@ -17,12 +17,23 @@ constexpr double kPi = 3.14159265358979323846;
 std::vector<int> drawPartCounts(Rng& rng, const DatasetConfig& c) {
   std::vector<int> n(c.parts.size(), 0);
   const int shared = c.anySharedCount() ? static_cast<int>(rng.uniformInt(c.count.first, c.count.second)) : 0;
+  // sample: k of the types take part in this scene (a partial Fisher-Yates shuffle).
+  std::vector<bool> used(c.parts.size(), true);
+  if (c.sampleTypes > 0 && c.sampleTypes < static_cast<int>(c.parts.size())) {
+    std::vector<size_t> order(c.parts.size());
+    for (size_t t = 0; t < order.size(); ++t) order[t] = t;
+    for (int i = 0; i < c.sampleTypes; ++i) std::swap(order[i], order[i + rng.uniformInt(0, static_cast<int64_t>(order.size()) - 1 - i)]);
+    used.assign(c.parts.size(), false);
+    for (int i = 0; i < c.sampleTypes; ++i) used[order[i]] = true;
+  }
   std::vector<size_t> sharing;
   double total = 0;
   for (size_t t = 0; t < c.parts.size(); ++t) {
+    if (!used[t]) continue;
     if (c.parts[t].count) n[t] = static_cast<int>(rng.uniformInt(c.parts[t].count->first, c.parts[t].count->second));
     else sharing.push_back(t), total += c.parts[t].weight;
   }
+  if (sharing.empty()) return n;
   if (sharing.size() == 1) {
     n[sharing[0]] = shared;
     return n;

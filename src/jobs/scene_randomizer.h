@@ -11,7 +11,8 @@
 namespace binsynth {
 
 // How many parts of each type go into the scene: the scene's `count` is drawn first (when some
-// type shares it), then each type's own range, then every shared part picks its type by weight.
+// type shares it), then (parts_from's sample: k) the k types of this scene, then each type's own
+// range, then every shared part picks its type by weight.
 // With one type this is the single draw uniformInt(count).
 std::vector<int> drawPartCounts(Rng& rng, const DatasetConfig& c);
 

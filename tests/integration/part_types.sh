@@ -69,7 +69,7 @@ count: 5" "obj_id 3 is already used by part type 1"
 bad both_forms "part: {mesh: $SRC/scenes/models/plate.ply}
 parts:
   - {mesh: $SRC/scenes/models/channel.ply}
-count: 5" "give either part (one type) or parts (a list)"
+count: 5" "give one of part (one type), parts (a list) or parts_from"
 bad list_under_part "part:
   - {mesh: $SRC/scenes/models/channel.ply}
 count: 5" "a list of part types goes under 'parts:'"

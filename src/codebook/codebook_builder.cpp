@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "codebook/npy_writer.h"
@@ -19,22 +20,36 @@ CodebookStats buildCodebook(const std::shared_ptr<const Model>& model, const Cod
   const auto t0 = std::chrono::steady_clock::now();
   CodebookStats stats;
   stats.fullGridSize = spec.grid.rotations.size();
-  const std::vector<Mat3d> group = symmetryGroup(spec.symmetry);
+  // A continuous axis: one rotation per direction of the axis (halved by a flip); discrete
+  // symmetries only: the Dirichlet cell of the identity in the group.
   std::vector<size_t> keep;
-  if (group.size() > 1) {
-    keep = reduceBySymmetry(spec.grid.rotations, group, 0.5 * spec.grid.predictedCoveringDeg);
+  std::vector<Mat3d> group = {Mat3d::Identity()};
+  std::optional<Mat3d> flip;
+  const bool continuous = !spec.symmetry.continuous.empty();
+  const double slack = 0.5 * spec.grid.predictedCoveringDeg;
+  if (continuous) {
+    const Vec3d axis = spec.symmetry.continuous[0].axis.normalized();
+    for (const Mat4d& m : spec.symmetry.discrete)
+      if ((m.topLeftCorner<3, 3>() * axis + axis).norm() < 1e-6) flip = m.topLeftCorner<3, 3>();
+    keep = reduceByContinuousSymmetry(spec.grid.rotations, axis, flip.has_value(), 2 * slack);
   } else {
-    keep.resize(spec.grid.rotations.size());
-    for (size_t i = 0; i < keep.size(); ++i) keep[i] = i;
+    group = symmetryGroup(spec.symmetry);
+    if (group.size() > 1) keep = reduceBySymmetry(spec.grid.rotations, group, slack);
+    else
+      for (size_t i = 0; i < spec.grid.rotations.size(); ++i) keep.push_back(i);
   }
   std::vector<Mat3d> rotations;
   for (size_t i : keep) rotations.push_back(spec.grid.rotations[i]);
   const size_t N = rotations.size();
   stats.entries = N;
-  spdlog::info("codebook: {} grid with {} rotations, {} kept after symmetry reduction (group of {})", spec.grid.type, stats.fullGridSize, N,
-               group.size());
-  std::vector<Mat3d> groupWithoutIdentity(group.begin() + 1, group.end());
-  stats.coveringDeg = measureCoveringRadiusDeg(rotations, spec.coveringProbes, spec.seed, groupWithoutIdentity);
+  spdlog::info("codebook: {} grid with {} rotations, {} kept after symmetry reduction ({})", spec.grid.type, stats.fullGridSize, N,
+               continuous ? std::string(flip ? "continuous axis with a flip" : "continuous axis") : fmt::format("group of {}", group.size()));
+  if (continuous) {
+    stats.coveringDeg = measureContinuousCoveringDeg(rotations, spec.symmetry.continuous[0].axis, flip ? &*flip : nullptr, spec.coveringProbes, spec.seed);
+  } else {
+    std::vector<Mat3d> groupWithoutIdentity(group.begin() + 1, group.end());
+    stats.coveringDeg = measureCoveringRadiusDeg(rotations, spec.coveringProbes, spec.seed, groupWithoutIdentity);
+  }
 
   ensureDirectory(outDir);
   fs::remove(outDir / "codebook.json");  // the completion marker goes last

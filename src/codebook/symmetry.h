@@ -16,4 +16,19 @@ std::vector<Mat3d> symmetryGroup(const SymmetrySpec& spec);
 // Indices of the grid rotations kept: angle(R) <= min_S angle(R S) + slackDeg.
 std::vector<size_t> reduceBySymmetry(const std::vector<Mat3d>& rotations, const std::vector<Mat3d>& group, double slackDeg);
 
+// A continuous symmetry about `axis` (model frame): R and R Rot_axis(t) render alike for any t,
+// so a class of rotations is fixed by d = R axis (and, with `flip`, a discrete symmetry taking
+// the axis to its opposite, by d up to sign). Keeps R when its twist about the axis, relative to
+// the shortest-arc rotation taking the axis to d, is within slackDeg, and (with flip) d.z >=
+// -sin(slack): about one rotation per direction of the grid instead of a share of it.
+std::vector<size_t> reduceByContinuousSymmetry(const std::vector<Mat3d>& rotations, const Vec3d& axis, bool flip, double slackDeg);
+
+// The angle (degrees) from `a` to the nearest rotation of b's class: min over t of
+// angle(a^T b Rot_axis(t)), in closed form, and over b S for the flipping symmetry S if given.
+double continuousClassDistanceDeg(const Mat3d& a, const Mat3d& b, const Vec3d& axis, const Mat3d* flip);
+
+// Covering radius modulo the continuous symmetry: over `probes` random rotations (seeded), the
+// largest class distance to the nearest of `rotations`.
+double measureContinuousCoveringDeg(const std::vector<Mat3d>& rotations, const Vec3d& axis, const Mat3d* flip, int probes, uint64_t seed);
+
 }  // namespace binsynth

@@ -270,3 +270,33 @@ TEST(Codebook, NpyFilesLoadBackAndMatchTheRenders) {
 }
 
 }  // namespace binsynth
+
+namespace binsynth {
+
+// A continuous axis shrinks the grid to about one rotation per direction of the axis (the
+// in-plane samples collapse), halved again by a flip, and every rotation is still within the
+// full grid's covering radius of a kept one, modulo the symmetry (exact class distance).
+TEST(Codebook, ContinuousSymmetryKeepsAboutOneRotationPerAxisDirection) {
+  const RotationGrid g = icosphereGrid(4);
+  const double full = measureCoveringRadiusDeg(g.rotations, 2000, 3);
+  const Vec3d z = Vec3d::UnitZ();
+  const Mat3d flipX = Eigen::AngleAxisd(M_PI, Vec3d::UnitX()).toRotationMatrix();
+  for (const bool flip : {false, true}) {
+    const auto keep = reduceByContinuousSymmetry(g.rotations, z, flip, g.predictedCoveringDeg);
+    std::vector<Mat3d> kept;
+    for (size_t i : keep) kept.push_back(g.rotations[i]);
+    const double ratio = double(kept.size()) / g.rotations.size();
+    const double perView = 1.0 / g.inPlane;  // one in-plane sample of each view
+    EXPECT_LT(ratio, (flip ? 1.5 : 3.0) * perView) << "flip " << flip << ": kept " << kept.size() << " of " << g.rotations.size();
+    EXPECT_GT(ratio, (flip ? 0.3 : 0.6) * perView) << "flip " << flip;
+    const double covering = measureContinuousCoveringDeg(kept, z, flip ? &flipX : nullptr, 600, 5);
+    EXPECT_LE(covering, full) << "flip " << flip;
+  }
+  // The class distance is exact: a rotation about the axis costs nothing, a tilt of the axis does.
+  const Mat3d r = Eigen::AngleAxisd(0.4, Vec3d(1, 2, 3).normalized()).toRotationMatrix();
+  EXPECT_NEAR(continuousClassDistanceDeg(r, r * Eigen::AngleAxisd(1.3, z).toRotationMatrix(), z, nullptr), 0.0, 1e-5);
+  EXPECT_NEAR(continuousClassDistanceDeg(r, r * Eigen::AngleAxisd(0.1, Vec3d::UnitX()).toRotationMatrix(), z, nullptr), 0.1 * 180 / M_PI, 1e-4);
+  EXPECT_NEAR(continuousClassDistanceDeg(r, r * flipX, z, &flipX), 0.0, 1e-5);
+}
+
+}  // namespace binsynth

@@ -131,8 +131,13 @@ CodebookStats buildCodebook(const std::shared_ptr<const Model>& model, const Cod
                {"endpoint_quirk", spec.grid.endpointQuirk}, {"predicted_covering_radius_deg", spec.grid.predictedCoveringDeg},
                {"order", "view-major, in-plane inner; R = Rz(-gamma) R_view"}};
   j["measured_covering_radius_deg"] = stats.coveringDeg;
-  j["covering_radius_method"] = fmt::format("{} Haar-random probes + local ascent from the 16 worst, distance modulo the symmetries",
-                                            spec.coveringProbes);
+  j["covering_radius_method"] =
+      continuous ? fmt::format("{} Haar-random probes, exact distance modulo the continuous axis{}", spec.coveringProbes, flip ? " and its flip" : "")
+                 : fmt::format("{} Haar-random probes + local ascent from the 16 worst, distance modulo the symmetries", spec.coveringProbes);
+  if (continuous) {
+    const Vec3d a = spec.symmetry.continuous[0].axis.normalized();
+    j["symmetry_continuous_axis"] = {a.x(), a.y(), a.z()};
+  }
   json syms = json::array();
   for (const Mat3d& g : group) {
     json m = json::array();

@@ -45,4 +45,32 @@ expect_error 2 "unknown grid type 'hexagonal'" -- "$BINSYNTH" codebook "$T/bad.y
 printf 'model: {mesh: %s}\nsymmetry: {discrete: [[2, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]]}\n' "$SRC/scenes/models/plate.ply" > "$T/bad2.yaml"
 expect_error 2 "not a rigid transform" -- "$BINSYNTH" codebook "$T/bad2.yaml" --out "$T/z"
 [ ! -e "$T/y" ] && [ ! -e "$T/z" ] || fail "output written for a rejected config"
+# --models: one codebook per obj_id of a BOP models folder, each reduced by its own symmetries
+# (the ring's continuous axis with its flip keeps a few per cent of the grid, the plate's
+# half turn about half).
+M="$T/models"
+mkdir -p "$M"
+cp "$SRC/scenes/models/plate.ply" "$M/obj_000002.ply"
+cp "$SRC/scenes/models/ring.ply" "$M/obj_000005.ply"
+cat > "$M/models_info.json" <<'JSON'
+{"2": {"diameter": 41.2, "symmetries_discrete": [[1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1]]},
+ "5": {"diameter": 30.4, "symmetries_discrete": [[1, 0, 0, 0, 0, -1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1]],
+       "symmetries_continuous": [{"axis": [0, 0, 1], "offset": [0, 0, 0]}]}}
+JSON
+"$BINSYNTH" codebook --models "$M" --out "$T/per_obj" --spacing 15 2>/dev/null
+"$PY" - "$T/per_obj" <<'PYEOF'
+import json, sys
+import numpy as np
+root = sys.argv[1]
+plate = json.load(open(root + "/obj_000002/codebook.json"))
+ring = json.load(open(root + "/obj_000005/codebook.json"))
+full = plate["full_grid_count"]
+assert 0.45 < plate["count"] / full < 0.6, plate["count"]
+assert ring["count"] / full < 0.08, ring["count"]
+assert ring["symmetry_continuous_axis"] == [0, 0, 1]
+assert ring["measured_covering_radius_deg"] <= plate["grid"]["predicted_covering_radius_deg"], ring["measured_covering_radius_deg"]
+assert np.load(root + "/obj_000005/rotations.npy").shape == (ring["count"], 3, 3)
+print("per-object codebooks: plate %d, ring %d of %d" % (plate["count"], ring["count"], full))
+PYEOF
+expect_error 2 "models_info.json: missing" -- "$BINSYNTH" codebook --models "$T" --out "$T/none"
 echo "codebook cli: ok"

@@ -191,6 +191,160 @@ static void checkMaterialNames(const YamlNode& root, const std::vector<fs::path>
   if (auto d = root.optional("distractors"); d && d->has("materials")) checkList((*d)["materials"]);
 }
 
+static void parseBinAppearance(const YamlNode& n, BinAppearance& look) {
+  n.allowOnly({"materials", "hue_jitter_deg", "value_jitter"}, " for bin_appearance");
+  if (auto m = n.optional("materials")) {
+    m->expectSequence();
+    if (m->size() == 0) m->fail("materials needs at least one preset name");
+    for (size_t i = 0; i < m->size(); ++i) look.materials.push_back(m->at(i).asString());
+  }
+  if (auto v = n.optional("hue_jitter_deg")) {
+    look.hueJitterDeg = v->asDouble();
+    if (!(look.hueJitterDeg >= 0 && look.hueJitterDeg <= 180)) v->fail("hue_jitter_deg must be in [0, 180]");
+  }
+  if (auto v = n.optional("value_jitter")) {
+    look.valueJitter = v->asDouble();
+    if (!(look.valueJitter >= 0 && look.valueJitter < 1)) v->fail("value_jitter must be in [0, 1)");
+  }
+}
+
+static DistractorConfig parseDistractors(const YamlNode& n) {
+  n.allowOnly({"count", "shapes", "size_mm", "meshes", "materials"}, " for distractors");
+  DistractorConfig dc;
+  if (auto v = n.optional("count")) {
+    const auto r = v->isScalar() ? std::pair<double, double>{v->asDouble(), v->asDouble()} : range(*v, 0, 1000);
+    if (r.first < 0 || r.second > 1000) v->fail("count must be in [0, 1000]");
+    dc.count = {static_cast<int>(r.first), static_cast<int>(r.second)};
+    if (dc.count.first != r.first || dc.count.second != r.second) v->fail("count must be whole numbers");
+  }
+  if (auto v = n.optional("shapes")) {
+    v->expectSequence();
+    dc.shapes.clear();
+    for (size_t i = 0; i < v->size(); ++i) {
+      const std::string shape = v->at(i).asString();
+      if (shape != "box" && shape != "cylinder" && shape != "sphere") v->at(i).fail("unknown shape '" + shape + "' (box, cylinder, sphere)");
+      dc.shapes.push_back(shape);
+    }
+  }
+  if (auto v = n.optional("size_mm")) dc.sizeMm = range(*v, 1, 1000);
+  if (auto v = n.optional("meshes")) {
+    v->expectSequence();
+    for (size_t i = 0; i < v->size(); ++i) {
+      const YamlNode m = v->at(i);
+      m.allowOnly({"mesh", "units", "repair"}, " for a distractor mesh");
+      dc.meshes.push_back(loadMeshNode(m, "mesh"));
+    }
+  }
+  if (auto v = n.optional("materials")) {
+    v->expectSequence();
+    if (v->size() == 0) v->fail("materials needs at least one preset name");
+    dc.materials.clear();
+    for (size_t i = 0; i < v->size(); ++i) dc.materials.push_back(v->at(i).asString());
+  }
+  if (dc.any() && dc.shapes.empty() && dc.meshes.empty()) n.fail("distractors need shapes or meshes to draw from");
+  return dc;
+}
+
+static void parseFloor(const YamlNode& n, const YamlNode& root, FloorConfig& floor) {
+  n.allowOnly({"material", "textures", "tile_mm"}, " for floor");
+  if (n.has("material")) {
+    if (root.has("floor_material")) n["material"].fail("give the floor material once: floor.material or floor_material");
+    floor.material = n["material"].asString();
+  }
+  if (auto t = n.optional("textures")) {
+    const std::string v = t->asString();
+    if (v == "none") floor.textures = FloorConfig::Textures::None;
+    else if (v == "procedural") floor.textures = FloorConfig::Textures::Procedural;
+    else {
+      const fs::path dir = fs::path(v).is_absolute() ? fs::path(v) : fs::path(root.file()).parent_path() / v;
+      if (!fs::is_directory(dir)) t->fail("textures must be none, procedural or a folder of images; '" + dir.string() + "' is not a folder");
+      for (const auto& e : fs::directory_iterator(dir)) {
+        std::string ext = e.path().extension().string();
+        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+        if (e.is_regular_file() && (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".exr" || ext == ".hdr" || ext == ".tif" || ext == ".tiff"))
+          floor.textureFiles.push_back(fs::absolute(e.path()).lexically_normal().string());
+      }
+      if (floor.textureFiles.empty()) t->fail("folder '" + dir.string() + "' holds no images (png, jpg, exr, hdr, tif)");
+      // Every texture is checked now, not when a scene draws it halfway through the job.
+      for (const std::string& f : floor.textureFiles)
+        if (const std::string why = imageHeaderProblem(f); !why.empty()) t->fail(f + ": " + why + " (fix or remove it from the folder)");
+      std::sort(floor.textureFiles.begin(), floor.textureFiles.end());  // the draw must not depend on directory order
+      floor.textures = FloorConfig::Textures::Folder;
+    }
+  }
+  if (auto v = n.optional("tile_mm")) std::tie(floor.tileMm.first, floor.tileMm.second) = range(*v, 1, 1e5);
+}
+
+static CameraSampling parseCameraSampling(const YamlNode& n) {
+  CameraSampling cam;
+  n.allowOnly({"preset", "resolution", "intrinsics", "cap_angle_deg", "height_mm", "look_jitter_mm", "roll_max_deg"}, " for camera");
+  if (auto p = n.optional("preset")) {
+    if (!intrinsicsPreset(p->asString(), cam.intrinsics))
+      p->fail("unknown camera preset '" + p->asString() + "' (azure_kinect_720p, azure_kinect_720p_half, realsense_d435_640x480, linemod_640x480)");
+    if (n.has("intrinsics")) n.fail("give either preset or resolution + intrinsics");
+  } else if (n.has("intrinsics") || n.has("resolution")) {
+    cam.intrinsics = parseIntrinsics(n);
+  }
+  if (auto v = n.optional("cap_angle_deg")) {
+    cam.capAngleDeg = v->asDouble();
+    if (!(cam.capAngleDeg >= 0 && cam.capAngleDeg < 80)) v->fail("cap_angle_deg must be in [0, 80)");
+  }
+  if (auto v = n.optional("height_mm")) std::tie(cam.heightMin, cam.heightMax) = range(*v, 1, 1e5);
+  if (auto v = n.optional("look_jitter_mm")) cam.lookJitter = v->asDouble();
+  if (auto v = n.optional("roll_max_deg")) cam.rollMaxDeg = v->asDouble();
+  return cam;
+}
+
+static LightSampling parseLightSampling(const YamlNode& n) {
+  LightSampling lights;
+  n.allowOnly({"count", "intensity", "temperature_k", "height_mm", "spread_mm", "size_mm", "environment"}, " for lights");
+  if (auto v = n.optional("count")) {
+    lights.count = parseCountRange(*v);
+    if (lights.count.second > 16) v->fail("at most 16 lights");
+  }
+  if (auto v = n.optional("intensity")) std::tie(lights.intensityMin, lights.intensityMax) = range(*v, 0, 1e6);
+  if (auto v = n.optional("temperature_k")) std::tie(lights.temperatureMin, lights.temperatureMax) = range(*v, 1000, 40000);
+  if (auto v = n.optional("height_mm")) std::tie(lights.heightMin, lights.heightMax) = range(*v, 1, 1e5);
+  if (auto v = n.optional("spread_mm")) lights.spread = v->asDouble();
+  if (auto v = n.optional("size_mm")) lights.size = v->asDouble();
+  if (auto v = n.optional("environment")) std::tie(lights.envMin, lights.envMax) = range(*v, 0, 1e6);
+  return lights;
+}
+
+static OutputConfig parseOutput(const YamlNode& n, const CameraSampling& camera, const BinSpec& bin) {
+  OutputConfig out;
+  n.allowOnly({"rgb_format", "jpeg_quality", "depth_scale", "visible_masks", "bop19_delta_mm"}, " for output");
+  out.rgbFormat = n.getString("rgb_format", out.rgbFormat);
+  if (out.rgbFormat != "jpg" && out.rgbFormat != "png") n["rgb_format"].fail("rgb_format must be jpg (BOP PBR splits) or png");
+  out.jpegQuality = static_cast<int>(n.getIntIn("jpeg_quality", out.jpegQuality, 1, 100));
+  out.depthScale = n.getDouble("depth_scale", out.depthScale);
+  if (!(out.depthScale > 0)) n["depth_scale"].fail("must be > 0");
+  if (n.has("depth_scale")) {
+    // The 16-bit depth PNG holds z / depth_scale: the bin's surfaces (from its rim to about
+    // twice the camera height, for oblique rays to the floor) must neither saturate at 65535
+    // nor fall into a handful of levels.
+    const double nearMm = std::max(1.0, camera.heightMin - bin.innerSize.z()), farMm = 2 * camera.heightMax;
+    if (farMm / out.depthScale > 65535)
+      n["depth_scale"].fail(fmt::format("{} mm per unit saturates the 16-bit depth at {:.0f} mm; the camera sees surfaces up to about {:.0f} mm",
+                                           out.depthScale, 65535 * out.depthScale, farMm));
+    if (nearMm / out.depthScale < 100)
+      n["depth_scale"].fail(fmt::format("{} mm per unit leaves the nearest surfaces (about {:.0f} mm) fewer than 100 depth levels",
+                                           out.depthScale, nearMm));
+  }
+  if (auto v = n.optional("visible_masks")) {
+    const std::string m = v->asString();
+    if (m == "exact") out.visibility.mode = VisibleMaskMode::Exact;
+    else if (m == "bop19") out.visibility.mode = VisibleMaskMode::Bop19;
+    else v->fail("visible_masks must be exact (first-hit ids, a partition) or bop19 (the BOP toolkit's depth-tolerance rule)");
+  }
+  if (auto v = n.optional("bop19_delta_mm")) {
+    if (out.visibility.mode != VisibleMaskMode::Bop19) v->fail("bop19_delta_mm needs visible_masks: bop19");
+    out.visibility.deltaMm = v->asDouble();
+    if (!(out.visibility.deltaMm >= 0 && out.visibility.deltaMm <= 1000)) v->fail("bop19_delta_mm must be in [0, 1000]");
+  }
+  return out;
+}
+
 DatasetConfig parseDatasetConfig(const std::string& file, const std::vector<fs::path>& materialDirs) {
   const YamlNode root = YamlNode::loadFile(file);
   root.allowOnly({"seed", "scenes", "views", "name", "first_scene", "part", "parts", "parts_from", "count", "bin", "bin_appearance", "floor_material", "floor", "distractors", "drop", "simulation",
@@ -209,123 +363,18 @@ DatasetConfig parseDatasetConfig(const std::string& file, const std::vector<fs::
   c.firstScene = static_cast<int>(root.getIntIn("first_scene", 0, 0, 999000000));
   c.configJson = root.toJson();
   parsePartTypes(root, c);
-  c.bin = parseBinSpec(root["bin"], &c.binMaterial);
-  c.floorMaterial = root.getString("floor_material", c.floorMaterial);
-  if (auto b = root.optional("bin_appearance")) {
-    b->allowOnly({"materials", "hue_jitter_deg", "value_jitter"}, " for bin_appearance");
-    if (auto m = b->optional("materials")) {
-      m->expectSequence();
-      if (m->size() == 0) m->fail("materials needs at least one preset name");
-      for (size_t i = 0; i < m->size(); ++i) c.binMaterials.push_back(m->at(i).asString());
-    }
-    if (auto v = b->optional("hue_jitter_deg")) {
-      c.binHueJitterDeg = v->asDouble();
-      if (!(c.binHueJitterDeg >= 0 && c.binHueJitterDeg <= 180)) v->fail("hue_jitter_deg must be in [0, 180]");
-    }
-    if (auto v = b->optional("value_jitter")) {
-      c.binValueJitter = v->asDouble();
-      if (!(c.binValueJitter >= 0 && c.binValueJitter < 1)) v->fail("value_jitter must be in [0, 1)");
-    }
-  }
-  if (auto d = root.optional("distractors")) {
-    d->allowOnly({"count", "shapes", "size_mm", "meshes", "materials"}, " for distractors");
-    DistractorConfig& dc = c.distractors;
-    if (auto v = d->optional("count")) {
-      const auto r = v->isScalar() ? std::pair<double, double>{v->asDouble(), v->asDouble()} : range(*v, 0, 1000);
-      if (r.first < 0 || r.second > 1000) v->fail("count must be in [0, 1000]");
-      dc.count = {static_cast<int>(r.first), static_cast<int>(r.second)};
-      if (dc.count.first != r.first || dc.count.second != r.second) v->fail("count must be whole numbers");
-    }
-    if (auto v = d->optional("shapes")) {
-      v->expectSequence();
-      dc.shapes.clear();
-      for (size_t i = 0; i < v->size(); ++i) {
-        const std::string shape = v->at(i).asString();
-        if (shape != "box" && shape != "cylinder" && shape != "sphere") v->at(i).fail("unknown shape '" + shape + "' (box, cylinder, sphere)");
-        dc.shapes.push_back(shape);
-      }
-    }
-    if (auto v = d->optional("size_mm")) dc.sizeMm = range(*v, 1, 1000);
-    if (auto v = d->optional("meshes")) {
-      v->expectSequence();
-      for (size_t i = 0; i < v->size(); ++i) {
-        const YamlNode m = v->at(i);
-        m.allowOnly({"mesh", "units", "repair"}, " for a distractor mesh");
-        dc.meshes.push_back(loadMeshNode(m, "mesh"));
-      }
-    }
-    if (auto v = d->optional("materials")) {
-      v->expectSequence();
-      if (v->size() == 0) v->fail("materials needs at least one preset name");
-      dc.materials.clear();
-      for (size_t i = 0; i < v->size(); ++i) dc.materials.push_back(v->at(i).asString());
-    }
-    if (dc.any() && dc.shapes.empty() && dc.meshes.empty()) d->fail("distractors need shapes or meshes to draw from");
-  }
-  if (auto f = root.optional("floor")) {
-    f->allowOnly({"material", "textures", "tile_mm"}, " for floor");
-    if (f->has("material")) {
-      if (root.has("floor_material")) (*f)["material"].fail("give the floor material once: floor.material or floor_material");
-      c.floorMaterial = (*f)["material"].asString();
-    }
-    if (auto t = f->optional("textures")) {
-      const std::string v = t->asString();
-      if (v == "none") c.floorTextures = DatasetConfig::FloorTextures::None;
-      else if (v == "procedural") c.floorTextures = DatasetConfig::FloorTextures::Procedural;
-      else {
-        const fs::path dir = fs::path(v).is_absolute() ? fs::path(v) : fs::path(root.file()).parent_path() / v;
-        if (!fs::is_directory(dir)) t->fail("textures must be none, procedural or a folder of images; '" + dir.string() + "' is not a folder");
-        for (const auto& e : fs::directory_iterator(dir)) {
-          std::string ext = e.path().extension().string();
-          std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-          if (e.is_regular_file() && (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".exr" || ext == ".hdr" || ext == ".tif" || ext == ".tiff"))
-            c.floorTextureFiles.push_back(fs::absolute(e.path()).lexically_normal().string());
-        }
-        if (c.floorTextureFiles.empty()) t->fail("folder '" + dir.string() + "' holds no images (png, jpg, exr, hdr, tif)");
-        // Every texture is checked now, not when a scene draws it halfway through the job.
-        for (const std::string& f : c.floorTextureFiles)
-          if (const std::string why = imageHeaderProblem(f); !why.empty()) t->fail(f + ": " + why + " (fix or remove it from the folder)");
-        std::sort(c.floorTextureFiles.begin(), c.floorTextureFiles.end());  // the draw must not depend on directory order
-        c.floorTextures = DatasetConfig::FloorTextures::Folder;
-      }
-    }
-    if (auto v = f->optional("tile_mm")) std::tie(c.floorTileMm.first, c.floorTileMm.second) = range(*v, 1, 1e5);
-  }
+  c.bin = parseBinSpec(root["bin"], &c.binLook.material);
+  c.floor.material = root.getString("floor_material", c.floor.material);
+  if (auto b = root.optional("bin_appearance")) parseBinAppearance(*b, c.binLook);
+  if (auto d = root.optional("distractors")) c.distractors = parseDistractors(*d);
+  if (auto f = root.optional("floor")) parseFloor(*f, root, c.floor);
   auto drop = root.optional("drop");
   auto sim = root.optional("simulation");
   parseDropSettings(drop ? &*drop : nullptr, sim ? &*sim : nullptr, c.drop);
   auto dec = root.optional("decomposition");
   c.decomposition = parseDecomposition(dec ? &*dec : nullptr);
-  if (auto cam = root.optional("camera")) {
-    cam->allowOnly({"preset", "resolution", "intrinsics", "cap_angle_deg", "height_mm", "look_jitter_mm", "roll_max_deg"}, " for camera");
-    if (auto p = cam->optional("preset")) {
-      if (!intrinsicsPreset(p->asString(), c.intrinsics))
-        p->fail("unknown camera preset '" + p->asString() + "' (azure_kinect_720p, azure_kinect_720p_half, realsense_d435_640x480, linemod_640x480)");
-      if (cam->has("intrinsics")) cam->fail("give either preset or resolution + intrinsics");
-    } else if (cam->has("intrinsics") || cam->has("resolution")) {
-      c.intrinsics = parseIntrinsics(*cam);
-    }
-    if (auto v = cam->optional("cap_angle_deg")) {
-      c.capAngleDeg = v->asDouble();
-      if (!(c.capAngleDeg >= 0 && c.capAngleDeg < 80)) v->fail("cap_angle_deg must be in [0, 80)");
-    }
-    if (auto v = cam->optional("height_mm")) std::tie(c.heightMin, c.heightMax) = range(*v, 1, 1e5);
-    if (auto v = cam->optional("look_jitter_mm")) c.lookJitter = v->asDouble();
-    if (auto v = cam->optional("roll_max_deg")) c.rollMaxDeg = v->asDouble();
-  }
-  if (auto l = root.optional("lights")) {
-    l->allowOnly({"count", "intensity", "temperature_k", "height_mm", "spread_mm", "size_mm", "environment"}, " for lights");
-    if (auto v = l->optional("count")) {
-      c.lightCount = parseCountRange(*v);
-      if (c.lightCount.second > 16) v->fail("at most 16 lights");
-    }
-    if (auto v = l->optional("intensity")) std::tie(c.lightIntensityMin, c.lightIntensityMax) = range(*v, 0, 1e6);
-    if (auto v = l->optional("temperature_k")) std::tie(c.temperatureMin, c.temperatureMax) = range(*v, 1000, 40000);
-    if (auto v = l->optional("height_mm")) std::tie(c.lightHeightMin, c.lightHeightMax) = range(*v, 1, 1e5);
-    if (auto v = l->optional("spread_mm")) c.lightSpread = v->asDouble();
-    if (auto v = l->optional("size_mm")) c.lightSize = v->asDouble();
-    if (auto v = l->optional("environment")) std::tie(c.envMin, c.envMax) = range(*v, 0, 1e6);
-  }
+  if (auto cam = root.optional("camera")) c.camera = parseCameraSampling(*cam);
+  if (auto l = root.optional("lights")) c.lights = parseLightSampling(*l);
   if (auto m = root.optional("materials")) {
     m->allowOnly({"albedo_jitter", "roughness_jitter"}, " for materials");
     c.albedoJitter = m->getDouble("albedo_jitter", c.albedoJitter);
@@ -334,37 +383,7 @@ DatasetConfig parseDatasetConfig(const std::string& file, const std::vector<fs::
   c.render.spp = 64;
   c.render.maxBounces = 4;
   if (auto r = root.optional("render")) c.render = parseRenderSettings(*r, c.render);
-  if (auto o = root.optional("output")) {
-    o->allowOnly({"rgb_format", "jpeg_quality", "depth_scale", "visible_masks", "bop19_delta_mm"}, " for output");
-    c.rgbFormat = o->getString("rgb_format", c.rgbFormat);
-    if (c.rgbFormat != "jpg" && c.rgbFormat != "png") (*o)["rgb_format"].fail("rgb_format must be jpg (BOP PBR splits) or png");
-    c.jpegQuality = static_cast<int>(o->getIntIn("jpeg_quality", c.jpegQuality, 1, 100));
-    c.depthScale = o->getDouble("depth_scale", c.depthScale);
-    if (!(c.depthScale > 0)) (*o)["depth_scale"].fail("must be > 0");
-    if (o->has("depth_scale")) {
-      // The 16-bit depth PNG holds z / depth_scale: the bin's surfaces (from its rim to about
-      // twice the camera height, for oblique rays to the floor) must neither saturate at 65535
-      // nor fall into a handful of levels.
-      const double nearMm = std::max(1.0, c.heightMin - c.bin.innerSize.z()), farMm = 2 * c.heightMax;
-      if (farMm / c.depthScale > 65535)
-        (*o)["depth_scale"].fail(fmt::format("{} mm per unit saturates the 16-bit depth at {:.0f} mm; the camera sees surfaces up to about {:.0f} mm",
-                                             c.depthScale, 65535 * c.depthScale, farMm));
-      if (nearMm / c.depthScale < 100)
-        (*o)["depth_scale"].fail(fmt::format("{} mm per unit leaves the nearest surfaces (about {:.0f} mm) fewer than 100 depth levels",
-                                             c.depthScale, nearMm));
-    }
-    if (auto v = o->optional("visible_masks")) {
-      const std::string m = v->asString();
-      if (m == "exact") c.visibility.mode = VisibleMaskMode::Exact;
-      else if (m == "bop19") c.visibility.mode = VisibleMaskMode::Bop19;
-      else v->fail("visible_masks must be exact (first-hit ids, a partition) or bop19 (the BOP toolkit's depth-tolerance rule)");
-    }
-    if (auto v = o->optional("bop19_delta_mm")) {
-      if (c.visibility.mode != VisibleMaskMode::Bop19) v->fail("bop19_delta_mm needs visible_masks: bop19");
-      c.visibility.deltaMm = v->asDouble();
-      if (!(c.visibility.deltaMm >= 0 && c.visibility.deltaMm <= 1000)) v->fail("bop19_delta_mm must be in [0, 1000]");
-    }
-  }
+  if (auto o = root.optional("output")) c.output = parseOutput(*o, c.camera, c.bin);
   checkMaterialNames(root, materialDirs);
   return c;
 }

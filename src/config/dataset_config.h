@@ -37,13 +37,53 @@ struct PartType {
   std::optional<std::pair<int, int>> count;
 };
 
+// camera: where each view's camera is drawn (a cap above the bin centre).
+struct CameraSampling {
+  PinholeIntrinsics intrinsics{640, 480, 615.0, 615.0, 319.5, 239.5};
+  double capAngleDeg = 20, heightMin = 270, heightMax = 330, lookJitter = 15, rollMaxDeg = 180;
+};
+
+// lights: rect lights above the bin and a constant environment, drawn per scene.
+struct LightSampling {
+  std::pair<int, int> count{1, 4};
+  double intensityMin = 3, intensityMax = 12, temperatureMin = 3500, temperatureMax = 6500;
+  double heightMin = 500, heightMax = 1200, spread = 400, size = 200;
+  double envMin = 0.1, envMax = 0.4;
+};
+
+// bin.material and bin_appearance: one draw per scene, a preset from `materials` (empty = the
+// bin's material), its hue rotated by up to +-hueJitterDeg and its brightness scaled by
+// 1 +- valueJitter.
+struct BinAppearance {
+  std::string material = "blue_bin";
+  std::vector<std::string> materials;
+  double hueJitterDeg = 0, valueJitter = 0;
+};
+
+// floor: its material, and a texture per scene: none, procedural, or an image drawn from a
+// folder (textureFiles, sorted); one texture tile spans tileMm.
+struct FloorConfig {
+  std::string material = "matte_floor";
+  enum class Textures { None, Procedural, Folder } textures = Textures::None;
+  std::vector<std::string> textureFiles;
+  std::pair<double, double> tileMm{200, 600};
+};
+
+// output: image formats and the visible-mask rule.
+struct OutputConfig {
+  std::string rgbFormat = "jpg";
+  int jpegQuality = 95;
+  double depthScale = 0.1;
+  VisibilityRule visibility;  // mask_visib rule: exact (default) or bop19
+};
+
 struct DatasetConfig {
   uint64_t seed = 1;
   int scenes = 1, views = 5;
   std::string name = "binsynth";
   int firstScene = 0;                 // scene folder ids start here (several jobs, one dataset)
   nlohmann::json configJson;          // the file as written (YamlNode::toJson), for the job's record
-  std::vector<PartType> parts;        // `part:` (one type) or `parts:` (a list)
+  std::vector<PartType> parts;        // `part:` (one type), `parts:` (a list) or `parts_from:`
   std::pair<int, int> count{30, 30};  // parts per scene shared by the types without a count of their own
   int sampleTypes = 0;                // > 0: each scene uses this many of the types, drawn per scene
   bool anySharedCount() const {
@@ -52,34 +92,17 @@ struct DatasetConfig {
     return false;
   }
   BinSpec bin;
-  std::string binMaterial = "blue_bin", floorMaterial = "matte_floor";
-  // Bin appearance, one draw per scene: a preset from the list (empty = binMaterial), then its
-  // hue rotated by up to +-binHueJitterDeg and its brightness scaled by 1 +- binValueJitter.
-  std::vector<std::string> binMaterials;
-  double binHueJitterDeg = 0, binValueJitter = 0;
-  // Floor texture per scene: none (the plain floor material), procedural, or an image drawn
-  // from a folder (floorTextureFiles, sorted); one texture tile spans floorTileMm.
-  enum class FloorTextures { None, Procedural, Folder } floorTextures = FloorTextures::None;
-  std::vector<std::string> floorTextureFiles;
-  std::pair<double, double> floorTileMm{200, 600};
+  BinAppearance binLook;
+  FloorConfig floor;
   DropSpec drop;
   DecompositionParams decomposition;
   DistractorConfig distractors;
-  // Camera.
-  PinholeIntrinsics intrinsics{640, 480, 615.0, 615.0, 319.5, 239.5};
-  double capAngleDeg = 20, heightMin = 270, heightMax = 330, lookJitter = 15, rollMaxDeg = 180;
-  // Lights.
-  std::pair<int, int> lightCount{1, 4};
-  double lightIntensityMin = 3, lightIntensityMax = 12, temperatureMin = 3500, temperatureMax = 6500;
-  double lightHeightMin = 500, lightHeightMax = 1200, lightSpread = 400, lightSize = 200;
-  double envMin = 0.1, envMax = 0.4;
-  // Material jitter around the part preset.
+  CameraSampling camera;
+  LightSampling lights;
+  // Material jitter around each part type's preset.
   double albedoJitter = 0.05, roughnessJitter = 0.1;
   PathTracerSettings render;
-  std::string rgbFormat = "jpg";
-  int jpegQuality = 95;
-  double depthScale = 0.1;
-  VisibilityRule visibility;  // mask_visib rule: exact (default) or bop19
+  OutputConfig output;
 };
 
 // Material preset names are looked up in `materialDirs` now, so that an unknown one is reported

@@ -64,8 +64,8 @@ JobAssets prepareAssets(const DatasetConfig& cfg, const GenerateOptions& opts, d
   const YamlNode here = YamlNode::loadString("{}", "dataset config");
   JobAssets a;
   for (const PartType& t : cfg.parts) a.typeMats.push_back(library.preset(t.part.material, here));
-  a.floorMat = library.preset(cfg.floorMaterial, here);
-  for (const std::string& name : cfg.binMaterials.empty() ? std::vector<std::string>{cfg.binMaterial} : cfg.binMaterials)
+  a.floorMat = library.preset(cfg.floor.material, here);
+  for (const std::string& name : cfg.binLook.materials.empty() ? std::vector<std::string>{cfg.binLook.material} : cfg.binLook.materials)
     a.binPresets.push_back(library.preset(name, here));
   if (cfg.distractors.any())
     for (const std::string& name : cfg.distractors.materials) a.distractorPresets.push_back(library.preset(name, here));
@@ -98,16 +98,16 @@ uint64_t modelHash(const Model& m, uint64_t h = 0xcbf29ce484222325ull) {
 // and first_scene it ran with, the content hashes of its meshes, and a hash over all of it).
 DatasetJobContent datasetContent(const DatasetConfig& cfg) {
   DatasetJobContent c;
-  const PinholeIntrinsics& K = cfg.intrinsics;
-  c.cameraJson = json{{"cx", K.cx}, {"cy", K.cy}, {"depth_scale", cfg.depthScale}, {"fx", K.fx}, {"fy", K.fy}, {"height", K.height}, {"width", K.width}}
+  const PinholeIntrinsics& K = cfg.camera.intrinsics;
+  c.cameraJson = json{{"cx", K.cx}, {"cy", K.cy}, {"depth_scale", cfg.output.depthScale}, {"fx", K.fx}, {"fy", K.fy}, {"height", K.height}, {"width", K.width}}
                      .dump(2) + "\n";
   for (const PartType& t : cfg.parts) {
     json entry = modelInfo(*t.part.model);
     addSymmetryFields(t.symmetry, entry);
     c.models.push_back({t.part.objId, bopPlyText(*t.part.model), entry});
   }
-  c.datasetFields = {{"name", cfg.name}, {"split", "train_pbr"}, {"visible_mask_mode", visibleMaskModeName(cfg.visibility.mode)},
-                     {"visible_mask_rule", visibleMaskRuleText(cfg.visibility)}, {"depth_scale", cfg.depthScale}};
+  c.datasetFields = {{"name", cfg.name}, {"split", "train_pbr"}, {"visible_mask_mode", visibleMaskModeName(cfg.output.visibility.mode)},
+                     {"visible_mask_rule", visibleMaskRuleText(cfg.output.visibility)}, {"depth_scale", cfg.output.depthScale}};
   json meshes = json::object();
   auto addMesh = [&](const std::shared_ptr<const Model>& m) {
     if (m) meshes[m->source] = fmt::format("{:016x}", modelHash(*m));
@@ -130,7 +130,7 @@ DatasetJobContent datasetContent(const DatasetConfig& cfg) {
 uint64_t sceneBytesLowerBound(const DatasetConfig& cfg) {
   int fewest = cfg.anySharedCount() ? cfg.count.first : 0;
   for (const PartType& t : cfg.parts) fewest += t.count ? t.count->first : 0;
-  const double perView = 0.25 * cfg.intrinsics.width * cfg.intrinsics.height + 1500.0 * fewest;
+  const double perView = 0.25 * cfg.camera.intrinsics.width * cfg.camera.intrinsics.height + 1500.0 * fewest;
   return static_cast<uint64_t>(perView * cfg.views);
 }
 
@@ -210,12 +210,12 @@ json scenePhysicsRecord(const Pile& pile, const DatasetConfig& cfg) {
 // The pile, bin and floor appearance, distractors, jittered part materials and lights.
 Scene dressScene(int k, const DatasetConfig& cfg, const JobAssets& a, const Pile& pile) {
   Rng binRng(deriveSeed(cfg.seed, k, "bin-appearance"));
-  const Material binMat = drawBinMaterial(binRng, a.binPresets, cfg.binHueJitterDeg, cfg.binValueJitter);
+  const Material binMat = drawBinMaterial(binRng, a.binPresets, cfg.binLook.hueJitterDeg, cfg.binLook.valueJitter);
   Rng floorRng(deriveSeed(cfg.seed, k, "floor"));
   const Material floor = drawFloorMaterial(floorRng, a.floorMat, cfg, floorPlaneSize(cfg.bin));
   std::vector<PileModel> types;
   for (size_t t = 0; t < cfg.parts.size(); ++t) types.push_back({cfg.parts[t].part.model, cfg.parts[t].part.objId, a.typeMats[t]});
-  Scene scene = buildPileScene(types, pile.parts, cfg.bin, binMat, floor, PinholeCamera{cfg.intrinsics, Rigid3d::Identity()});
+  Scene scene = buildPileScene(types, pile.parts, cfg.bin, binMat, floor, PinholeCamera{cfg.camera.intrinsics, Rigid3d::Identity()});
   const int nTypes = static_cast<int>(cfg.parts.size());
   for (size_t i = 0; i < pile.drop.worldFromModel.size(); ++i) {
     const int j = pile.drop.kind[i] - nTypes;
@@ -240,10 +240,10 @@ Scene dressScene(int k, const DatasetConfig& cfg, const JobAssets& a, const Pile
 
 BopWriteOptions writeOptions(const DatasetConfig& cfg) {
   BopWriteOptions wo;
-  wo.rgbFormat = cfg.rgbFormat;
-  wo.jpegQuality = cfg.jpegQuality;
-  wo.depthScale = cfg.depthScale;
-  wo.visibility = cfg.visibility;
+  wo.rgbFormat = cfg.output.rgbFormat;
+  wo.jpegQuality = cfg.output.jpegQuality;
+  wo.depthScale = cfg.output.depthScale;
+  wo.visibility = cfg.output.visibility;
   wo.datasetName = cfg.name;
   for (const PartType& t : cfg.parts) wo.categories.push_back({t.part.objId, t.name});
   return wo;
@@ -266,7 +266,7 @@ void makeScene(int k, const DatasetConfig& cfg, const JobAssets& a, const fs::pa
   BopSceneWriter writer(sceneDir, k, writeOptions(cfg));
   writer.addSceneFile("scene_physics.json", scenePhysicsRecord(pile, cfg));
   GroundTruthOptions gto;
-  gto.amodalDepth = cfg.visibility.mode == VisibleMaskMode::Bop19;
+  gto.amodalDepth = cfg.output.visibility.mode == VisibleMaskMode::Bop19;
   Rng camRng(deriveSeed(cfg.seed, k, "camera"));
   for (int v = 0; v < cfg.views; ++v) {
     scene.camera.worldFromCam = sampleCamera(camRng, cfg);

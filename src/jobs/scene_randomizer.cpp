@@ -54,13 +54,13 @@ std::vector<int> drawPartCounts(Rng& rng, const DatasetConfig& c) {
 }
 
 Rigid3d sampleCamera(Rng& rng, const DatasetConfig& c) {
-  const double cosMax = std::cos(c.capAngleDeg * kPi / 180);
+  const double cosMax = std::cos(c.camera.capAngleDeg * kPi / 180);
   const double cosT = 1 - rng.uniform() * (1 - cosMax), sinT = std::sqrt(std::max(0.0, 1 - cosT * cosT));
-  const double phi = rng.uniform(0, 2 * kPi), h = rng.uniform(c.heightMin, c.heightMax);
+  const double phi = rng.uniform(0, 2 * kPi), h = rng.uniform(c.camera.heightMin, c.camera.heightMax);
   const Vec3d eye(h * sinT / cosT * std::cos(phi), h * sinT / cosT * std::sin(phi), h);
-  const double jr = c.lookJitter * std::sqrt(rng.uniform()), ja = rng.uniform(0, 2 * kPi);
+  const double jr = c.camera.lookJitter * std::sqrt(rng.uniform()), ja = rng.uniform(0, 2 * kPi);
   const Vec3d target(jr * std::cos(ja), jr * std::sin(ja), 0);
-  const double roll = rng.uniform(-c.rollMaxDeg, c.rollMaxDeg) * kPi / 180;
+  const double roll = rng.uniform(-c.camera.rollMaxDeg, c.camera.rollMaxDeg) * kPi / 180;
   const Vec3d up(std::cos(roll), std::sin(roll), 0);
   const Vec3d dir = (target - eye).normalized();
   const Vec3d upPerp = (up - dir * dir.dot(up)).norm() > 1e-6 ? up : Vec3d(0, 1, 0);
@@ -69,25 +69,25 @@ Rigid3d sampleCamera(Rng& rng, const DatasetConfig& c) {
 
 std::vector<Light> sampleLights(Rng& rng, const DatasetConfig& c) {
   std::vector<Light> lights;
-  const int n = static_cast<int>(rng.uniformInt(c.lightCount.first, c.lightCount.second));
+  const int n = static_cast<int>(rng.uniformInt(c.lights.count.first, c.lights.count.second));
   for (int i = 0; i < n; ++i) {
     Light l;
     l.type = LightType::Rect;
-    l.position = Vec3d(rng.uniform(-c.lightSpread, c.lightSpread), rng.uniform(-c.lightSpread, c.lightSpread),
-                       rng.uniform(c.lightHeightMin, c.lightHeightMax));
+    l.position = Vec3d(rng.uniform(-c.lights.spread, c.lights.spread), rng.uniform(-c.lights.spread, c.lights.spread),
+                       rng.uniform(c.lights.heightMin, c.lights.heightMax));
     l.direction = (Vec3d::Zero() - l.position).normalized();
-    l.size = Vec2d(c.lightSize, c.lightSize);
+    l.size = Vec2d(c.lights.size, c.lights.size);
     Vec3d up(0, 1, 0);
     if (std::abs(up.dot(l.direction)) > 0.999) up = Vec3d(1, 0, 0);
     l.uAxis = up.cross(l.direction).normalized();
     l.vAxis = l.direction.cross(l.uAxis);
-    l.intensity = rng.uniform(c.lightIntensityMin, c.lightIntensityMax);
-    l.color = blackbodyRgb(rng.uniform(c.temperatureMin, c.temperatureMax));
+    l.intensity = rng.uniform(c.lights.intensityMin, c.lights.intensityMax);
+    l.color = blackbodyRgb(rng.uniform(c.lights.temperatureMin, c.lights.temperatureMax));
     lights.push_back(l);
   }
   Light env;
   env.type = LightType::Environment;
-  env.intensity = rng.uniform(c.envMin, c.envMax);
+  env.intensity = rng.uniform(c.lights.envMin, c.lights.envMax);
   lights.push_back(env);
   return lights;
 }
@@ -113,12 +113,12 @@ Material drawBinMaterial(Rng& rng, const std::vector<Material>& presets, double 
 
 Material drawFloorMaterial(Rng& rng, const Material& base, const DatasetConfig& c, const Vec2d& planeSize) {
   Material m = base;
-  if (c.floorTextures == DatasetConfig::FloorTextures::None) return m;
-  const double tile = rng.uniform(c.floorTileMm.first, c.floorTileMm.second);
+  if (c.floor.textures == FloorConfig::Textures::None) return m;
+  const double tile = rng.uniform(c.floor.tileMm.first, c.floor.tileMm.second);
   m.uvScale = Vec2f(static_cast<float>(planeSize.x() / tile), static_cast<float>(planeSize.y() / tile));
   m.baseColor = Vec3f::Ones();  // the texture is the colour
-  if (c.floorTextures == DatasetConfig::FloorTextures::Folder) {
-    m.baseColorTexture = c.floorTextureFiles.at(static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(c.floorTextureFiles.size()) - 1)));
+  if (c.floor.textures == FloorConfig::Textures::Folder) {
+    m.baseColorTexture = c.floor.textureFiles.at(static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(c.floor.textureFiles.size()) - 1)));
   } else {
     m.baseColorImage = std::make_shared<const ImageF>(randomProceduralTexture(rng));
   }

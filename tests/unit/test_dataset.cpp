@@ -183,15 +183,15 @@ TEST(SceneRandomizer, BinMaterialDrawsStayWithinTheirJitter) {
 
 TEST(SceneRandomizer, FloorTexturesRepeatPerTile) {
   DatasetConfig c;
-  c.floorTextures = DatasetConfig::FloorTextures::Procedural;
-  c.floorTileMm = {250, 250};
+  c.floor.textures = FloorConfig::Textures::Procedural;
+  c.floor.tileMm = {250, 250};
   Material base;
   Rng rng(5);
   const Material m = drawFloorMaterial(rng, base, c, Vec2d(5000, 2500));
   ASSERT_TRUE(m.baseColorImage);
   EXPECT_FLOAT_EQ(m.uvScale.x(), 20.0f);
   EXPECT_FLOAT_EQ(m.uvScale.y(), 10.0f);
-  c.floorTextures = DatasetConfig::FloorTextures::None;
+  c.floor.textures = FloorConfig::Textures::None;
   const Material plain = drawFloorMaterial(rng, base, c, Vec2d(5000, 2500));
   EXPECT_FALSE(plain.baseColorImage);
   EXPECT_TRUE(plain.baseColorTexture.empty());

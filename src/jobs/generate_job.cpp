@@ -142,9 +142,16 @@ void checkFreeSpace(const DatasetConfig& cfg, const fs::path& outDir) {
                                          outDir.string(), *free / 1e6, need / 1e6));
 }
 
-// The settled bodies of a scene: drop kinds 0..T-1 are the part types, kind T + j is distractor j.
+// What a drop kind is: part type `index`, or distractor `index` of the scene.
+struct BodyKind {
+  enum class Role { Part, Distractor } role;
+  int index;
+};
+
+// The settled bodies of a scene, each with its kind (drop.kind indexes `kinds`).
 struct Pile {
   DropResult drop;
+  std::vector<BodyKind> kinds;
   std::vector<Distractor> distractors;
   std::vector<PlacedPart> parts;
   std::vector<int> asked, placed;  // per part type
@@ -161,13 +168,21 @@ Pile settlePile(int k, const DatasetConfig& cfg, const JobAssets& a) {
   Rng distractorRng(deriveSeed(cfg.seed, k, "distractors"));
   p.distractors = drawDistractors(distractorRng, cfg.distractors, a.distractorPresets);
   std::vector<DropKind> kinds;
-  for (size_t t = 0; t < cfg.parts.size(); ++t) kinds.push_back({a.typePhys[t], p.asked[t]}), p.partsAsked += p.asked[t];
+  for (size_t t = 0; t < cfg.parts.size(); ++t) {
+    kinds.push_back({a.typePhys[t], p.asked[t]});
+    p.kinds.push_back({BodyKind::Role::Part, static_cast<int>(t)});
+    p.partsAsked += p.asked[t];
+  }
   spec.count = p.partsAsked;
-  for (const Distractor& d : p.distractors) kinds.push_back({d.physics, 1});
+  for (size_t j = 0; j < p.distractors.size(); ++j) {
+    kinds.push_back({p.distractors[j].physics, 1});
+    p.kinds.push_back({BodyKind::Role::Distractor, static_cast<int>(j)});
+  }
   p.drop = dropMixed(kinds, cfg.bin, spec);
-  const int types = static_cast<int>(cfg.parts.size());
-  for (size_t i = 0; i < p.drop.worldFromModel.size(); ++i)
-    if (p.drop.kind[i] < types) p.parts.push_back({p.drop.kind[i], p.drop.worldFromModel[i]}), ++p.placed[p.drop.kind[i]];
+  for (size_t i = 0; i < p.drop.worldFromModel.size(); ++i) {
+    const BodyKind& b = p.kinds[p.drop.kind[i]];
+    if (b.role == BodyKind::Role::Part) p.parts.push_back({b.index, p.drop.worldFromModel[i]}), ++p.placed[b.index];
+  }
   if (!p.drop.removed.empty())
     spdlog::warn("scene {}: {} of {} bodies removed after settling: {}", k, p.drop.removed.size(), p.drop.asked, removalSummary(p.drop.removed));
   return p;
@@ -216,10 +231,10 @@ Scene dressScene(int k, const DatasetConfig& cfg, const JobAssets& a, const Pile
   std::vector<PileModel> types;
   for (size_t t = 0; t < cfg.parts.size(); ++t) types.push_back({cfg.parts[t].part.model, cfg.parts[t].part.objId, a.typeMats[t]});
   Scene scene = buildPileScene(types, pile.parts, cfg.bin, binMat, floor, PinholeCamera{cfg.camera.intrinsics, Rigid3d::Identity()});
-  const int nTypes = static_cast<int>(cfg.parts.size());
   for (size_t i = 0; i < pile.drop.worldFromModel.size(); ++i) {
-    const int j = pile.drop.kind[i] - nTypes;
-    if (j < 0) continue;
+    const BodyKind& b = pile.kinds[pile.drop.kind[i]];
+    if (b.role != BodyKind::Role::Distractor) continue;
+    const int j = b.index;
     const Distractor& d = pile.distractors[j];
     scene.models.push_back(d.model);
     const int mat = scene.addMaterial(d.material);

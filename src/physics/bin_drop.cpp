@@ -231,90 +231,272 @@ void checkDropFits(const std::vector<DropKind>& kinds, const BinSpec& bin) {
                                  bin.innerSize.x(), bin.innerSize.y(), bin.innerSize.z(), capacity, unitsHint));
 }
 
-DropResult dropMixed(const std::vector<DropKind>& kinds, const BinSpec& bin, const DropSpec& spec) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  const SimulationParams& sim = spec.sim;
-  checkDropFits(kinds, bin);
-  std::vector<PartBody> bodiesOf;
-  double maxRadius = 0;
-  int total = 0;
-  for (const DropKind& k : kinds) {
-    if (!k.physics.surface) throw std::logic_error("dropMixed: a kind without its render surface");
-    bodiesOf.push_back(principalFrame(k.physics.geometry, k.physics.density));
-    maxRadius = std::max(maxRadius, bodiesOf.back().radius);
-    total += k.count;
+namespace {
+
+// One drop in progress: a Bullet world with the static bin, one shared compound shape per kind,
+// and the bodies spawned so far. Its steps (spawn a wave, settle, freeze, collect) are what
+// dropMixed runs in order.
+class PileSimulation {
+ public:
+  PileSimulation(const std::vector<DropKind>& kinds, const BinSpec& bin, const DropSpec& spec, DropResult& result)
+      : kinds_(kinds), bin_(bin), spec_(spec), sim_(spec.sim), result_(result) {
+    for (const DropKind& k : kinds) {
+      if (!k.physics.surface) throw std::logic_error("dropMixed: a kind without its render surface");
+      bodiesOf_.push_back(principalFrame(k.physics.geometry, k.physics.density));
+      maxRadius_ = std::max(maxRadius_, bodiesOf_.back().radius);
+    }
+    cell_ = 2 * maxRadius_ + 1.0;  // spawn spacing: bounding spheres never overlap
+    std::tie(nx_, ny_) = spawnGrid(cell_, bin);
+    w_.world.setGravity(btVector3(0, 0, btScalar(-kGravity)));
+    w_.world.getSolverInfo().m_numIterations = sim_.solverIterations;
+    margin_ = sim_.margin * kUnitPerMm;
+    maxSpeed_ = sim_.maxSpeed * kUnitPerMm;
+    stillLin_ = sim_.settleSpeed * kUnitPerMm;
+    addBin();
+    for (size_t k = 0; k < kinds.size(); ++k) addKindShape(k);
   }
-  const double cell = 2 * maxRadius + 1.0;  // spawn spacing: bounding spheres never overlap
-  const std::pair<int, int> grid = spawnGrid(cell, bin);
-  const int nx = grid.first, ny = grid.second;
 
-  World w;
-  w.world.setGravity(btVector3(0, 0, btScalar(-kGravity)));
-  w.world.getSolverInfo().m_numIterations = sim.solverIterations;
-  const double margin = sim.margin * kUnitPerMm;
+  int cellsPerLayer() const { return nx_ * ny_; }
 
+  // Spawns one body per entry of `kinds` (their kind indices, in spawn order) on the grid above
+  // the pile: cells in random order, as many layers as needed.
+  void spawnWave(const int* kinds, int n, Rng& rng) {
+    std::vector<int> cells(nx_ * ny_);
+    for (int i = 0; i < nx_ * ny_; ++i) cells[i] = i;
+    for (int i = nx_ * ny_ - 1; i > 0; --i) std::swap(cells[i], cells[rng.uniformInt(0, i)]);
+    const double z0 = pileTop() + spec_.dropGap + maxRadius_;
+    const double slackX = (bin_.innerSize.x() - nx_ * cell_) / nx_, slackY = (bin_.innerSize.y() - ny_ * cell_) / ny_;
+    for (int k = 0; k < n; ++k) {
+      const int layer = k / (nx_ * ny_), c = cells[k % (nx_ * ny_)];
+      const int ix = c % nx_, iy = c / nx_;
+      const Vec3d pos(-bin_.innerSize.x() / 2 + (ix + 0.5) * (cell_ + slackX) + rng.uniform(-0.5, 0.5) * slackX,
+                      -bin_.innerSize.y() / 2 + (iy + 0.5) * (cell_ + slackY) + rng.uniform(-0.5, 0.5) * slackY, z0 + layer * cell_);
+      const Eigen::Quaterniond q = randomRotation(rng);
+      addBody(kinds[k], pos, q);
+    }
+    ++result_.waves;
+  }
+
+  // Steps until a still window, or the time limit; true if settled. Settled = over a whole
+  // window of settleHold seconds no part moved farther than settleSpeed * window nor turned more
+  // than settleAngularSpeed * window (displacement over a window, not per-step velocities,
+  // ignores one-step contact spikes that move nothing).
+  bool settle(double limit) {
+    double t = 0;
+    windowT_ = 0;
+    snapshot();
+    const double dt = sim_.timeStep;
+    while (t < limit && result_.simulatedSeconds < sim_.maxTime) {
+      w_.world.stepSimulation(btScalar(dt), 1, btScalar(dt));
+      ++result_.steps;
+      t += dt;
+      windowT_ += dt;
+      result_.simulatedSeconds += dt;
+      for (btRigidBody* b : parts_) {
+        const btVector3 v = b->getLinearVelocity();
+        if (v.length() > maxSpeed_) b->setLinearVelocity(v * btScalar(maxSpeed_ / v.length()));
+      }
+      if (windowT_ >= sim_.settleHold - 1e-9) {
+        bool still = true;
+        for (size_t i = 0; i < parts_.size() && still; ++i) still = stillSince(i, windowT_);
+        if (still) return true;
+        snapshot();
+        windowT_ = 0;
+      }
+    }
+    return false;
+  }
+
+  // Before a new wave, parts of the earlier waves that are buried, or (FreezeMode::Settled) at
+  // rest, become static: a buried part cannot move in a real pile either, and a settled one is
+  // held by friction against a 4 mm drop. This takes them out of the solver and its islands, so
+  // each wave costs what a wave costs, not what the whole pile costs. Parts in a deep contact
+  // (the solver has not pushed them apart yet) stay dynamic: freezing would freeze the overlap.
+  void freeze() {
+    if (sim_.freeze == FreezeMode::None) return;
+    const double top = pileTop();
+    std::set<const btCollisionObject*> deepContact;
+    for (int m = 0; m < w_.dispatcher.getNumManifolds(); ++m) {
+      const btPersistentManifold* man = w_.dispatcher.getManifoldByIndexInternal(m);
+      for (int c = 0; c < man->getNumContacts(); ++c)
+        if (man->getContactPoint(c).getDistance() < -0.5 * margin_) {
+          deepContact.insert(man->getBody0());
+          deepContact.insert(man->getBody1());
+        }
+    }
+    for (size_t i = 0; i < parts_.size(); ++i) {
+      btRigidBody* b = parts_[i];
+      if (frozen_[i]) continue;
+      btVector3 lo, hi;
+      b->getAabb(lo, hi);
+      const bool buried = double(hi.z()) / kUnitPerMm <= top - 2 * bodiesOf_[partKind_[i]].radius;
+      const bool still = result_.settled || (windowT_ > 0 && stillSince(i, windowT_));
+      if (!(buried || (sim_.freeze == FreezeMode::Settled && still))) continue;
+      if (deepContact.count(b)) continue;
+      w_.world.removeRigidBody(b);
+      b->setMassProps(0, btVector3(0, 0, 0));
+      b->setLinearVelocity(btVector3(0, 0, 0));
+      b->setAngularVelocity(btVector3(0, 0, 0));
+      b->setCollisionFlags(b->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+      w_.world.addRigidBody(b);
+      frozen_[i] = true;
+    }
+    spdlog::debug("drop: wave {}: {} of {} bodies static, {} kept dynamic by a deep contact", result_.waves,
+                  std::count(frozen_.begin(), frozen_.end(), true), parts_.size(), deepContact.size());
+  }
+
+  // The poses of the bodies that ended up resting inside the bin; the others are listed as
+  // removed with the reason.
+  void collect() {
+    for (int i = 0; i < static_cast<int>(parts_.size()); ++i) {
+      const btTransform t = parts_[i]->getWorldTransform();
+      const Vec3d c = Vec3d(t.getOrigin().x(), t.getOrigin().y(), t.getOrigin().z()) / kUnitPerMm;
+      std::string reason;
+      if (!c.allFinite()) reason = "non-finite pose";
+      else if (c.z() < 0) reason = "below the floor";
+      else if (std::abs(c.x()) > bin_.innerSize.x() / 2 || std::abs(c.y()) > bin_.innerSize.y() / 2) reason = "outside the bin";
+      else if (!result_.settled && windowT_ > 0 && !stillSince(i, windowT_))  // judged over the last (partial) window
+        reason = "still moving";
+      if (!reason.empty()) {
+        result_.removed.push_back({i, reason});
+        continue;
+      }
+      result_.worldFromModel.push_back(fromBt(t) * bodyFromModelOf_[partKind_[i]]);
+      result_.spawnIndex.push_back(i);
+      result_.kind.push_back(partKind_[i]);
+    }
+  }
+
+ private:
   // Static bin: boxes keep their margin inside, so the walls are exact; a user mesh becomes a
   // BVH triangle mesh shape.
-  std::unique_ptr<btCollisionShape> binShape;
-  if (bin.mesh) {
-    auto tm = std::make_unique<btTriangleMesh>();
-    for (const auto& partMesh : bin.mesh->parts)
-      for (const auto& t : partMesh.mesh.triangles)
-        tm->addTriangle(toBt(partMesh.mesh.positions[t[0]].cast<double>() * kUnitPerMm), toBt(partMesh.mesh.positions[t[1]].cast<double>() * kUnitPerMm),
-                        toBt(partMesh.mesh.positions[t[2]].cast<double>() * kUnitPerMm));
-    auto shape = std::make_unique<btBvhTriangleMeshShape>(tm.get(), true);
-    shape->setMargin(btScalar(margin));
-    binShape = std::move(shape);
-    w.meshes.push_back(std::move(tm));
-  } else {
-    binShape = std::make_unique<btCompoundShape>();
-  }
-  for (const BoxPiece& b : bin.mesh ? std::vector<BoxPiece>{} : binBoxes(bin)) {
-    auto box = std::make_unique<btBoxShape>(toBt(b.halfExtents * kUnitPerMm));
-    box->setMargin(btScalar(margin));
-    box->initializePolyhedralFeatures();
-    btTransform t;
-    t.setIdentity();
-    t.setOrigin(toBt(b.center * kUnitPerMm));
-    static_cast<btCompoundShape*>(binShape.get())->addChildShape(t, box.get());
-    w.shapes.push_back(std::move(box));
-  }
-  {
+  void addBin() {
+    std::unique_ptr<btCollisionShape> binShape;
+    if (bin_.mesh) {
+      auto tm = std::make_unique<btTriangleMesh>();
+      for (const auto& partMesh : bin_.mesh->parts)
+        for (const auto& t : partMesh.mesh.triangles)
+          tm->addTriangle(toBt(partMesh.mesh.positions[t[0]].cast<double>() * kUnitPerMm), toBt(partMesh.mesh.positions[t[1]].cast<double>() * kUnitPerMm),
+                          toBt(partMesh.mesh.positions[t[2]].cast<double>() * kUnitPerMm));
+      auto shape = std::make_unique<btBvhTriangleMeshShape>(tm.get(), true);
+      shape->setMargin(btScalar(margin_));
+      binShape = std::move(shape);
+      w_.meshes.push_back(std::move(tm));
+    } else {
+      binShape = std::make_unique<btCompoundShape>();
+    }
+    for (const BoxPiece& b : bin_.mesh ? std::vector<BoxPiece>{} : binBoxes(bin_)) {
+      auto box = std::make_unique<btBoxShape>(toBt(b.halfExtents * kUnitPerMm));
+      box->setMargin(btScalar(margin_));
+      box->initializePolyhedralFeatures();
+      btTransform t;
+      t.setIdentity();
+      t.setOrigin(toBt(b.center * kUnitPerMm));
+      static_cast<btCompoundShape*>(binShape.get())->addChildShape(t, box.get());
+      w_.shapes.push_back(std::move(box));
+    }
     btRigidBody::btRigidBodyConstructionInfo ci(0, nullptr, binShape.get());
-    ci.m_friction = btScalar(bin.friction);
-    ci.m_restitution = btScalar(bin.restitution);
+    ci.m_friction = btScalar(bin_.friction);
+    ci.m_restitution = btScalar(bin_.restitution);
     auto body = std::make_unique<btRigidBody>(ci);
-    w.world.addRigidBody(body.get());
-    w.bodies.push_back(std::move(body));
-    w.shapes.push_back(std::move(binShape));
+    w_.world.addRigidBody(body.get());
+    w_.bodies.push_back(std::move(body));
+    w_.shapes.push_back(std::move(binShape));
   }
 
-  // One shared shape per kind: convex pieces in the body (principal) frame, cm.
-  std::vector<btCompoundShape*> shapeOf;
-  std::vector<btVector3> inertiaOf;
-  std::vector<Rigid3d> bodyFromModelOf;
-  for (size_t k = 0; k < kinds.size(); ++k) {
+  // Kind k's shared shape: its convex pieces in the body (principal) frame, cm.
+  void addKindShape(size_t k) {
     auto partShape = std::make_unique<btCompoundShape>();
-    const Rigid3d bodyFromModel = bodiesOf[k].modelFromBody.inverse(Eigen::Isometry);
-    for (const auto& piece : kinds[k].physics.geometry.pieces) {
+    const Rigid3d bodyFromModel = bodiesOf_[k].modelFromBody.inverse(Eigen::Isometry);
+    for (const auto& piece : kinds_[k].physics.geometry.pieces) {
       auto hull = std::make_unique<btConvexHullShape>();
       for (const auto& p : piece.points) hull->addPoint(toBt((bodyFromModel * p) * kUnitPerMm), false);
       hull->recalcLocalAabb();
-      hull->setMargin(btScalar(margin));
+      hull->setMargin(btScalar(margin_));
       // Polyhedral contact clipping: a face resting on a face gets a full contact manifold in one
       // step instead of one GJK point per step, which is what makes flat parts rock and never rest.
       hull->initializePolyhedralFeatures();
       btTransform t;
       t.setIdentity();
       partShape->addChildShape(t, hull.get());
-      w.shapes.push_back(std::move(hull));
+      w_.shapes.push_back(std::move(hull));
     }
-    shapeOf.push_back(partShape.get());
-    w.shapes.push_back(std::move(partShape));
-    inertiaOf.push_back(toBt(bodiesOf[k].inertia));
-    bodyFromModelOf.push_back(bodyFromModel);
+    shapeOf_.push_back(partShape.get());
+    w_.shapes.push_back(std::move(partShape));
+    inertiaOf_.push_back(toBt(bodiesOf_[k].inertia));
+    bodyFromModelOf_.push_back(bodyFromModel);
   }
 
+  void addBody(int kind, const Vec3d& pos, const Eigen::Quaterniond& q) {
+    const PartBody& pb = bodiesOf_[kind];
+    const PartPhysics& part = kinds_[kind].physics;
+    btTransform start(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())), toBt(pos * kUnitPerMm));
+    auto motion = std::make_unique<btDefaultMotionState>(start);
+    btRigidBody::btRigidBodyConstructionInfo ci(btScalar(pb.mass), motion.get(), shapeOf_[kind], inertiaOf_[kind]);
+    ci.m_friction = btScalar(part.friction);
+    ci.m_rollingFriction = btScalar(0.0);
+    ci.m_restitution = btScalar(part.restitution);
+    ci.m_linearDamping = btScalar(sim_.linearDamping);
+    ci.m_angularDamping = btScalar(sim_.angularDamping);
+    ci.m_linearSleepingThreshold = btScalar(stillLin_);
+    ci.m_angularSleepingThreshold = btScalar(sim_.settleAngularSpeed);
+    auto body = std::make_unique<btRigidBody>(ci);
+    // CCD for thin parts: a sphere inside the part sweeps each step's motion.
+    body->setCcdMotionThreshold(btScalar(pb.minHalfExtent * kUnitPerMm));
+    body->setCcdSweptSphereRadius(btScalar(0.8 * pb.minHalfExtent * kUnitPerMm));
+    w_.world.addRigidBody(body.get());
+    parts_.push_back(body.get());
+    partKind_.push_back(kind);
+    frozen_.push_back(false);
+    w_.motions.push_back(std::move(motion));
+    w_.bodies.push_back(std::move(body));
+  }
+
+  double pileTop() const {
+    double top = 0;
+    for (btRigidBody* b : parts_) {
+      btVector3 lo, hi;
+      b->getAabb(lo, hi);
+      top = std::max(top, double(hi.z()) / kUnitPerMm);
+    }
+    return top;
+  }
+  void snapshot() {
+    windowStart_.resize(parts_.size());
+    for (size_t i = 0; i < parts_.size(); ++i) windowStart_[i] = parts_[i]->getWorldTransform();
+  }
+  bool stillSince(size_t i, double window) const {
+    const btTransform& a = windowStart_[i];
+    const btTransform& b = parts_[i]->getWorldTransform();
+    return (b.getOrigin() - a.getOrigin()).length() <= stillLin_ * window &&
+           a.getRotation().angleShortestPath(b.getRotation()) <= sim_.settleAngularSpeed * window;
+  }
+
+  const std::vector<DropKind>& kinds_;
+  const BinSpec& bin_;
+  const DropSpec& spec_;
+  const SimulationParams& sim_;
+  DropResult& result_;
+  std::vector<PartBody> bodiesOf_;
+  double maxRadius_ = 0, cell_ = 0, margin_ = 0, maxSpeed_ = 0, stillLin_ = 0, windowT_ = 0;
+  int nx_ = 0, ny_ = 0;
+  World w_;
+  std::vector<btCompoundShape*> shapeOf_;
+  std::vector<btVector3> inertiaOf_;
+  std::vector<Rigid3d> bodyFromModelOf_;
+  std::vector<btRigidBody*> parts_;
+  std::vector<int> partKind_;
+  std::vector<bool> frozen_;
+  std::vector<btTransform> windowStart_;
+};
+
+}  // namespace
+
+DropResult dropMixed(const std::vector<DropKind>& kinds, const BinSpec& bin, const DropSpec& spec) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  checkDropFits(kinds, bin);
+  DropResult result;
+  PileSimulation pile(kinds, bin, spec, result);
   Rng rng(spec.seed);
   // Spawn order of the kinds: shuffled when there are several (one kind draws nothing here, so
   // dropParts keeps its draws).
@@ -322,173 +504,20 @@ DropResult dropMixed(const std::vector<DropKind>& kinds, const BinSpec& bin, con
   for (size_t k = 0; k < kinds.size(); ++k) kindOrder.insert(kindOrder.end(), kinds[k].count, static_cast<int>(k));
   if (kinds.size() > 1)
     for (int i = static_cast<int>(kindOrder.size()) - 1; i > 0; --i) std::swap(kindOrder[i], kindOrder[rng.uniformInt(0, i)]);
-  DropResult result;
-  std::vector<btRigidBody*> parts;
-  std::vector<int> partKind;
-  const int waveSize = spec.waveSize > 0 ? spec.waveSize : nx * ny;
-  const double dt = sim.timeStep;
-  const double maxSpeed = sim.maxSpeed * kUnitPerMm;
-  const double stillLin = sim.settleSpeed * kUnitPerMm;
-
-  auto pileTop = [&]() {
-    double top = 0;
-    for (btRigidBody* b : parts) {
-      btVector3 lo, hi;
-      b->getAabb(lo, hi);
-      top = std::max(top, double(hi.z()) / kUnitPerMm);
-    }
-    return top;
-  };
-  // Settled = over a whole window of settleHold seconds no part moved farther than
-  // settleSpeed * window nor turned more than settleAngularSpeed * window. Judging displacement
-  // over a window, not per-step velocities, ignores one-step contact spikes that move nothing.
-  std::vector<btTransform> windowStart;
-  auto snapshot = [&]() {
-    windowStart.resize(parts.size());
-    for (size_t i = 0; i < parts.size(); ++i) windowStart[i] = parts[i]->getWorldTransform();
-  };
-  auto stillSince = [&](size_t i, double window) {
-    const btTransform& a = windowStart[i];
-    const btTransform& b = parts[i]->getWorldTransform();
-    return (b.getOrigin() - a.getOrigin()).length() <= stillLin * window &&
-           a.getRotation().angleShortestPath(b.getRotation()) <= sim.settleAngularSpeed * window;
-  };
-  double windowT = 0;
-  // Steps until a still window, or the time limit; true if settled.
-  auto settle = [&](double limit) {
-    double t = 0;
-    windowT = 0;
-    snapshot();
-    while (t < limit && result.simulatedSeconds < sim.maxTime) {
-      w.world.stepSimulation(btScalar(dt), 1, btScalar(dt));
-      ++result.steps;
-      t += dt;
-      windowT += dt;
-      result.simulatedSeconds += dt;
-      for (btRigidBody* b : parts) {
-        const btVector3 v = b->getLinearVelocity();
-        if (v.length() > maxSpeed) b->setLinearVelocity(v * btScalar(maxSpeed / v.length()));
-      }
-      if (windowT >= sim.settleHold - 1e-9) {
-        bool still = true;
-        for (size_t i = 0; i < parts.size() && still; ++i) still = stillSince(i, windowT);
-        if (still) return true;
-        snapshot();
-        windowT = 0;
-      }
-    }
-    return false;
-  };
-
-  // Before a new wave, parts of the earlier waves that are buried, or (FreezeMode::Settled) at
-  // rest, become static: a buried part cannot move in a real pile either, and a settled one is
-  // held by friction against a 4 mm drop. This takes them out of the solver and its islands, so
-  // each wave costs what a wave costs, not what the whole pile costs. Parts in a deep contact
-  // stay dynamic until the solver has pushed them apart.
-  std::vector<bool> frozen;
-  auto freezeParts = [&]() {
-    if (sim.freeze == FreezeMode::None) return;
-    const double top = pileTop();
-    // A part still in a deep contact (the solver has not pushed it out yet) must stay dynamic:
-    // freezing it would freeze the overlap.
-    std::set<const btCollisionObject*> deepContact;
-    for (int m = 0; m < w.dispatcher.getNumManifolds(); ++m) {
-      const btPersistentManifold* man = w.dispatcher.getManifoldByIndexInternal(m);
-      for (int c = 0; c < man->getNumContacts(); ++c)
-        if (man->getContactPoint(c).getDistance() < -0.5 * margin) {
-          deepContact.insert(man->getBody0());
-          deepContact.insert(man->getBody1());
-        }
-    }
-    for (size_t i = 0; i < parts.size(); ++i) {
-      btRigidBody* b = parts[i];
-      if (frozen[i]) continue;
-      btVector3 lo, hi;
-      b->getAabb(lo, hi);
-      const bool buried = double(hi.z()) / kUnitPerMm <= top - 2 * bodiesOf[partKind[i]].radius;
-      const bool still = result.settled || (windowT > 0 && stillSince(i, windowT));
-      if (!(buried || (sim.freeze == FreezeMode::Settled && still))) continue;
-      if (deepContact.count(b)) continue;
-      w.world.removeRigidBody(b);
-      b->setMassProps(0, btVector3(0, 0, 0));
-      b->setLinearVelocity(btVector3(0, 0, 0));
-      b->setAngularVelocity(btVector3(0, 0, 0));
-      b->setCollisionFlags(b->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
-      w.world.addRigidBody(b);
-      frozen[i] = true;
-    }
-    spdlog::debug("drop: wave {}: {} of {} bodies static, {} kept dynamic by a deep contact", result.waves, std::count(frozen.begin(), frozen.end(), true),
-                  parts.size(), deepContact.size());
-  };
-
-  int spawned = 0;
-  while (spawned < total) {
-    if (result.waves > 0) freezeParts();
+  const int total = static_cast<int>(kindOrder.size());
+  const int waveSize = spec.waveSize > 0 ? spec.waveSize : pile.cellsPerLayer();
+  for (int spawned = 0; spawned < total;) {
+    if (result.waves > 0) pile.freeze();
     const int n = std::min(waveSize, total - spawned);
-    // Grid cells in random order; as many layers as the wave needs.
-    std::vector<int> cells(nx * ny);
-    for (int i = 0; i < nx * ny; ++i) cells[i] = i;
-    for (int i = nx * ny - 1; i > 0; --i) std::swap(cells[i], cells[rng.uniformInt(0, i)]);
-    const double z0 = pileTop() + spec.dropGap + maxRadius;
-    const double slackX = (bin.innerSize.x() - nx * cell) / nx, slackY = (bin.innerSize.y() - ny * cell) / ny;
-    for (int k = 0; k < n; ++k) {
-      const int layer = k / (nx * ny), c = cells[k % (nx * ny)];
-      const int ix = c % nx, iy = c / nx;
-      const Vec3d pos(-bin.innerSize.x() / 2 + (ix + 0.5) * (cell + slackX) + rng.uniform(-0.5, 0.5) * slackX,
-                      -bin.innerSize.y() / 2 + (iy + 0.5) * (cell + slackY) + rng.uniform(-0.5, 0.5) * slackY, z0 + layer * cell);
-      const Eigen::Quaterniond q = randomRotation(rng);
-      const int kind = kindOrder[spawned + k];
-      const PartBody& pb = bodiesOf[kind];
-      const PartPhysics& part = kinds[kind].physics;
-      btTransform start(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())), toBt(pos * kUnitPerMm));
-      auto motion = std::make_unique<btDefaultMotionState>(start);
-      btRigidBody::btRigidBodyConstructionInfo ci(btScalar(pb.mass), motion.get(), shapeOf[kind], inertiaOf[kind]);
-      ci.m_friction = btScalar(part.friction);
-      ci.m_rollingFriction = btScalar(0.0);
-      ci.m_restitution = btScalar(part.restitution);
-      ci.m_linearDamping = btScalar(sim.linearDamping);
-      ci.m_angularDamping = btScalar(sim.angularDamping);
-      ci.m_linearSleepingThreshold = btScalar(stillLin);
-      ci.m_angularSleepingThreshold = btScalar(sim.settleAngularSpeed);
-      auto body = std::make_unique<btRigidBody>(ci);
-      // CCD for thin parts: a sphere inside the part sweeps each step's motion.
-      body->setCcdMotionThreshold(btScalar(pb.minHalfExtent * kUnitPerMm));
-      body->setCcdSweptSphereRadius(btScalar(0.8 * pb.minHalfExtent * kUnitPerMm));
-      w.world.addRigidBody(body.get());
-      parts.push_back(body.get());
-      partKind.push_back(kind);
-      frozen.push_back(false);
-      w.motions.push_back(std::move(motion));
-      w.bodies.push_back(std::move(body));
-    }
+    pile.spawnWave(kindOrder.data() + spawned, n, rng);
     spawned += n;
-    ++result.waves;
-    result.settled = settle(sim.waveMaxTime);
-    if (result.simulatedSeconds >= sim.maxTime) break;
+    result.settled = pile.settle(spec.sim.waveMaxTime);
+    if (result.simulatedSeconds >= spec.sim.maxTime) break;
   }
-  if (!result.settled && result.simulatedSeconds < sim.maxTime) result.settled = settle(sim.maxTime - result.simulatedSeconds);
-
-  // Report and remove what did not end up as a resting part inside the bin.
-  for (int i = 0; i < static_cast<int>(parts.size()); ++i) {
-    btRigidBody* b = parts[i];
-    const btTransform t = b->getWorldTransform();
-    const Vec3d c = Vec3d(t.getOrigin().x(), t.getOrigin().y(), t.getOrigin().z()) / kUnitPerMm;
-    std::string reason;
-    if (!c.allFinite()) reason = "non-finite pose";
-    else if (c.z() < 0) reason = "below the floor";
-    else if (std::abs(c.x()) > bin.innerSize.x() / 2 || std::abs(c.y()) > bin.innerSize.y() / 2) reason = "outside the bin";
-    else if (!result.settled && windowT > 0 && !stillSince(i, windowT))  // judged over the last (partial) window
-      reason = "still moving";
-    if (!reason.empty()) {
-      result.removed.push_back({i, reason});
-      continue;
-    }
-    result.worldFromModel.push_back(fromBt(t) * bodyFromModelOf[partKind[i]]);
-    result.spawnIndex.push_back(i);
-    result.kind.push_back(partKind[i]);
-  }
+  if (!result.settled && result.simulatedSeconds < spec.sim.maxTime) result.settled = pile.settle(spec.sim.maxTime - result.simulatedSeconds);
+  pile.collect();
   const auto check0 = std::chrono::steady_clock::now();
-  removeInterpenetrating(kinds, bin, sim.maxPenetration, result);
+  removeInterpenetrating(kinds, bin, spec.sim.maxPenetration, result);
   result.checkSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - check0).count();
   judgePile(kinds, bin, spec, total, result);
   result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

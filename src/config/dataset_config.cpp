@@ -58,11 +58,11 @@ static void checkSymmetryFits(const YamlNode& node, const Model& model, const Sy
   if (!p.empty()) (node.has(key) ? node[key] : node).fail(p);
 }
 
-// parts_from: {bop_models: DIR, obj_ids: [...], sample: k, material, vertex_colors, + physics keys}:
+// parts_from: {bop_models: DIR, obj_ids: [...], sample: k, material, file_colors, + physics keys}:
 // every chosen model of a BOP models folder (models_info.json and obj_XXXXXX.ply, mm) becomes a
 // part type with weight 1, its models_info symmetries and the shared settings.
 static void parsePartsFrom(const YamlNode& n, DatasetConfig& c) {
-  n.allowOnly({"bop_models", "obj_ids", "sample", "material", "vertex_colors", "collision", "friction", "restitution", "density"}, " for parts_from");
+  n.allowOnly({"bop_models", "obj_ids", "sample", "material", "file_colors", "collision", "friction", "restitution", "density"}, " for parts_from");
   const YamlNode dirNode = n["bop_models"];
   const fs::path dir = (fs::path(n.file()).parent_path() / dirNode.asString()).lexically_normal();
   const fs::path infoFile = dir / "models_info.json";
@@ -87,8 +87,8 @@ static void parsePartsFrom(const YamlNode& n, DatasetConfig& c) {
     std::sort(ids.begin(), ids.end());
   }
   if (ids.empty()) n.fail("no models to use");
-  const std::string colors = n.getString("vertex_colors", "reject");
-  if (colors != "reject" && colors != "ignore") n["vertex_colors"].fail("vertex_colors must be reject or ignore (render with the material preset)");
+  const std::string colors = n.getString("file_colors", "reject");
+  if (colors != "reject" && colors != "ignore") n["file_colors"].fail("file_colors must be reject or ignore (render with the material preset)");
   for (const int id : ids) {
     const std::string key = std::to_string(id);
     YAML::Node spec;  // the same keys as a part: entry, so that one parser checks them
@@ -103,9 +103,12 @@ static void parsePartsFrom(const YamlNode& n, DatasetConfig& c) {
     } catch (const InputError& e) {
       dirNode.fail(fmt::format("obj_id {}: {}", id, e.what()));
     }
-    if (t.part.model->vertexColors && colors == "reject")
-      dirNode.fail(fmt::format("obj_{:06d}.ply has vertex colours, which binsynth does not render; set vertex_colors: ignore to render it with "
-                               "the material preset", id));
+    bool textured = false;
+    for (const Material& m : t.part.model->materials) textured = textured || !m.baseColorTexture.empty();
+    if ((t.part.model->vertexColors || textured) && colors == "reject")
+      dirNode.fail(fmt::format("obj_{:06d}.ply has {}, which dataset part types do not render (they use a material preset); set file_colors: ignore "
+                               "to render it with the preset",
+                               id, t.part.model->vertexColors ? "vertex colours" : "a texture"));
     t.name = fmt::format("obj_{:06d}", id);
     try {
       t.symmetry = symmetriesFromJson(info[key], infoFile.string() + " obj_id " + key);

@@ -58,10 +58,10 @@ assert cats == ["obj_000001", "obj_000003", "obj_000005"], cats
 print("parts_from: ok")
 PYEOF
 cfg colours "{bop_models: bop/models, obj_ids: [9]}"
-expect_error 2 "obj_000009.ply has vertex colours, which binsynth does not render" -- "$BINSYNTH" generate "$T/colours.yaml" --out "$T/out_c" --cache "$T/cache"
+expect_error 2 "obj_000009.ply has vertex colours, which dataset part types do not render" -- "$BINSYNTH" generate "$T/colours.yaml" --out "$T/out_c" --cache "$T/cache"
 [ ! -e "$T/out_c" ] || fail "output written for a rejected config"
-cfg colours_ignored "{bop_models: bop/models, obj_ids: [9], vertex_colors: ignore}"
-"$BINSYNTH" generate "$T/colours_ignored.yaml" --out "$T/out_ci" --cache "$T/cache" 2>/dev/null || fail "vertex_colors: ignore"
+cfg colours_ignored "{bop_models: bop/models, obj_ids: [9], file_colors: ignore}"
+"$BINSYNTH" generate "$T/colours_ignored.yaml" --out "$T/out_ci" --cache "$T/cache" 2>/dev/null || fail "file_colors: ignore"
 cfg missing_id "{bop_models: bop/models, obj_ids: [1, 4]}"
 expect_error 2 "obj_id 4 is not in" -- "$BINSYNTH" generate "$T/missing_id.yaml" --out "$T/out_m" --cache "$T/cache"
 cfg no_folder "{bop_models: nowhere/models}"

@@ -90,9 +90,13 @@ BopDatasetWriter::BopDatasetWriter(fs::path root, const DatasetJobContent& c, bo
   const std::string where = recordFile.string();
   // The job's record: new, the same (resume), changed (refused, or replaced with overwrite).
   json jobs = fresh ? json::array() : record.value("jobs", json::array());
-  if (!fresh && !record.contains("jobs")) throw InputError(where + ": written by an older binsynth (no job records); use a new --out");
-  const int first = jobFirst(c.job), end = jobEnd(c.job);
   std::vector<int> replaced;
+  if (!fresh && !record.contains("jobs")) {
+    if (!overwrite) throw InputError(where + ": written by an older binsynth (no job records); use a new --out, or --overwrite to replace it");
+    for (int k = 0; k < record.value("scenes", 0); ++k) replaced.push_back(k);  // the old dataset goes whole
+    record = json::object();
+  }
+  const int first = jobFirst(c.job), end = jobEnd(c.job);
   json kept = json::array();
   for (const json& j : jobs) {
     if (jobFirst(j) == first && j == c.job) continue;  // resuming: added back below
@@ -109,7 +113,7 @@ BopDatasetWriter::BopDatasetWriter(fs::path root, const DatasetJobContent& c, bo
     kept.push_back(j);
   }
   const bool alone = kept.empty();  // no other job shares the folder: overwrite may replace the root files too
-  if (!fresh) {
+  if (!fresh && !record.empty()) {
     for (auto it = c.datasetFields.begin(); it != c.datasetFields.end(); ++it)
       if (record.value(it.key(), json()) != it.value() && !(overwrite && alone))
         throw InputError(fmt::format("{}: {} is {} for the jobs already there, {} for this one; use a new --out{}", where, it.key(),

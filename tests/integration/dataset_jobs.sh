@@ -64,4 +64,12 @@ done
 # --first-scene overrides the file.
 "$BINSYNTH" generate "$T/a.yaml" --out "$T/shifted" --cache "$T/cache" --first-scene 10 2>/dev/null
 [ -d "$T/shifted/train_pbr/000010" ] && [ -d "$T/shifted/train_pbr/000011" ] && [ ! -e "$T/shifted/train_pbr/000000" ] || fail "--first-scene 10"
+# A folder from a binsynth without job records: refused, or replaced whole with --overwrite.
+"$BINSYNTH" generate "$T/a.yaml" --out "$T/old" --cache "$T/cache" 2>/dev/null
+"$PY" -c "import json,sys; json.dump({'generator': 'binsynth 0.0.9', 'scenes': 3, 'views': 1}, open(sys.argv[1], 'w'))" "$T/old/binsynth_dataset.json"
+mkdir -p "$T/old/train_pbr/000002" && touch "$T/old/train_pbr/000002/scene_gt.json"
+expect_error 2 "written by an older binsynth (no job records); use a new --out, or --overwrite" -- "$BINSYNTH" generate "$T/a.yaml" --out "$T/old" --cache "$T/cache"
+"$BINSYNTH" generate "$T/a.yaml" --out "$T/old" --cache "$T/cache" --overwrite 2>/dev/null
+[ ! -e "$T/old/train_pbr/000002" ] || fail "--overwrite kept a scene of the old dataset"
+"$BINSYNTH" validate "$T/old" > "$T/valid3.txt" || fail "after replacing an old dataset: $(cat "$T/valid3.txt")"
 echo "dataset jobs: ok"

@@ -12,10 +12,6 @@ namespace binsynth {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-static bool isRotation(const Mat3d& r) {
-  return (r * r.transpose() - Mat3d::Identity()).cwiseAbs().maxCoeff() <= 1e-4 && std::abs(r.determinant() - 1) <= 1e-4;
-}
-
 SymmetrySpec parseSymmetry(const YamlNode& s) {
   s.allowOnly({"discrete", "continuous", "models_info", "obj_id", "continuous_steps"}, " for symmetry");
   SymmetrySpec spec;
@@ -30,7 +26,7 @@ SymmetrySpec parseSymmetry(const YamlNode& s) {
       Mat4d t;
       for (int r = 0; r < 4; ++r)
         for (int c = 0; c < 4; ++c) t(r, c) = v[r * 4 + c];
-      if (!isRotation(t.topLeftCorner<3, 3>()) || (t.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9)
+      if (!isProperRotation(t.topLeftCorner<3, 3>()) || (t.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9)
         d->at(i).fail("not a rigid transform (row-major 4x4: a rotation in the top-left 3x3, last row 0 0 0 1)");
       spec.discrete.push_back(t);
     }

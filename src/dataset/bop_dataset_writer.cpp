@@ -35,6 +35,12 @@ void flatten(const json& j, const std::string& prefix, std::map<std::string, std
   }
 }
 
+// Rewrites `file` only when it does not already hold exactly `text`.
+void writeIfChanged(const fs::path& file, const std::string& text) {
+  std::error_code ec;
+  if (!fs::exists(file, ec) || !fileAbsentOrHolds(file, text)) writeTextFileAtomically(file, text);
+}
+
 int jobFirst(const json& job) { return job.value("first_scene", 0); }
 
 // What changed between two records of a job: config keys, mesh contents, the binsynth version.
@@ -151,7 +157,7 @@ BopDatasetWriter::BopDatasetWriter(fs::path root, const DatasetJobContent& c, bo
   writeFileOnce(root_ / "camera.json", c.cameraJson);
   for (const DatasetModelFile& m : c.models) writeFileOnce(root_ / "models" / fmt::format("obj_{:06d}.ply", m.objId), m.ply);
   const std::string infoText = info.dump(2) + "\n";
-  if (!fileAbsentOrHolds(infoFile, infoText) || !fs::exists(infoFile)) writeTextFileAtomically(infoFile, infoText);
+  writeIfChanged(infoFile, infoText);
   kept.push_back(c.job);
   std::sort(kept.begin(), kept.end(), [](const json& a, const json& b) { return jobFirst(a) < jobFirst(b); });
   json next = c.datasetFields;
@@ -160,7 +166,7 @@ BopDatasetWriter::BopDatasetWriter(fs::path root, const DatasetJobContent& c, bo
   next["scenes"] = total;
   next["jobs"] = kept;
   const std::string text = next.dump(2) + "\n";
-  if (!fileAbsentOrHolds(recordFile, text) || !fs::exists(recordFile)) writeTextFileAtomically(recordFile, text);
+  writeIfChanged(recordFile, text);
 }
 
 fs::path BopDatasetWriter::sceneDir(int scene) const { return split_ / fmt::format("{:06d}", scene); }

@@ -7,10 +7,12 @@
 // Fast path: only pixels inside the convex hull of the projected model box are traced, against
 // the model's own BVH in its own frame, and only once each; the crop then reads those pixels.
 // This gives the same bytes as rendering the full image first (renderCodebookEntryNaive).
+// Built from codebook/crop_render.h, which AAE training pairs share.
 #include <array>
 #include <cstdint>
 #include <vector>
 
+#include "codebook/crop_render.h"
 #include "render/embree_scene.h"
 #include "render/path_tracer.h"
 #include "scene/camera.h"
@@ -38,6 +40,9 @@ struct CodebookEntry {
   std::vector<float> depth;                // S x S, when requested
   bool empty = true;                       // the object is not visible at all
 };
+
+// The reference shading of codebook entries and training targets (the fixed light).
+CropShading referenceShading(const CodebookRenderSettings& s);
 
 // `es` holds the model as scene model 0 (any instances are ignored).
 CodebookEntry renderCodebookEntry(const EmbreeScene& es, const Mat3d& camFromModel, const CodebookRenderSettings& s, int64_t* rays = nullptr);

@@ -1,0 +1,222 @@
+#include "codebook/crop_render.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "render/light_set.h"
+#include "render/screen_bounds.h"
+#include "render/texture.h"
+
+namespace binsynth {
+
+namespace {
+
+struct Rect {
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // inclusive
+  bool empty() const { return x1 < x0 || y1 < y0; }
+};
+
+// Traces object `index` over `r` (restricted to `hull` spans if non-empty) into `b`, keeping the
+// nearest hit of every pixel.
+void traceInto(PixelHits& b, const EmbreeScene& es, const PlacedObject& obj, uint8_t index, const PinholeIntrinsics& k, const Rect& r,
+               const Polygon2& hull, int64_t& rays) {
+  const Rigid3d modelFromCam = obj.camFromModel.inverse(Eigen::Isometry);
+  const Mat3d rot = modelFromCam.linear();
+  const Vec3d o = modelFromCam.translation();
+  const Model& model = *es.scene().models[obj.model];
+  const RTCScene bvh = es.model(obj.model);
+  const int w = r.x1 - r.x0 + 1, h = r.y1 - r.y0 + 1;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  alignas(64) RTCRayHit16 rh;
+  Valid16 valid;
+  for (int by = 0; by < h; by += 4) {
+    int bxStart = 0, bxEnd = w;
+    if (!hull.empty()) {
+      double xmin, xmax;
+      if (!bandSpan(hull, r.y0 + by - 1.0, r.y0 + by + 4.0, xmin, xmax)) continue;
+      bxStart = std::max(0, (static_cast<int>(std::floor(xmin - 1.0)) - r.x0) / 4 * 4);
+      bxEnd = std::min(w, static_cast<int>(std::ceil(xmax + 1.0)) - r.x0 + 1);
+    }
+    for (int bx = bxStart; bx < bxEnd; bx += 4) {
+      for (int j = 0; j < 16; ++j) {
+        const int lx = bx + (j & 3), ly = by + (j >> 2);
+        valid.v[j] = (lx < w && ly < h) ? -1 : 0;
+        rays += valid.v[j] != 0;
+        const Vec3d d = rot * k.camRayThrough(r.x0 + lx, r.y0 + ly);
+        rh.ray.org_x[j] = float(o.x()), rh.ray.org_y[j] = float(o.y()), rh.ray.org_z[j] = float(o.z());
+        rh.ray.dir_x[j] = float(d.x()), rh.ray.dir_y[j] = float(d.y()), rh.ray.dir_z[j] = float(d.z());
+        rh.ray.tnear[j] = 0.0f, rh.ray.tfar[j] = std::numeric_limits<float>::infinity();
+        rh.ray.time[j] = 0, rh.ray.mask[j] = ~0u, rh.ray.id[j] = 0, rh.ray.flags[j] = 0;
+        rh.hit.geomID[j] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][j] = RTC_INVALID_GEOMETRY_ID;
+      }
+      rtcIntersect16(valid.v, bvh, &ctx, &rh);
+      for (int j = 0; j < 16; ++j) {
+        if (!valid.v[j] || rh.hit.geomID[j] == RTC_INVALID_GEOMETRY_ID) continue;
+        const size_t i = static_cast<size_t>(r.y0 + by + (j >> 2) - b.y0) * b.w + (r.x0 + bx + (j & 3) - b.x0);
+        if (b.t[i] > 0 && !(rh.ray.tfar[j] < b.t[i])) continue;
+        const TriangleMesh& mesh = model.parts[rh.hit.geomID[j]].mesh;
+        const auto& tri = mesh.triangles[rh.hit.primID[j]];
+        const float u = rh.hit.u[j], v = rh.hit.v[j];
+        b.t[i] = rh.ray.tfar[j];
+        b.nModel[i] = (1 - u - v) * mesh.normals[tri[0]] + u * mesh.normals[tri[1]] + v * mesh.normals[tri[2]];
+        b.object[i] = index;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+PixelHits traceObjects(const EmbreeScene& es, const std::vector<PlacedObject>& objects, const PinholeIntrinsics& k, int64_t* rays,
+                       bool wholeCanvas) {
+  std::vector<Rect> rects(objects.size());
+  Rect all{0, 0, k.width - 1, k.height - 1}, u;
+  for (size_t n = 0; n < objects.size(); ++n) {
+    Rect& r = rects[n];
+    if (wholeCanvas) r = all;
+    else if (!projectedRect(es.modelBounds(objects[n].model), objects[n].camFromModel, k, 0, 0, k.width - 1, k.height - 1, r.x0, r.y0, r.x1, r.y1))
+      r = Rect{};
+    if (r.empty()) continue;
+    if (u.empty()) u = r;
+    u = Rect{std::min(u.x0, r.x0), std::min(u.y0, r.y0), std::max(u.x1, r.x1), std::max(u.y1, r.y1)};
+  }
+  PixelHits b;
+  if (u.empty()) return b;
+  b.x0 = u.x0, b.y0 = u.y0, b.w = u.x1 - u.x0 + 1, b.h = u.y1 - u.y0 + 1;
+  const size_t n = static_cast<size_t>(b.w) * b.h;
+  b.t.assign(n, 0.0f);
+  b.nModel.assign(n, Vec3f::Zero());
+  b.object.assign(n, 0);
+  int64_t count = 0;
+  for (size_t o = 0; o < objects.size(); ++o)
+    if (!rects[o].empty())
+      traceInto(b, es, objects[o], static_cast<uint8_t>(o), k, rects[o],
+                wholeCanvas ? Polygon2{} : projectedHull(es.modelBounds(objects[o].model), objects[o].camFromModel, k), count);
+  if (rays) *rays += count;
+  return b;
+}
+
+PixelBox referenceBox(const PixelHits& hb, const PinholeIntrinsics& k, int object) {
+  int xmin = std::numeric_limits<int>::max(), ymin = xmin, xmax = -1, ymax = -1;
+  for (int ly = 0; ly < hb.h; ++ly)
+    for (int lx = 0; lx < hb.w; ++lx) {
+      const size_t i = static_cast<size_t>(ly) * hb.w + lx;
+      if (hb.t[i] > 0 && (object < 0 || hb.object[i] == object)) {
+        xmin = std::min(xmin, hb.x0 + lx), xmax = std::max(xmax, hb.x0 + lx);
+        ymin = std::min(ymin, hb.y0 + ly), ymax = std::max(ymax, hb.y0 + ly);
+      }
+    }
+  PixelBox b;
+  if (xmax < 0) return b;
+  b.empty = false;
+  b.x = std::max(xmin - 1, 0), b.y = std::max(ymin - 1, 0);
+  b.w = std::min(xmax + 1, k.width - 1) - b.x;
+  b.h = std::min(ymax + 1, k.height - 1) - b.y;
+  return b;
+}
+
+CropWindow cropWindow(const PixelBox& box, double padFactor, double dx, double dy) {
+  // numpy's astype(np.int32) truncates toward zero, as static_cast does.
+  const int x = static_cast<int>(box.x + dx), y = static_cast<int>(box.y + dy);
+  CropWindow w;
+  w.side = static_cast<int>(std::max(box.w, box.h) * padFactor);
+  w.left = static_cast<int>(x + box.w / 2.0 - w.side / 2.0);
+  w.top = static_cast<int>(y + box.h / 2.0 - w.side / 2.0);
+  return w;
+}
+
+namespace {
+
+// The path-traced colours of the window (only where objects are; the rest stays black).
+std::vector<Vec3d> pathTraceWindow(const EmbreeScene& es, const std::vector<PlacedObject>& objects, const CropWindow& win,
+                                   const PinholeIntrinsics& k, const CropShading& sh) {
+  Scene scene;
+  scene.camera.intrinsics = k;
+  scene.camera.worldFromCam = Rigid3d::Identity();
+  scene.models = es.scene().models;
+  const int mat = scene.addMaterial(sh.material);
+  for (const PlacedObject& o : objects) scene.addInstance("object", o.model, o.camFromModel, mat);
+  Light l;
+  l.type = LightType::Point;
+  l.position = sh.light.positionCam;
+  l.intensity = 1.0;
+  scene.lights = {l};
+  EmbreeDevice device;
+  EmbreeScene pes(device, scene);
+  const LightSet lights(scene.lights);
+  const TextureCache tex(scene);
+  PathTracerSettings st = sh.pathTracer;
+  st.windowX0 = std::max(0, win.left);
+  st.windowY0 = std::max(0, win.top);
+  st.windowW = std::min(k.width, win.left + win.side) - st.windowX0;
+  st.windowH = std::min(k.height, win.top + win.side) - st.windowY0;
+  std::vector<Vec3d> colours;
+  if (st.windowW <= 0 || st.windowH <= 0) return colours;
+  const ImageF img = renderPathTraced(pes, lights, tex, st);
+  colours.resize(static_cast<size_t>(win.side) * win.side, Vec3d::Zero());
+  for (int y = 0; y < st.windowH; ++y)
+    for (int x = 0; x < st.windowW; ++x) {
+      const int cx = st.windowX0 + x - win.left, cy = st.windowY0 + y - win.top;
+      colours[static_cast<size_t>(cy) * win.side + cx] = Vec3d(img.at(x, y, 0), img.at(x, y, 1), img.at(x, y, 2));
+    }
+  return colours;
+}
+
+}  // namespace
+
+CropPixels renderCrop(const EmbreeScene& es, const std::vector<PlacedObject>& objects, const PixelHits& hb, const CropWindow& win, int S,
+                      const PinholeIntrinsics& k, const CropShading& sh, bool depth) {
+  CropPixels out;
+  out.bgr.assign(static_cast<size_t>(S) * S * 3, 0);
+  out.object.assign(static_cast<size_t>(S) * S, 255);
+  if (depth) out.depth.assign(static_cast<size_t>(S) * S, 0.0f);
+  if (hb.t.empty() || win.side <= 0) return out;
+  // Source pixel of each crop pixel (OpenCV INTER_NEAREST: floor(dst * src / dst_size)).
+  std::vector<int> srcX(S), srcY(S);
+  for (int i = 0; i < S; ++i) {
+    srcX[i] = win.left + static_cast<int>(std::floor(i * double(win.side) / S));
+    srcY[i] = win.top + static_cast<int>(std::floor(i * double(win.side) / S));
+  }
+  const std::vector<Vec3d> path = sh.pathTraced ? pathTraceWindow(es, objects, win, k, sh) : std::vector<Vec3d>{};
+  // Shade each covered source pixel once (the resize repeats most of them), as BGR bytes.
+  std::vector<std::array<uint8_t, 3>> shaded(hb.t.size());
+  std::vector<uint8_t> done(hb.t.size(), 0);
+  auto shade = [&](size_t i, int x, int y) {
+    Vec3d c;
+    if (sh.pathTraced) {
+      const int cx = x - win.left, cy = y - win.top;
+      c = (path.empty() || cx < 0 || cy < 0 || cx >= win.side || cy >= win.side) ? Vec3d::Zero() : path[static_cast<size_t>(cy) * win.side + cx];
+    } else {
+      const Vec3d p = k.camRayThrough(x, y) * double(hb.t[i]);
+      Vec3d n = (objects[hb.object[i]].camFromModel.linear() * hb.nModel[i].cast<double>()).normalized();
+      if (n.dot(p) > 0) n = -n;
+      const PhongLight& L = sh.light;
+      const Vec3d l = (L.positionCam - p).normalized(), view = (-p).normalized();
+      const double ndl = std::max(0.0, n.dot(l));
+      const Vec3d r = 2 * n.dot(l) * n - l;
+      c = L.ambient * sh.color + L.diffuse * ndl * sh.color + Vec3d::Constant(L.specular * std::max(0.0, r.dot(view)));
+    }
+    for (int ch = 0; ch < 3; ++ch) shaded[i][ch] = static_cast<uint8_t>(std::lround(255.0 * std::clamp(c[2 - ch], 0.0, 1.0)));  // BGR
+    done[i] = 1;
+  };
+  for (int v = 0; v < S; ++v)
+    for (int u = 0; u < S; ++u) {
+      size_t i;
+      const int x = srcX[u], y = srcY[v];
+      if (x < 0 || y < 0 || x >= k.width || y >= k.height || !hb.at(x, y, i)) continue;
+      if (!done[i]) shade(i, x, y);
+      const size_t p = static_cast<size_t>(v) * S + u;
+      out.bgr[p * 3] = shaded[i][0];
+      out.bgr[p * 3 + 1] = shaded[i][1];
+      out.bgr[p * 3 + 2] = shaded[i][2];
+      out.object[p] = hb.object[i];
+      if (depth) out.depth[p] = hb.t[i];
+    }
+  return out;
+}
+
+}  // namespace binsynth

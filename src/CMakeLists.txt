@@ -6,14 +6,14 @@ file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS
 add_library(binsynth_core STATIC ${CORE_SOURCES})
 target_include_directories(binsynth_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Bullet's own headers warn under -Wextra: include them as system headers.
-target_include_directories(binsynth_core SYSTEM PUBLIC ${BULLET_INCLUDE_DIR})
+target_include_directories(binsynth_core SYSTEM PUBLIC ${BULLET_INCLUDE_DIR} ${MINIZIP_INCLUDE_DIR})
 target_compile_definitions(binsynth_core PUBLIC
   BINSYNTH_SHARE_DIR="${BINSYNTH_SHARE_DIR}"
   BINSYNTH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(binsynth_core PUBLIC
   embree TBB::tbb assimp::assimp binsynth_oiio yaml-cpp
   Eigen3::Eigen nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt Threads::Threads
-  ${BULLET_LIBRARIES})
+  ${BULLET_LIBRARIES} ${MINIZIP_LIBRARY})
 
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(binsynth ${CLI_SOURCES})

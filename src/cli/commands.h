@@ -23,6 +23,9 @@ inline CLI::Validator nonEmptyPath() {
   return CLI::Validator([](std::string& s) { return s.empty() ? std::string("must not be empty") : std::string(); }, "PATH");
 }
 
+// --shard i/N (e.g. $SLURM_ARRAY_TASK_ID/N) -> (i, N); an InputError naming the option otherwise.
+void parseShard(const std::string& text, int& index, int& count);
+
 // Where convex decompositions are cached by default ($XDG_CACHE_HOME or ~/.cache, /binsynth).
 std::filesystem::path defaultCacheDir();
 
@@ -30,6 +33,7 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global);
 Command addDiffCommand(CLI::App& app, const GlobalOptions& global);
 Command addDropCommand(CLI::App& app, const GlobalOptions& global);
 Command addCodebookCommand(CLI::App& app, const GlobalOptions& global);
+Command addAaeTrainCommand(CLI::App& app, const GlobalOptions& global);
 Command addGenerateCommand(CLI::App& app, const GlobalOptions& global);
 Command addValidateCommand(CLI::App& app, const GlobalOptions& global);
 Command addFinalizeCommand(CLI::App& app, const GlobalOptions& global);

@@ -11,7 +11,7 @@
 #include "core/error.h"
 #include "dataset/dataset_coco.h"
 #include "jobs/generate_job.h"
-#include "jobs/progress.h"
+#include "core/progress.h"
 
 namespace binsynth {
 namespace fs = std::filesystem;
@@ -42,16 +42,7 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
     if (global.seedGiven) cfg.seed = global.seed;
     if (args->firstScene >= 0) cfg.firstScene = args->firstScene;
     GenerateOptions opts;
-    if (!args->shard.empty()) {
-      const auto slash = args->shard.find('/');
-      try {
-        if (slash == std::string::npos) throw std::invalid_argument("no slash");
-        opts.shardIndex = std::stoi(args->shard.substr(0, slash));
-        opts.shardCount = std::stoi(args->shard.substr(slash + 1));
-      } catch (const std::exception&) {
-        throw InputError("--shard '" + args->shard + "': expected i/N, e.g. 0/4");
-      }
-    }
+    if (!args->shard.empty()) parseShard(args->shard, opts.shardIndex, opts.shardCount);
     if (args->onlyScene >= 0 && (args->onlyScene < cfg.firstScene || args->onlyScene >= cfg.firstScene + cfg.scenes))
       throw InputError(fmt::format("--only-scene {}: the config has scenes {}-{}", args->onlyScene, cfg.firstScene, cfg.firstScene + cfg.scenes - 1));
     if (args->onlyScene >= 0) opts.onlyScene = args->onlyScene;

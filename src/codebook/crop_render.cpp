@@ -140,11 +140,19 @@ std::vector<Vec3d> pathTraceWindow(const EmbreeScene& es, const std::vector<Plac
   scene.models = es.scene().models;
   const int mat = scene.addMaterial(sh.material);
   for (const PlacedObject& o : objects) scene.addInstance("object", o.model, o.camFromModel, mat);
+  // The Phong weights carried over: a point light giving a white Lambertian surface facing it at
+  // the first object's origin the radiance `diffuse`, and a constant environment of radiance
+  // `ambient` (occluded where the part shadows itself). The background stays black (the crop
+  // keeps object pixels only).
   Light l;
   l.type = LightType::Point;
   l.position = sh.light.positionCam;
-  l.intensity = 1.0;
-  scene.lights = {l};
+  const double dm = (sh.light.positionCam - objects[0].camFromModel.translation()).norm() * 1e-3;
+  l.intensity = sh.light.diffuse * 3.14159265358979323846 * dm * dm;
+  Light env;
+  env.type = LightType::Environment;
+  env.intensity = sh.light.ambient;
+  scene.lights = {l, env};
   EmbreeDevice device;
   EmbreeScene pes(device, scene);
   const LightSet lights(scene.lights);

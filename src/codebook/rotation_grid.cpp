@@ -252,4 +252,11 @@ double measureCoveringRadiusDeg(const std::vector<Mat3d>& rotations, int probes,
   return 2.0 * std::acos(std::clamp(double(minDot), -1.0, 1.0)) * 180.0 / kPi;
 }
 
+Mat3d haarRandomRotation(Rng& rng) {
+  const double u1 = rng.uniform(), u2 = 2 * kPi * rng.uniform(), u3 = 2 * kPi * rng.uniform();
+  const Eigen::Quaterniond q(std::sqrt(u1) * std::cos(u3), std::sqrt(1 - u1) * std::sin(u2), std::sqrt(1 - u1) * std::cos(u2),
+                             std::sqrt(u1) * std::sin(u3));
+  return q.toRotationMatrix();
+}
+
 }  // namespace binsynth

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/math.h"
+#include "core/rng.h"
 
 namespace binsynth {
 
@@ -40,6 +41,9 @@ RotationGrid healpixGrid(int nside);
 // Smallest balanced icosphere (or HEALPix) grid whose predicted covering radius is at most
 // `spacingDeg`, or whose size is at least `count` when count > 0.
 RotationGrid gridForSpacing(const std::string& type, double spacingDeg, long count);
+
+// A Haar-uniform random rotation (Shoemake's unit quaternion from three uniforms).
+Mat3d haarRandomRotation(Rng& rng);
 
 // Geodesic angle between rotations, degrees.
 double rotationDistanceDeg(const Mat3d& a, const Mat3d& b);

@@ -12,6 +12,55 @@
 namespace binsynth {
 namespace fs = std::filesystem;
 
+void parseCodebookRender(const YamlNode& rn, CodebookRenderSettings& r, const std::vector<fs::path>& materialDirs) {
+  rn.allowOnly({"resolution", "intrinsics", "distance_mm", "crop_size", "pad_factor", "color", "light_position_cam", "ambient", "diffuse",
+                 "specular", "shading", "material", "path_tracer", "depth"},
+               " for render");
+  if (auto v = rn.optional("resolution")) {
+    const auto wh = v->asDoubles(2);
+    r.k.width = static_cast<int>(wh[0]);
+    r.k.height = static_cast<int>(wh[1]);
+    if (r.k.width < 1 || r.k.height < 1) v->fail("image size must be positive");
+  }
+  if (auto v = rn.optional("intrinsics")) {
+    v->allowOnly({"fx", "fy", "cx", "cy"});
+    r.k.fx = (*v)["fx"].asDouble();
+    r.k.fy = (*v)["fy"].asDouble();
+    r.k.cx = (*v)["cx"].asDouble();
+    r.k.cy = (*v)["cy"].asDouble();
+    if (!(r.k.fx > 0) || !(r.k.fy > 0)) v->fail("fx and fy must be > 0");
+  }
+  if (auto v = rn.optional("distance_mm")) {
+    r.distance = v->asDouble();
+    if (!(r.distance > 0)) v->fail("must be > 0");
+  }
+  if (auto v = rn.optional("crop_size")) {
+    r.cropSize = static_cast<int>(v->asInt());
+    if (r.cropSize < 8 || r.cropSize > 1024) v->fail("crop_size must be in [8, 1024]");
+  }
+  if (auto v = rn.optional("pad_factor")) {
+    r.padFactor = v->asDouble();
+    if (!(r.padFactor >= 1 && r.padFactor <= 4)) v->fail("pad_factor must be in [1, 4]");
+  }
+  if (auto v = rn.optional("color")) r.color = parseVec3(*v) / 255.0;
+  if (auto v = rn.optional("light_position_cam")) r.lightCam = parseVec3(*v);
+  r.ambient = rn.getDouble("ambient", r.ambient);
+  r.diffuse = rn.getDouble("diffuse", r.diffuse);
+  r.specular = rn.getDouble("specular", r.specular);
+  const std::string shading = rn.getString("shading", "phong");
+  if (shading != "phong" && shading != "path") rn["shading"].fail("shading must be phong or path");
+  r.pathTraced = shading == "path";
+  if (r.pathTraced) {
+    MaterialLibrary lib(materialDirs);
+    const std::string mat = rn.getString("material", "grey_abs");
+    r.material = lib.preset(mat, rn.has("material") ? rn["material"] : rn);
+    r.pathTracer.spp = 16;
+    r.pathTracer.maxBounces = 1;  // one object on black: direct light and self-reflection
+    if (auto p = rn.optional("path_tracer")) r.pathTracer = parseRenderSettings(*p, r.pathTracer);
+  }
+  r.depth = rn.getBool("depth", false);
+}
+
 CodebookJob parseCodebookConfig(const YamlNode& root, const std::vector<fs::path>& materialDirs) {
   root.allowOnly({"model", "grid", "symmetry", "render", "contact_sheet", "seed", "covering_probes"});
   CodebookJob job;
@@ -59,56 +108,7 @@ CodebookJob parseCodebookConfig(const YamlNode& root, const std::vector<fs::path
   else spec.grid = gridForSpacing("icosphere", spacing, count);
   // Symmetry.
   if (auto s = root.optional("symmetry")) spec.symmetry = parseSymmetry(*s);
-  // Rendering.
-  CodebookRenderSettings& r = spec.render;
-  if (auto rn = root.optional("render")) {
-    rn->allowOnly({"resolution", "intrinsics", "distance_mm", "crop_size", "pad_factor", "color", "light_position_cam", "ambient", "diffuse",
-                   "specular", "shading", "material", "path_tracer", "depth"},
-                  " for codebook render");
-    if (auto v = rn->optional("resolution")) {
-      const auto wh = v->asDoubles(2);
-      r.k.width = static_cast<int>(wh[0]);
-      r.k.height = static_cast<int>(wh[1]);
-      if (r.k.width < 1 || r.k.height < 1) v->fail("image size must be positive");
-    }
-    if (auto v = rn->optional("intrinsics")) {
-      v->allowOnly({"fx", "fy", "cx", "cy"});
-      r.k.fx = (*v)["fx"].asDouble();
-      r.k.fy = (*v)["fy"].asDouble();
-      r.k.cx = (*v)["cx"].asDouble();
-      r.k.cy = (*v)["cy"].asDouble();
-      if (!(r.k.fx > 0) || !(r.k.fy > 0)) v->fail("fx and fy must be > 0");
-    }
-    if (auto v = rn->optional("distance_mm")) {
-      r.distance = v->asDouble();
-      if (!(r.distance > 0)) v->fail("must be > 0");
-    }
-    if (auto v = rn->optional("crop_size")) {
-      r.cropSize = static_cast<int>(v->asInt());
-      if (r.cropSize < 8 || r.cropSize > 1024) v->fail("crop_size must be in [8, 1024]");
-    }
-    if (auto v = rn->optional("pad_factor")) {
-      r.padFactor = v->asDouble();
-      if (!(r.padFactor >= 1 && r.padFactor <= 4)) v->fail("pad_factor must be in [1, 4]");
-    }
-    if (auto v = rn->optional("color")) r.color = parseVec3(*v) / 255.0;
-    if (auto v = rn->optional("light_position_cam")) r.lightCam = parseVec3(*v);
-    r.ambient = rn->getDouble("ambient", r.ambient);
-    r.diffuse = rn->getDouble("diffuse", r.diffuse);
-    r.specular = rn->getDouble("specular", r.specular);
-    const std::string shading = rn->getString("shading", "phong");
-    if (shading != "phong" && shading != "path") (*rn)["shading"].fail("shading must be phong or path");
-    r.pathTraced = shading == "path";
-    if (r.pathTraced) {
-      MaterialLibrary lib(materialDirs);
-      const std::string mat = rn->getString("material", "grey_abs");
-      r.material = lib.preset(mat, rn->has("material") ? (*rn)["material"] : *rn);
-      r.pathTracer.spp = 16;
-      r.pathTracer.maxBounces = 1;  // one object on black: direct light and self-reflection
-      if (auto p = rn->optional("path_tracer")) r.pathTracer = parseRenderSettings(*p, r.pathTracer);
-    }
-    r.depth = rn->getBool("depth", false);
-  }
+  if (auto rn = root.optional("render")) parseCodebookRender(*rn, spec.render, materialDirs);
   spec.contactSheet = root.getBool("contact_sheet", true);
   spec.seed = static_cast<uint64_t>(root.getIntIn("seed", 1, 0, INT64_MAX));
   spec.coveringProbes = static_cast<int>(root.getInt("covering_probes", spec.coveringProbes));

@@ -13,6 +13,9 @@ struct CodebookJob {
   CodebookSpec spec;
 };
 
+// The `render:` block of codebook and AAE training configs, over the defaults in r.
+void parseCodebookRender(const YamlNode& render, CodebookRenderSettings& r, const std::vector<std::filesystem::path>& materialDirs);
+
 CodebookJob parseCodebookConfig(const YamlNode& root, const std::vector<std::filesystem::path>& materialDirs);
 
 }  // namespace binsynth

@@ -21,7 +21,7 @@
 #include "jobs/distractors.h"
 #include "jobs/part_physics.h"
 #include "jobs/pile_scene.h"
-#include "jobs/progress.h"
+#include "core/progress.h"
 #include "jobs/scene_randomizer.h"
 #include "render/embree_scene.h"
 #include "render/ground_truth.h"

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "jobs/progress.h"
+#include "core/progress.h"
 
 namespace binsynth {
 

@@ -1,4 +1,4 @@
-#include "jobs/progress.h"
+#include "core/progress.h"
 
 #include "core/memory_usage.h"
 
@@ -31,8 +31,8 @@ std::string clock(double s) {
 }
 }  // namespace
 
-Progress::Progress(int scenes, int viewsPerScene, bool terminal)
-    : scenes_(scenes), views_(viewsPerScene), terminal_(terminal), start_(std::chrono::steady_clock::now()) {}
+Progress::Progress(int scenes, int viewsPerScene, bool terminal, std::string item, std::string group)
+    : scenes_(scenes), views_(viewsPerScene), terminal_(terminal), item_(std::move(item)), group_(std::move(group)), start_(std::chrono::steady_clock::now()) {}
 
 Progress::~Progress() {
   if (drawn_) std::fputc('\n', stderr);
@@ -47,10 +47,11 @@ double Progress::eta() const {
 
 // The bar's line never reaches the last column (a full line wraps on some terminals): the
 // counters first, dropped from the least useful on narrow terminals, the bar takes what is left.
-std::string progressLine(int columns, int imagesDone, int images, int scenesDone, int scenes, double perMin, const std::string& eta) {
+std::string progressLine(int columns, int imagesDone, int images, int scenesDone, int scenes, double perMin, const std::string& eta,
+                         const std::string& item, const std::string& group) {
   const int room = std::max(20, columns) - 1;
-  const std::vector<std::string> parts = {fmt::format(" {}/{} img", imagesDone, images), fmt::format(" ETA {}", eta),
-                                          fmt::format(" {}/{} scenes", scenesDone, scenes), fmt::format(" {:.1f}/min", perMin)};
+  const std::vector<std::string> parts = {fmt::format(" {}/{} {}", imagesDone, images, item), fmt::format(" ETA {}", eta),
+                                          fmt::format(" {}/{} {}", scenesDone, scenes, group), fmt::format(" {:.1f}/min", perMin)};
   std::string text = parts[0];  // the image count always; then what fits beside a bar of 10
   for (size_t i = 1; i < parts.size(); ++i)
     if (static_cast<int>(text.size() + parts[i].size()) + 12 <= room) text += parts[i];
@@ -61,7 +62,7 @@ std::string progressLine(int columns, int imagesDone, int images, int scenesDone
 
 void Progress::drawBar() {
   const double perMin = imagesDone_ / std::max(1e-9, elapsed()) * 60;
-  const std::string line = progressLine(terminalColumns(), imagesDone_, scenes_ * views_, scenesDone_, scenes_, perMin, clock(eta()));
+  const std::string line = progressLine(terminalColumns(), imagesDone_, scenes_ * views_, scenesDone_, scenes_, perMin, clock(eta()), item_, group_);
   std::fprintf(stderr, "\r%s\x1b[K", line.c_str());  // erase what a longer earlier line left
   std::fflush(stderr);
   drawn_ = true;
@@ -71,12 +72,20 @@ void Progress::imageDone() {
   ++imagesDone_;
   ++sceneImages_;
   if (terminal_) {
-    drawBar();
+    // At most 10 redraws a second (AAE pairs come by the hundred per second).
+    const auto now = std::chrono::steady_clock::now();
+    if (now - lastDraw_ >= std::chrono::milliseconds(100) || imagesDone_ == scenes_ * views_) {
+      lastDraw_ = now;
+      drawBar();
+    }
     return;
   }
-  // Long scenes get a line every 10 images, so a log never goes quiet for a whole scene.
-  if (views_ >= 20 && sceneImages_ % 10 == 0 && sceneImages_ < views_)
-    spdlog::info("scene {} of this run: {}/{} views, {} elapsed, ETA {}", scenesDone_ + 1, sceneImages_, views_, clock(elapsed()), clock(eta()));
+  // Long scenes get a line every 10 images (chunks of pairs: every quarter), so a log never goes
+  // quiet for a whole scene.
+  const int every = group_ == "scenes" ? 10 : std::max(10, views_ / 4);
+  if (views_ >= 20 && sceneImages_ % every == 0 && sceneImages_ < views_)
+    spdlog::info("{} {} of this run: {}/{} {}, {} elapsed, ETA {}", group_ == "scenes" ? "scene" : "chunk", scenesDone_ + 1, sceneImages_, views_,
+                 group_ == "scenes" ? "views" : item_, clock(elapsed()), clock(eta()));
 }
 
 void Progress::sceneSkipped() { scenes_ = std::max(scenesDone_, scenes_ - 1); }
@@ -89,6 +98,11 @@ void Progress::sceneDone(int sceneIndex, int parts) {
     return;
   }
   const MemoryUsage mem = currentMemoryUsage();
+  if (group_ != "scenes") {
+    spdlog::info("chunk {} done ({}/{} of this run, {} {}): {} elapsed, ETA {}, memory {:.0f} MiB (peak {:.0f} MiB)", sceneIndex, scenesDone_,
+                 scenes_, parts, item_, clock(elapsed()), clock(eta()), mem.residentMiB, mem.peakMiB);
+    return;
+  }
   spdlog::info("scene {} done ({}/{} of this run, {} parts, {} views): {} elapsed, ETA {}, memory {:.0f} MiB (peak {:.0f} MiB)", sceneIndex,
                scenesDone_, scenes_, parts, views_, clock(elapsed()), clock(eta()), mem.residentMiB, mem.peakMiB);
 }

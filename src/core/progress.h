@@ -10,7 +10,8 @@ namespace binsynth {
 
 class Progress {
  public:
-  Progress(int scenes, int viewsPerScene, bool terminal);
+  // item/group: what is counted ("img"/"scenes" for datasets, "pairs"/"chunks" for AAE sets).
+  Progress(int scenes, int viewsPerScene, bool terminal, std::string item = "img", std::string group = "scenes");
   ~Progress();
   void imageDone();
   void sceneDone(int sceneIndex, int parts);
@@ -23,8 +24,9 @@ class Progress {
   double eta() const;
   int scenes_, views_, scenesDone_ = 0, imagesDone_ = 0, sceneImages_ = 0;
   bool terminal_;
+  std::string item_, group_;
   bool drawn_ = false;
-  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point start_, lastDraw_;
 };
 
 // True when stderr is an interactive terminal.
@@ -32,6 +34,7 @@ bool stderrIsTerminal();
 // Its width in columns (COLUMNS, else 80, when it has none).
 int terminalColumns();
 // The bar's text for a terminal `columns` wide: shorter than that, from 20 columns up.
-std::string progressLine(int columns, int imagesDone, int images, int scenesDone, int scenes, double perMin, const std::string& eta);
+std::string progressLine(int columns, int imagesDone, int images, int scenesDone, int scenes, double perMin, const std::string& eta,
+                         const std::string& item = "img", const std::string& group = "scenes");
 
 }  // namespace binsynth

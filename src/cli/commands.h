@@ -34,6 +34,7 @@ Command addDiffCommand(CLI::App& app, const GlobalOptions& global);
 Command addDropCommand(CLI::App& app, const GlobalOptions& global);
 Command addCodebookCommand(CLI::App& app, const GlobalOptions& global);
 Command addAaeTrainCommand(CLI::App& app, const GlobalOptions& global);
+Command addNaiveCommand(CLI::App& app, const GlobalOptions& global);
 Command addGenerateCommand(CLI::App& app, const GlobalOptions& global);
 Command addValidateCommand(CLI::App& app, const GlobalOptions& global);
 Command addFinalizeCommand(CLI::App& app, const GlobalOptions& global);

@@ -176,6 +176,15 @@ std::vector<Vec3d> pathTraceWindow(const EmbreeScene& es, const std::vector<Plac
 
 }  // namespace
 
+Vec3d phongShade(const PhongLight& L, const Vec3d& color, const Vec3d& p, Vec3d n) {
+  n.normalize();
+  if (n.dot(p) > 0) n = -n;
+  const Vec3d l = (L.positionCam - p).normalized(), view = (-p).normalized();
+  const double ndl = std::max(0.0, n.dot(l));
+  const Vec3d r = 2 * n.dot(l) * n - l;
+  return L.ambient * color + L.diffuse * ndl * color + Vec3d::Constant(L.specular * std::max(0.0, r.dot(view)));
+}
+
 CropPixels renderCrop(const EmbreeScene& es, const std::vector<PlacedObject>& objects, const PixelHits& hb, const CropWindow& win, int S,
                       const PinholeIntrinsics& k, const CropShading& sh, bool depth) {
   CropPixels out;
@@ -199,14 +208,8 @@ CropPixels renderCrop(const EmbreeScene& es, const std::vector<PlacedObject>& ob
       const int cx = x - win.left, cy = y - win.top;
       c = (path.empty() || cx < 0 || cy < 0 || cx >= win.side || cy >= win.side) ? Vec3d::Zero() : path[static_cast<size_t>(cy) * win.side + cx];
     } else {
-      const Vec3d p = k.camRayThrough(x, y) * double(hb.t[i]);
-      Vec3d n = (objects[hb.object[i]].camFromModel.linear() * hb.nModel[i].cast<double>()).normalized();
-      if (n.dot(p) > 0) n = -n;
-      const PhongLight& L = sh.light;
-      const Vec3d l = (L.positionCam - p).normalized(), view = (-p).normalized();
-      const double ndl = std::max(0.0, n.dot(l));
-      const Vec3d r = 2 * n.dot(l) * n - l;
-      c = L.ambient * sh.color + L.diffuse * ndl * sh.color + Vec3d::Constant(L.specular * std::max(0.0, r.dot(view)));
+      c = phongShade(sh.light, sh.color, k.camRayThrough(x, y) * double(hb.t[i]),
+                     objects[hb.object[i]].camFromModel.linear() * hb.nModel[i].cast<double>());
     }
     for (int ch = 0; ch < 3; ++ch) shaded[i][ch] = static_cast<uint8_t>(std::lround(255.0 * std::clamp(c[2 - ch], 0.0, 1.0)));  // BGR
     done[i] = 1;

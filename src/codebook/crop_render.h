@@ -62,6 +62,10 @@ struct PhongLight {
   double ambient = 0.4, diffuse = 0.8, specular = 0.3;
 };
 
+// AAE's Phong-like shading of a surface point p (camera frame, mm) with normal n: ambient +
+// diffuse (n.l) times the colour, plus specular (r.v, no exponent) in white; not clamped.
+Vec3d phongShade(const PhongLight& light, const Vec3d& color, const Vec3d& p, Vec3d n);
+
 struct CropShading {
   Vec3d color{223 / 255.0, 214 / 255.0, 205 / 255.0};  // Phong: the objects' colour
   PhongLight light;

@@ -1,5 +1,7 @@
 #include "dataset/bop_model_writer.h"
 
+#include "core/hash.h"
+
 #include <fmt/format.h>
 
 #include <tbb/blocked_range.h>
@@ -120,6 +122,15 @@ nlohmann::json modelInfo(const Model& model) {
   }
   return {{"diameter", vertexDiameter(hull)}, {"min_x", b.lo.x()}, {"min_y", b.lo.y()}, {"min_z", b.lo.z()},
           {"size_x", b.size().x()}, {"size_y", b.size().y()}, {"size_z", b.size().z()}};
+}
+
+uint64_t modelContentHash(const Model& m) {
+  uint64_t h = 0xcbf29ce484222325ull;
+  for (const auto& p : m.parts) {
+    h = fnv1a64(p.mesh.positions.data(), p.mesh.positions.size() * sizeof(Vec3f), h);
+    h = fnv1a64(p.mesh.triangles.data(), p.mesh.triangles.size() * sizeof(p.mesh.triangles[0]), h);
+  }
+  return h;
 }
 
 }  // namespace binsynth

@@ -14,6 +14,8 @@ namespace binsynth {
 std::string bopPlyText(const Model& model);
 // diameter (max distance between vertices), min_x/y/z, size_x/y/z, in mm.
 nlohmann::json modelInfo(const Model& model);
+// FNV-1a over the vertex positions and triangles: what job records compare to notice an edited mesh.
+uint64_t modelContentHash(const Model& model);
 
 // The largest distance between two of `points`: exact up to kExactDiameterPoints points, above
 // that at most 0.098 % below it (see the .cpp), in O(n) passes.

@@ -51,11 +51,15 @@ bool BopSceneWriter::complete(const fs::path& dir) {
 }
 
 void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt, const ImageF& linearRgb) {
+  addView(imId, scene, gt, toSrgb8(linearRgb));
+}
+
+void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt, const ImageU8& srgb) {
   const PinholeIntrinsics& K = scene.camera.intrinsics;
   const std::string im = fmt::format("{:06d}", imId);
   const std::string ext = opts_.rgbFormat == "jpg" ? "jpg" : "png";
-  if (ext == "jpg") writeJpeg(dir_ / "rgb" / (im + ".jpg"), toSrgb8(linearRgb), opts_.jpegQuality);
-  else writePng(dir_ / "rgb" / (im + ".png"), toSrgb8(linearRgb));
+  if (ext == "jpg") writeJpeg(dir_ / "rgb" / (im + ".jpg"), srgb, opts_.jpegQuality);
+  else writePng(dir_ / "rgb" / (im + ".png"), srgb);
   writePng16(dir_ / "depth" / (im + ".png"), encodeDepth16(gt, opts_.depthScale));
 
   const Rigid3d camFromWorld = scene.camera.camFromWorld();

@@ -33,6 +33,8 @@ class BopSceneWriter {
   // scene is listed in scene_gt, visible or not. `gt` needs amodal masks (with amodal depth
   // for the bop19 rule).
   void addView(int imId, const Scene& scene, const GroundTruth& gt, const ImageF& linearRgb);
+  // The same with the image already in its 8-bit display encoding (written as it is).
+  void addView(int imId, const Scene& scene, const GroundTruth& gt, const ImageU8& srgb);
   // A further JSON file of the scene (binsynth's own records, e.g. scene_physics.json), written
   // by finish() before the file that marks the scene complete. BOP readers ignore it.
   void addSceneFile(const std::string& name, nlohmann::json content);

@@ -85,14 +85,6 @@ JobAssets prepareAssets(const DatasetConfig& cfg, const GenerateOptions& opts, d
   return a;
 }
 
-uint64_t modelHash(const Model& m, uint64_t h = 0xcbf29ce484222325ull) {
-  for (const auto& p : m.parts) {
-    h = fnv1a64(p.mesh.positions.data(), p.mesh.positions.size() * sizeof(Vec3f), h);
-    h = fnv1a64(p.mesh.triangles.data(), p.mesh.triangles.size() * sizeof(p.mesh.triangles[0]), h);
-  }
-  return h;
-}
-
 // What the dataset folder gets from this job: camera.json, one model per part type, the
 // dataset-wide settings, and the job's record (its scenes, the config as written with the seed
 // and first_scene it ran with, the content hashes of its meshes, and a hash over all of it).
@@ -110,7 +102,7 @@ DatasetJobContent datasetContent(const DatasetConfig& cfg) {
                      {"visible_mask_rule", visibleMaskRuleText(cfg.output.visibility)}, {"depth_scale", cfg.output.depthScale}};
   json meshes = json::object();
   auto addMesh = [&](const std::shared_ptr<const Model>& m) {
-    if (m) meshes[m->source] = fmt::format("{:016x}", modelHash(*m));
+    if (m) meshes[m->source] = fmt::format("{:016x}", modelContentHash(*m));
   };
   for (const PartType& t : cfg.parts) addMesh(t.part.model), addMesh(t.part.collisionMesh);
   addMesh(cfg.bin.mesh);

@@ -1,0 +1,255 @@
+#include "jobs/naive_job.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "codebook/rotation_grid.h"
+#include "config/render_config.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/hash.h"
+#include "core/progress.h"
+#include "core/rng.h"
+#include "dataset/bop_dataset_writer.h"
+#include "dataset/bop_model_writer.h"
+#include "dataset/bop_scene_writer.h"
+#include "image/image_io.h"
+#include "jobs/backgrounds.h"
+#include "jobs/generate_job.h"
+#include "render/embree_scene.h"
+#include "render/ground_truth.h"
+#include "render/light_set.h"
+#include "render/render_rgb.h"
+#include "render/texture.h"
+
+namespace binsynth {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+double triangular(Rng& rng, double a, double c, double b) {  // min a, mode c, max b
+  const double u = rng.uniform();
+  if (b <= a) return a;
+  const double f = (c - a) / (b - a);
+  return u < f ? a + std::sqrt(u * (b - a) * (c - a)) : b - std::sqrt((1 - u) * (b - a) * (b - c));
+}
+
+// The random crop as a camera change: cutting fractions (l, r, t, b) off the image's sides and
+// resizing the rest back to W x H scales K about the cut's corner.
+PinholeIntrinsics croppedIntrinsics(Rng& rng, const NaiveConfig& c) {
+  PinholeIntrinsics k = c.k;
+  const double l = rng.uniform(0, c.cropMax), r = rng.uniform(0, c.cropMax), t = rng.uniform(0, c.cropMax), b = rng.uniform(0, c.cropMax);
+  const double sx = 1.0 / (1 - l - r), sy = 1.0 / (1 - t - b);
+  k.fx *= sx, k.cx = (k.cx - l * k.width) * sx;
+  k.fy *= sy, k.cy = (k.cy - t * k.height) * sy;
+  return k;
+}
+
+}  // namespace
+
+Scene drawNaiveScene(const NaiveConfig& c, uint64_t index) {
+  Rng rng(deriveSeed(c.seed, index, "naive-scene"));
+  Scene s;
+  s.camera.intrinsics = rng.uniform() < c.cropProbability ? croppedIntrinsics(rng, c) : c.k;
+  s.camera.worldFromCam = Rigid3d::Identity();  // the world is the camera frame
+  for (const NaiveObject& o : c.objects) s.models.push_back(o.model);
+  const int n = static_cast<int>(rng.uniformInt(c.minInstances, c.maxInstances));
+  std::vector<Vec3d> directions;
+  for (int i = 0; i < n; ++i) {
+    const int obj = static_cast<int>(rng.uniformInt(0, static_cast<int64_t>(c.objects.size()) - 1));
+    Rigid3d pose = Rigid3d::Identity();
+    pose.linear() = haarRandomRotation(rng);
+    // The reference: tz triangular about the radius, tx, ty uniform within +-0.35 of the view
+    // (of the uncropped camera), redrawn when two instances lie in nearly the same direction.
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      const double tz = triangular(rng, c.distanceMin, c.distanceMode, c.distanceMax);
+      const double tx = rng.uniform(-1, 1) * c.positionFraction * tz * c.k.width / c.k.fx;
+      const double ty = rng.uniform(-1, 1) * c.positionFraction * tz * c.k.height / c.k.fy;
+      pose.translation() = Vec3d(tx, ty, tz);
+      bool close = false;
+      for (const Vec3d& d : directions) close = close || d.dot(pose.translation().normalized()) > 0.99;
+      if (!close) break;
+    }
+    directions.push_back(pose.translation().normalized());
+    Material m = c.objects[obj].material;
+    Vec3d colour = c.objects[obj].color;
+    for (int ch = 0; ch < 3; ++ch) colour[ch] *= rng.uniform(1 - c.colorJitter, 1 + c.colorJitter);
+    m.baseColor = colour.cast<float>();
+    s.addInstance(fmt::format("{}_{}", c.objects[obj].name, i), obj, pose, s.addMaterial(m), c.objects[obj].objId);
+  }
+  return s;
+}
+
+namespace {
+
+// The image: the instances shaded (Phong with a random light, or path-traced), the background
+// where no instance is, then the photometric augmentations.
+ImageU8 naiveImage(const NaiveConfig& c, uint64_t index, const Scene& scene, const GroundTruth& gt, const BackgroundSource& backgrounds) {
+  Rng rng(deriveSeed(c.seed, index, "naive-image"));
+  const PinholeIntrinsics& k = scene.camera.intrinsics;
+  PhongLight light = c.light;
+  for (int a = 0; a < 3; ++a) light.positionCam[a] = rng.uniform(c.lightMin[a], c.lightMax[a]);
+  light.ambient += c.lightJitter * rng.uniform(-1, 1);
+  light.diffuse += c.lightJitter * rng.uniform(-1, 1);
+  light.specular += c.lightJitter * rng.uniform(-1, 1);
+  ImageU8 img = backgrounds.draw(rng, k.width, k.height);
+  ImageF path;
+  if (c.pathTraced) {
+    Scene lit = scene;
+    Light point;
+    point.type = LightType::Point;
+    point.position = light.positionCam;
+    // As in the AAE crops: a white Lambertian surface facing the light at the instances'
+    // centroid gets radiance `diffuse`; a constant environment of radiance `ambient`.
+    Vec3d centroid = Vec3d::Zero();
+    for (const Instance& in : scene.instances) centroid += in.worldFromModel.translation() / double(scene.instances.size());
+    const double dm = (light.positionCam - centroid).norm() * 1e-3;
+    point.intensity = light.diffuse * 3.14159265358979323846 * dm * dm;
+    Light env;
+    env.type = LightType::Environment;
+    env.intensity = light.ambient;
+    lit.lights = {point, env};
+    EmbreeDevice device;
+    const EmbreeScene es(device, lit, BvhPrecision::Fast);
+    PathTracerSettings st = c.pathTracer;
+    st.seed = deriveSeed(c.seed, index, "naive-path");
+    path = renderRgb(es, LightSet(lit.lights), TextureCache(lit), st, gt);
+  }
+  for (int y = 0; y < k.height; ++y)
+    for (int x = 0; x < k.width; ++x) {
+      const size_t i = gt.index(x, y);
+      const int inst = gt.instance[i];
+      if (inst < 0) continue;
+      for (int ch = 0; ch < 3; ++ch) {
+        if (c.pathTraced) {
+          img.at(x, y, ch) = linearToSrgb8(path.at(x, y, ch));
+        } else {
+          const Vec3d colour = scene.materials[scene.instances[inst].partMaterials[0]].baseColor.cast<double>();
+          const Vec3d v = phongShade(light, colour, k.camRayThrough(x, y) * double(gt.depth[i]), gt.normal[i].cast<double>());
+          img.at(x, y, ch) = static_cast<uint8_t>(std::lround(255.0 * std::clamp(v[ch], 0.0, 1.0)));
+        }
+      }
+    }
+  AugmentationPipeline(c.augment).apply(img, rng);
+  return img;
+}
+
+DatasetJobContent naiveContent(const NaiveConfig& c, int chunks) {
+  DatasetJobContent d;
+  const PinholeIntrinsics& K = c.k;
+  d.cameraJson = json{{"cx", K.cx}, {"cy", K.cy}, {"depth_scale", c.depthScale}, {"fx", K.fx}, {"fy", K.fy}, {"height", K.height}, {"width", K.width}}.dump(2) + "\n";
+  json meshes = json::object();
+  for (const NaiveObject& o : c.objects) {
+    d.models.push_back({o.objId, bopPlyText(*o.model), modelInfo(*o.model)});
+    meshes[o.model->source] = fmt::format("{:016x}", modelContentHash(*o.model));
+  }
+  d.datasetFields = {{"name", c.name}, {"split", "train_naive"}, {"visible_mask_mode", visibleMaskModeName(c.visibility.mode)},
+                     {"visible_mask_rule", visibleMaskRuleText(c.visibility)}, {"depth_scale", c.depthScale}};
+  json config = c.configJson;
+  config["seed"] = std::to_string(c.seed);
+  d.job = {{"generator", std::string("binsynth naive ") + BINSYNTH_VERSION}, {"first_scene", 0}, {"scenes", chunks}, {"views", c.imagesPerChunk},
+           {"seed", c.seed}, {"config", config}, {"meshes", meshes}};
+  if (c.pathTraced) d.job["render"] = renderRecord(c.pathTracer);
+  d.job["config_hash"] = fmt::format("{:016x}", fnv1a64(d.job.dump() + d.cameraJson + d.datasetFields.dump()));
+  return d;
+}
+
+BopWriteOptions naiveWriteOptions(const NaiveConfig& c) {
+  BopWriteOptions wo;
+  wo.rgbFormat = c.rgbFormat;
+  wo.jpegQuality = c.jpegQuality;
+  wo.depthScale = c.depthScale;
+  wo.visibility = c.visibility;
+  wo.datasetName = c.name;
+  for (const NaiveObject& o : c.objects) wo.categories.push_back({o.objId, o.name});
+  return wo;
+}
+
+struct NaiveView {
+  Scene scene;
+  GroundTruth gt;
+  ImageU8 image;
+};
+
+// Views are rendered in parallel batches and written in order (the bytes do not depend on the
+// threads).
+void makeChunk(const NaiveConfig& c, int chunk, const fs::path& dir, const BackgroundSource& bg, NaiveStats& st, Progress& progress) {
+  BopSceneWriter writer(dir, chunk, naiveWriteOptions(c));
+  GroundTruthOptions gto;
+  gto.amodalDepth = c.visibility.mode == VisibleMaskMode::Bop19;
+  EmbreeDevice device;
+  int instances = 0;
+  const int batch = 8;
+  for (int b0 = 0; b0 < c.imagesPerChunk; b0 += batch) {
+    std::vector<NaiveView> views(static_cast<size_t>(std::min(batch, c.imagesPerChunk - b0)));
+    tbb::parallel_for(size_t(0), views.size(), [&](size_t i) {
+      setTracingFloatMode();
+      const uint64_t index = static_cast<uint64_t>(chunk) * c.imagesPerChunk + b0 + i;
+      NaiveView& v = views[i];
+      v.scene = drawNaiveScene(c, index);
+      const EmbreeScene es(device, v.scene);
+      v.gt = renderGroundTruth(es, gto);
+      v.image = naiveImage(c, index, v.scene, v.gt, bg);
+    });
+    for (size_t i = 0; i < views.size(); ++i) {
+      writer.addView(b0 + static_cast<int>(i), views[i].scene, views[i].gt, views[i].image);
+      instances += static_cast<int>(views[i].scene.instances.size());
+      ++st.images;
+      progress.imageDone();
+    }
+  }
+  writer.addSceneFile("scene_naive.json", {{"generator", "binsynth naive"}, {"instances", instances},
+                                           {"note", "one image per view, each with its own instances and cam_K (random crops change K)"}});
+  writer.finish();
+  st.instances += instances;
+  ++st.chunks;
+  progress.sceneDone(chunk, instances);
+}
+
+}  // namespace
+
+NaiveStats runNaive(const NaiveConfig& c, const fs::path& outDir, const NaiveOptions& opts) {
+  const auto t0 = std::chrono::steady_clock::now();
+  NaiveStats st;
+  const BackgroundSource backgrounds(c.backgroundFolder, c.backgroundMinScale);
+  const int chunks = c.images / c.imagesPerChunk;
+  const BopDatasetWriter out(outDir, naiveContent(c, chunks), opts.overwrite);  // after every input check
+  std::vector<int> todo;
+  for (int k = 0; k < chunks; ++k)
+    if (sceneInShard(k, opts.shardIndex, opts.shardCount)) {
+      if (BopSceneWriter::complete(out.sceneDir(k))) ++st.skipped;
+      else todo.push_back(k);
+    }
+  if (st.skipped) spdlog::info("naive: {} chunks already complete in {}: skipped", st.skipped, outDir.string());
+  Progress progress(static_cast<int>(todo.size()), c.imagesPerChunk, opts.progressBar);
+  for (const int k : todo) {
+    const fs::path dir = out.sceneDir(k);
+    std::optional<FileLock> lock = out.claimScene(k);
+    if (!lock || BopSceneWriter::complete(dir)) {
+      ++(lock ? st.skipped : st.claimedElsewhere);
+      progress.sceneSkipped();
+      continue;
+    }
+    for (const char* sub : {"", "rgb", "depth", "mask", "mask_visib"}) removeStalePartials(dir / sub, true);
+    try {
+      makeChunk(c, k, dir, backgrounds, st, progress);
+    } catch (...) {
+      std::error_code ignored;
+      fs::remove_all(dir, ignored);  // a failed chunk leaves nothing that looks complete
+      throw;
+    }
+  }
+  const FinalizeResult fin = out.finalize();
+  st.cocoWritten = fin.written;
+  st.incomplete = fin.incomplete;
+  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return st;
+}
+
+}  // namespace binsynth

@@ -18,6 +18,7 @@
 #include "core/hash.h"
 #include "image/image_io.h"
 #include "core/progress.h"
+#include "dataset/bop_model_writer.h"
 
 namespace binsynth {
 namespace fs = std::filesystem;
@@ -197,14 +198,17 @@ void pack(const EmbreeScene& es, const AaeTrainSpec& spec, const fs::path& out, 
   fs::remove_all(chunks);
 }
 
-json jobRecord(const AaeTrainSpec& spec, const AaeTrainRun& run) {
+json jobRecord(const AaeTrainSpec& spec, const AaeTrainRun& run, const std::vector<std::shared_ptr<const Model>>& models) {
   json j;
+  json meshes = json::array();
+  for (const auto& m : models) meshes.push_back(fmt::format("{:016x}", modelContentHash(*m)));
+  j["meshes"] = meshes;  // content hashes: an edited mesh under the same name is another job
   j["binsynth_version"] = BINSYNTH_VERSION;
   j["model"] = spec.modelSource;
   j["count"] = spec.count;
   j["seed"] = spec.seed;
   j["config"] = json::parse(run.configJson.empty() ? "{}" : run.configJson);
-  j["config_hash"] = fmt::format("{:016x}", fnv1a64(j["config"].dump() + std::to_string(spec.seed) + std::to_string(spec.count)));
+  j["config_hash"] = fmt::format("{:016x}", fnv1a64(j["config"].dump() + meshes.dump() + std::to_string(spec.seed) + std::to_string(spec.count)));
   j["npz_keys"] = {{"train_x", "N x S x S x 3 uint8, BGR, random light, shifted box"},
                    {"mask_x", "N x S x S bool, True on background (everything but the target's visible pixels, or but every object with mask: objects)"},
                    {"train_y", "N x S x S x 3 uint8, BGR, reference light, centred (the codebook entry of the rotation)"}};
@@ -253,7 +257,7 @@ AaeTrainStats buildTrainingSet(const std::vector<std::shared_ptr<const Model>>& 
   const auto t0 = std::chrono::steady_clock::now();
   AaeTrainStats st;
   ensureDirectory(out);
-  const json record = jobRecord(spec, run);
+  const json record = jobRecord(spec, run, models);
   {
     FileLock lock = FileLock::lock(out / ".binsynth.lock");
     claimFolder(out, record, run.overwrite);

@@ -1,5 +1,5 @@
 #pragma once
-// Job progress: on a terminal a bar redrawn in place after every image (done/total, ETA, scenes,
+// Job progress: on a terminal a bar redrawn in place (after an image or scene, at most 10 times a second) (done/total, ETA, scenes,
 // images per minute, as many as fit the terminal's width); otherwise (logs, Slurm) one plain line
 // per finished scene, and one per 10 images in scenes of 20 views or more.
 #include <chrono>

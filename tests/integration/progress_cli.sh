@@ -21,7 +21,9 @@ text = open(sys.argv[1], "rb").read().decode("utf-8", "replace")
 cols = int(sys.argv[2])
 text = re.sub(r"\x1b\[[0-9;]*[A-Za-z]", "", text)   # colours, erase-line
 bars = [seg for line in text.split("\n") for seg in line.split("\r") if seg.startswith("[") and " img" in seg]
-assert len(bars) >= 6, (cols, bars)
+# Redraws come at most 10 times a second, plus one per finished scene: at least the first image
+# and the two scenes here.
+assert len(bars) >= 3, (cols, bars)
 for b in bars:
     assert len(b) < cols, (cols, len(b), b)
 assert any("6/6 img" in b for b in bars), bars

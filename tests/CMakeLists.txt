@@ -32,6 +32,8 @@ foreach(script ${CLI_TESTS})
 endforeach()
 # Needs a tmpfs mount (root); 77 = skipped where it cannot mount one.
 set_tests_properties(cli.full_disk PROPERTIES SKIP_RETURN_CODE 77)
+# 77 = skipped where no chromium is installed (scripts/setup --tests installs it).
+set_tests_properties(cli.report PROPERTIES SKIP_RETURN_CODE 77)
 # A single-node Slurm from Debian's packages runs a 4-task array (about 20 s here, plus the
 # packages' installation on a fresh machine).
 add_test(NAME cli.slurm_array COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test_slurm ${CMAKE_BINARY_DIR})

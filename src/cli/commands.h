@@ -35,6 +35,7 @@ Command addDropCommand(CLI::App& app, const GlobalOptions& global);
 Command addCodebookCommand(CLI::App& app, const GlobalOptions& global);
 Command addAaeTrainCommand(CLI::App& app, const GlobalOptions& global);
 Command addNaiveCommand(CLI::App& app, const GlobalOptions& global);
+Command addReportCommand(CLI::App& app, const GlobalOptions& global);
 Command addGenerateCommand(CLI::App& app, const GlobalOptions& global);
 Command addValidateCommand(CLI::App& app, const GlobalOptions& global);
 Command addFinalizeCommand(CLI::App& app, const GlobalOptions& global);

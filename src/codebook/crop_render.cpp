@@ -182,7 +182,7 @@ Vec3d phongShade(const PhongLight& L, const Vec3d& color, const Vec3d& p, Vec3d 
   const Vec3d l = (L.positionCam - p).normalized(), view = (-p).normalized();
   const double ndl = std::max(0.0, n.dot(l));
   const Vec3d r = 2 * n.dot(l) * n - l;
-  return L.ambient * color + L.diffuse * ndl * color + Vec3d::Constant(L.specular * std::max(0.0, r.dot(view)));
+  return L.ambient * color + L.diffuse * ndl * color + L.specular * std::max(0.0, r.dot(view)) * color;
 }
 
 CropPixels renderCrop(const EmbreeScene& es, const std::vector<PlacedObject>& objects, const PixelHits& hb, const CropWindow& win, int S,

@@ -62,8 +62,9 @@ struct PhongLight {
   double ambient = 0.4, diffuse = 0.8, specular = 0.3;
 };
 
-// AAE's Phong-like shading of a surface point p (camera frame, mm) with normal n: ambient +
-// diffuse (n.l) times the colour, plus specular (r.v, no exponent) in white; not clamped.
+// AAE's Phong-like shading (its depth_shader_phong.frag) of a surface point p (camera frame, mm)
+// with normal n: (ambient + diffuse n.l + specular r.v) times the colour, r.v without an
+// exponent; not clamped (the caller clamps each channel to 1, as the shader does).
 Vec3d phongShade(const PhongLight& light, const Vec3d& color, const Vec3d& p, Vec3d n);
 
 struct CropShading {

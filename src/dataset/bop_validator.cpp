@@ -232,7 +232,9 @@ static void checkSymmetries(const fs::path& root, const json& modelsInfo, ModelO
   }
 }
 
-ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {
+ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems, int imageStride, int sceneStride) {
+  imageStride = std::max(1, imageStride);
+  sceneStride = std::max(1, sceneStride);
   ValidationReport rep;
   Checker c{rep, maxProblems};
   if (!looksLikeBopRoot(root)) {
@@ -297,14 +299,16 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {
           continue;
         }
         const double depthScale = cm["depth_scale"];
+        const bool full = (rep.images - 1) % imageStride == 0;
+        rep.imagesChecked += full;
         const int im = std::atoi(key.c_str());
         const std::string imName = fmt::format("{:06d}", im);
         // BOP's PBR splits use .jpg and the others .png; either is a readable image.
         const fs::path rgb = sd / "rgb" / (imName + (pbr ? ".jpg" : ".png")), rgbOther = sd / "rgb" / (imName + (pbr ? ".png" : ".jpg"));
-        if (!fs::is_regular_file(rgb) && !fs::is_regular_file(rgbOther)) c.add(rgb.string() + ": missing (PBR splits use .jpg, others .png)");
+        if (full && !fs::is_regular_file(rgb) && !fs::is_regular_file(rgbOther)) c.add(rgb.string() + ": missing (PBR splits use .jpg, others .png)");
         ImageU16 depth;
         try {
-          depth = readImageU16(sd / "depth" / (imName + ".png"));
+          if (full) depth = readImageU16(sd / "depth" / (imName + ".png"));
         } catch (const std::exception& e) {
           c.add(std::string(e.what()));
         }
@@ -341,6 +345,7 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {
           const Vec3d t(e["cam_t_m2c"][0], e["cam_t_m2c"][1], e["cam_t_m2c"][2]);
           const int objId = e["obj_id"];
           if (!modelsInfo.contains(std::to_string(objId))) c.add(w + fmt::format(": obj_id {} not in models_info.json", objId));
+          if (!full) continue;
           ImageU8 mask, visib;
           try {
             mask = readImageU8(sd / "mask" / fmt::format("{}_{:06d}.png", imName, g));
@@ -369,7 +374,11 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems) {
       }
       if (!fs::is_regular_file(sd / "scene_gt_coco.json")) c.add(S + "/scene_gt_coco.json: missing");
       // binsynth's scenes: the render meshes' overlaps, re-measured from scene_gt and the models.
-      for (const std::string& p : checkPile(sd, cam, gt, surfaceOf).problems) c.add(p);
+      if ((rep.scenes - 1) % sceneStride == 0) {
+        const PileCheck pile = checkPile(sd, cam, gt, surfaceOf);
+        rep.pilesChecked += pile.recorded;
+        for (const std::string& p : pile.problems) c.add(p);
+      }
     }
   }
   return rep;

@@ -9,6 +9,7 @@
 #include "codebook/aae_training_set.h"
 #include "codebook/npy_writer.h"
 #include "codebook/npz_writer.h"
+#include "core/rng.h"
 #include "temp_dir.h"
 
 namespace binsynth {
@@ -108,6 +109,46 @@ TEST(AaeTrain, NpzJoinsPiecesByteForByte) {
   NpyPieces wrong{"a", "<f4", {10, 3}, 4, pieces};
   EXPECT_THROW(writeNpz(dir.path() / "wrong.npz", {wrong}), std::runtime_error);
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "wrong.npz"));
+}
+
+}  // namespace
+}  // namespace binsynth
+
+namespace binsynth {
+namespace {
+
+// The reference fragment shader (AAE's depth_shader_phong.frag), transcribed in its own OpenGL
+// eye coordinates (camera at the origin looking down -z, y up), with the light at
+// u_light_eye_pos = (400, 400, 400).
+Vec3d glslPhong(const Vec3d& pEye, const Vec3d& nEye, const Vec3d& color, double ambient, double diffuseW, double specularW) {
+  const Vec3d N = nEye.normalized(), L = (Vec3d(400, 400, 400) - pEye).normalized(), V = (-pEye).normalized();
+  const Vec3d diffuse = std::max(N.dot(L), 0.0) * color;
+  const Vec3d R = -L - 2.0 * N.dot(-L) * N;  // reflect(-L, N)
+  const Vec3d specular = std::max(R.dot(V), 0.0) * color;
+  Vec3d rgb = ambient * color + diffuseW * diffuse + specularW * specular;
+  for (int c = 0; c < 3; ++c) rgb[c] = std::min(rgb[c], 1.0);
+  return rgb;
+}
+
+TEST(AaeTrain, PhongIsTheReferenceShader) {
+  Rng rng(5);
+  const Vec3d color(223 / 255.0, 214 / 255.0, 205 / 255.0);
+  const Vec3d glToCv(1, -1, -1);  // OpenCV camera = OpenGL eye with y and z flipped
+  const PhongLight light;         // (400, -400, -400) in the OpenCV frame
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3d pCv(rng.uniform(-60, 60), rng.uniform(-60, 60), rng.uniform(600, 800));
+    Vec3d nCv(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 0));
+    nCv.normalize();
+    if (nCv.dot(pCv) >= 0) continue;  // a surface seen from behind: not visible on a closed mesh
+    Vec3d ours = phongShade(light, color, pCv, nCv);
+    for (int c = 0; c < 3; ++c) ours[c] = std::clamp(ours[c], 0.0, 1.0);
+    const Vec3d ref = glslPhong(pCv.cwiseProduct(glToCv), nCv.cwiseProduct(glToCv), color, 0.4, 0.8, 0.3);
+    ASSERT_LT((ours - ref).cwiseAbs().maxCoeff(), 1e-12) << i;
+  }
+  // A face turned to the camera saturates to white, in the reference as here (the "white discs"
+  // of top views in codebooks).
+  const Vec3d faceOn = glslPhong(Vec3d(0, 0, -700), Vec3d(0, 0, 1), color, 0.4, 0.8, 0.3);
+  EXPECT_EQ(faceOn, Vec3d(1, 1, 1));
 }
 
 }  // namespace

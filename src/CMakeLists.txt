@@ -1,7 +1,7 @@
 # One static library per build (binsynth_core) holding every layer; the executable is a thin CLI.
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS
   core/*.cpp config/*.cpp assets/*.cpp scene/*.cpp render/*.cpp image/*.cpp
-  physics/*.cpp dataset/*.cpp codebook/*.cpp jobs/*.cpp)
+  physics/*.cpp sensor/*.cpp dataset/*.cpp codebook/*.cpp jobs/*.cpp)
 
 add_library(binsynth_core STATIC ${CORE_SOURCES})
 target_include_directories(binsynth_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

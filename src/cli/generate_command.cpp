@@ -54,10 +54,10 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
                  opts.shardCount > 1 ? fmt::format(", shard {}/{}", opts.shardIndex, opts.shardCount) : "",
                  opts.onlyScene ? fmt::format(", only scene {}", *opts.onlyScene) : "", tbb::this_task_arena::max_concurrency(), loadSeconds);
     const StageSeconds st = runGenerate(cfg, args->out, opts);
-    const double total = st.physics + st.bvh + st.groundTruth + st.render + st.encodeWrite;
+    const double total = st.physics + st.bvh + st.groundTruth + st.render + st.sensor + st.encodeWrite;
     spdlog::info("generated {} scenes / {} images ({} complete scenes skipped) in {:.1f} s: physics {:.2f} s, bvh {:.2f} s, ground truth {:.2f} s, "
-                 "render {:.2f} s, encode+write {:.2f} s",
-                 st.scenes, st.images, st.skipped, total, st.physics, st.bvh, st.groundTruth, st.render, st.encodeWrite);
+                 "render {:.2f} s, sensor {:.2f} s, encode+write {:.2f} s",
+                 st.scenes, st.images, st.skipped, total, st.physics, st.bvh, st.groundTruth, st.render, st.sensor, st.encodeWrite);
     std::string removed;
     for (const auto& [reason, n] : st.removedBy) removed += fmt::format("{}{} {}", removed.empty() ? "" : ", ", n, reason);
     spdlog::info("piles: {} bodies asked for, {} placed, {} removed{}{}; deepest render-mesh overlap kept {:.3f} mm; collision pieces {:.2f} s; dataset root (models) {:.2f} s{}",

@@ -1,5 +1,7 @@
 #include "config/dataset_config.h"
 
+#include "config/sensor_config.h"
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -316,7 +318,10 @@ static LightSampling parseLightSampling(const YamlNode& n) {
 
 static OutputConfig parseOutput(const YamlNode& n, const CameraSampling& camera, const BinSpec& bin) {
   OutputConfig out;
-  n.allowOnly({"rgb_format", "jpeg_quality", "depth_scale", "visible_masks", "bop19_delta_mm"}, " for output");
+  n.allowOnly({"rgb_format", "jpeg_quality", "depth_scale", "visible_masks", "bop19_delta_mm", "depth"}, " for output");
+  out.depth = n.getString("depth", out.depth);
+  if (out.depth != "sensor" && out.depth != "clean" && out.depth != "both")
+    n["depth"].fail("depth must be sensor (the sensor model's, in depth/), clean (the exact depth) or both (the sensor's in depth/, the exact one in depth_gt/)");
   out.rgbFormat = n.getString("rgb_format", out.rgbFormat);
   if (out.rgbFormat != "jpg" && out.rgbFormat != "png") n["rgb_format"].fail("rgb_format must be jpg (BOP PBR splits) or png");
   out.jpegQuality = static_cast<int>(n.getIntIn("jpeg_quality", out.jpegQuality, 1, 100));
@@ -351,7 +356,7 @@ static OutputConfig parseOutput(const YamlNode& n, const CameraSampling& camera,
 DatasetConfig parseDatasetConfig(const std::string& file, const std::vector<fs::path>& materialDirs) {
   const YamlNode root = YamlNode::loadFile(file);
   root.allowOnly({"seed", "scenes", "views", "name", "first_scene", "part", "parts", "parts_from", "count", "bin", "bin_appearance", "floor_material", "floor", "distractors", "drop", "simulation",
-                  "decomposition", "camera", "lights", "materials", "render", "output"});
+                  "decomposition", "camera", "lights", "materials", "render", "output", "sensor"});
   DatasetConfig c;
   c.seed = static_cast<uint64_t>(root.getIntIn("seed", 1, 0, INT64_MAX));
   if (auto v = root.optional("scenes")) {
@@ -387,6 +392,7 @@ DatasetConfig parseDatasetConfig(const std::string& file, const std::vector<fs::
   c.render.maxBounces = 4;
   if (auto r = root.optional("render")) c.render = parseRenderSettings(*r, c.render);
   if (auto o = root.optional("output")) c.output = parseOutput(*o, c.camera, c.bin);
+  if (auto s = root.optional("sensor")) c.sensor = parseSensor(*s);
   checkMaterialNames(root, materialDirs);
   return c;
 }

@@ -11,6 +11,7 @@
 #include "dataset/visibility.h"
 #include "render/path_tracer.h"
 #include "scene/camera.h"
+#include "sensor/sensor_model.h"
 
 namespace binsynth {
 
@@ -75,6 +76,9 @@ struct OutputConfig {
   int jpegQuality = 95;
   double depthScale = 0.1;
   VisibilityRule visibility;  // mask_visib rule: exact (default) or bop19
+  // depth/ holds the sensor model's depth ("sensor", the default; with the ideal sensor that is
+  // the exact depth), the exact depth ("clean"), or the sensor's with the exact one in depth_gt/ ("both").
+  std::string depth = "sensor";
 };
 
 struct DatasetConfig {
@@ -103,6 +107,7 @@ struct DatasetConfig {
   double albedoJitter = 0.05, roughnessJitter = 0.1;
   PathTracerSettings render;
   OutputConfig output;
+  SensorModel sensor;                 // docs/sensors.md; "ideal" = exact images
 };
 
 // Material preset names are looked up in `materialDirs` now, so that an unknown one is reported

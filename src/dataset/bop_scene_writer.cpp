@@ -36,6 +36,7 @@ std::array<int, 4> cocoBox(const AmodalMask& m, int width, int height) {
 BopSceneWriter::BopSceneWriter(fs::path dir, int sceneIndex, const BopWriteOptions& options)
     : dir_(std::move(dir)), sceneIndex_(sceneIndex), opts_(options) {
   for (const char* sub : {"rgb", "depth", "mask", "mask_visib"}) ensureDirectory(dir_ / sub);
+  if (opts_.cleanDepthFolder) ensureDirectory(dir_ / "depth_gt");
   camera_ = json::object();
   gt_ = json::object();
   gtInfo_ = json::object();
@@ -54,13 +55,14 @@ void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt
   addView(imId, scene, gt, toSrgb8(linearRgb));
 }
 
-void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt, const ImageU8& srgb) {
+void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt, const ImageU8& srgb, const ImageF* depthMm) {
   const PinholeIntrinsics& K = scene.camera.intrinsics;
   const std::string im = fmt::format("{:06d}", imId);
   const std::string ext = opts_.rgbFormat == "jpg" ? "jpg" : "png";
   if (ext == "jpg") writeJpeg(dir_ / "rgb" / (im + ".jpg"), srgb, opts_.jpegQuality);
   else writePng(dir_ / "rgb" / (im + ".png"), srgb);
-  writePng16(dir_ / "depth" / (im + ".png"), encodeDepth16(gt, opts_.depthScale));
+  writePng16(dir_ / "depth" / (im + ".png"), depthMm ? encodeDepth16(*depthMm, opts_.depthScale) : encodeDepth16(gt, opts_.depthScale));
+  if (opts_.cleanDepthFolder) writePng16(dir_ / "depth_gt" / (im + ".png"), encodeDepth16(gt, opts_.depthScale));
 
   const Rigid3d camFromWorld = scene.camera.camFromWorld();
   camera_[std::to_string(imId)] = {{"cam_K", rowMajor(K.K())}, {"depth_scale", opts_.depthScale}, {"cam_R_w2c", rowMajor(camFromWorld.linear())},

@@ -24,6 +24,7 @@ struct BopWriteOptions {
   // COCO categories (obj_id, name) of every part type, listed in each scene file whether or not
   // the scene shows them; empty: the obj_ids seen, named by their number.
   std::vector<std::pair<int, std::string>> categories;
+  bool cleanDepthFolder = false;  // also depth_gt/: the exact depth beside a sensor's (output.depth: both)
 };
 
 class BopSceneWriter {
@@ -33,8 +34,9 @@ class BopSceneWriter {
   // scene is listed in scene_gt, visible or not. `gt` needs amodal masks (with amodal depth
   // for the bop19 rule).
   void addView(int imId, const Scene& scene, const GroundTruth& gt, const ImageF& linearRgb);
-  // The same with the image already in its 8-bit display encoding (written as it is).
-  void addView(int imId, const Scene& scene, const GroundTruth& gt, const ImageU8& srgb);
+  // The same with the image already in its 8-bit display encoding (written as it is), and
+  // optionally the depth to write instead of the ground truth's (a sensor model's, mm).
+  void addView(int imId, const Scene& scene, const GroundTruth& gt, const ImageU8& srgb, const ImageF* depthMm = nullptr);
   // A further JSON file of the scene (binsynth's own records, e.g. scene_physics.json), written
   // by finish() before the file that marks the scene complete. BOP readers ignore it.
   void addSceneFile(const std::string& name, nlohmann::json content);

@@ -44,6 +44,17 @@ bool loadJson(const fs::path& f, json& j, Checker& c) {
   return true;
 }
 
+bool loadJsonIfPresent(const fs::path& f, json& j) {
+  std::ifstream in(f);
+  if (!in) return false;
+  try {
+    j = json::parse(in);
+    return true;
+  } catch (...) {
+    return false;
+  }
+}
+
 bool numbers(const json& v, size_t n) {
   if (!v.is_array() || v.size() != n) return false;
   for (const auto& x : v)
@@ -257,6 +268,8 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems, in
     return models[id] = m;
   };
   checkSymmetries(root, modelsInfo, model, c);
+  json record;
+  const bool sensorDepthOnly = loadJsonIfPresent(root / "binsynth_dataset.json", record) && record.value("depth_images", std::string("clean")) == "sensor";
   std::map<int, std::shared_ptr<const PartSurface>> surfaces;
   auto surfaceOf = [&](int id) -> std::shared_ptr<const PartSurface> {
     auto it = surfaces.find(id);
@@ -306,9 +319,13 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems, in
         // BOP's PBR splits use .jpg and the others .png; either is a readable image.
         const fs::path rgb = sd / "rgb" / (imName + (pbr ? ".jpg" : ".png")), rgbOther = sd / "rgb" / (imName + (pbr ? ".png" : ".jpg"));
         if (full && !fs::is_regular_file(rgb) && !fs::is_regular_file(rgbOther)) c.add(rgb.string() + ": missing (PBR splits use .jpg, others .png)");
+        // A sensor model's depth (binsynth's output.depth: sensor | both) is not the geometry's:
+        // the clean depth of depth_gt/ is checked where written, else the depth is not compared.
         ImageU16 depth;
         try {
-          if (full) depth = readImageU16(sd / "depth" / (imName + ".png"));
+          const fs::path clean = sd / "depth_gt" / (imName + ".png");
+          if (full) depth = readImageU16(fs::is_regular_file(clean) ? clean : sd / "depth" / (imName + ".png"));
+          if (full && sensorDepthOnly && !fs::is_regular_file(clean)) std::fill(depth.pixels.begin(), depth.pixels.end(), 0);
         } catch (const std::exception& e) {
           c.add(std::string(e.what()));
         }

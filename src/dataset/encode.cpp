@@ -17,6 +17,12 @@ ImageU16 encodeDepth16(const GroundTruth& gt, double depthScale) {
   return img;
 }
 
+ImageU16 encodeDepth16(const ImageF& depthMm, double depthScale) {
+  ImageU16 img(depthMm.width, depthMm.height, 1, 0);
+  for (size_t p = 0; p < depthMm.pixels.size(); ++p) img.pixels[p] = encodeDepthValue(depthMm.pixels[p], depthScale);
+  return img;
+}
+
 ImageF depthImage(const GroundTruth& gt) {
   ImageF img(gt.width, gt.height, 1);
   img.pixels.assign(gt.depth.begin(), gt.depth.end());

@@ -8,6 +8,7 @@ namespace binsynth {
 // 16-bit depth: value = round(z_mm / depthScale), clamped to 65535, 0 = no surface.
 uint16_t encodeDepthValue(double zMm, double depthScale);
 ImageU16 encodeDepth16(const GroundTruth& gt, double depthScale);
+ImageU16 encodeDepth16(const ImageF& depthMm, double depthScale);  // a sensor's depth (0 = no return)
 ImageF depthImage(const GroundTruth& gt);        // float z in mm, 1 channel
 ImageF normalImage(const GroundTruth& gt);       // camera-space unit normals, 3 channels
 ImageU8 normalPreview(const GroundTruth& gt);    // (n + 1) / 2 as 8-bit RGB, black background

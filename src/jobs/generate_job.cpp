@@ -16,14 +16,17 @@
 #include "dataset/bop_scene_writer.h"
 #include "dataset/bop_dataset_writer.h"
 #include "dataset/dataset_coco.h"
+#include "dataset/encode.h"
 #include "core/hash.h"
 #include "config/symmetry_config.h"
 #include "jobs/distractors.h"
 #include "jobs/part_physics.h"
 #include "jobs/pile_scene.h"
+#include "config/sensor_config.h"
 #include "core/progress.h"
 #include "jobs/scene_randomizer.h"
 #include "render/embree_scene.h"
+#include "sensor/sensor_model.h"
 #include "render/ground_truth.h"
 #include "render/light_set.h"
 #include "render/path_tracer.h"
@@ -100,6 +103,9 @@ DatasetJobContent datasetContent(const DatasetConfig& cfg) {
   }
   c.datasetFields = {{"name", cfg.name}, {"split", "train_pbr"}, {"visible_mask_mode", visibleMaskModeName(cfg.output.visibility.mode)},
                      {"visible_mask_rule", visibleMaskRuleText(cfg.output.visibility)}, {"depth_scale", cfg.output.depthScale}};
+  // Where the depth differs from the geometry, say so (the validator reads it); ideal datasets
+  // keep the fields they always had.
+  if (cfg.sensor.depth.enabled && cfg.output.depth != "clean") c.datasetFields["depth_images"] = cfg.output.depth;
   json meshes = json::object();
   auto addMesh = [&](const std::shared_ptr<const Model>& m) {
     if (m) meshes[m->source] = fmt::format("{:016x}", modelContentHash(*m));
@@ -112,6 +118,7 @@ DatasetJobContent datasetContent(const DatasetConfig& cfg) {
   config["first_scene"] = std::to_string(cfg.firstScene);
   c.job = {{"generator", std::string("binsynth ") + BINSYNTH_VERSION}, {"first_scene", cfg.firstScene}, {"scenes", cfg.scenes}, {"views", cfg.views},
            {"seed", cfg.seed}, {"render", renderRecord(cfg.render)}, {"config", config}, {"meshes", meshes}};
+  if (cfg.sensor.depth.enabled || cfg.sensor.rgb.enabled) c.job["sensor"] = sensorRecord(cfg.sensor);
   c.job["config_hash"] = fmt::format("{:016x}", fnv1a64(c.job.dump() + c.cameraJson + c.datasetFields.dump()));
   return c;
 }
@@ -251,6 +258,7 @@ BopWriteOptions writeOptions(const DatasetConfig& cfg) {
   wo.jpegQuality = cfg.output.jpegQuality;
   wo.depthScale = cfg.output.depthScale;
   wo.visibility = cfg.output.visibility;
+  wo.cleanDepthFolder = cfg.output.depth == "both";
   wo.datasetName = cfg.name;
   for (const PartType& t : cfg.parts) wo.categories.push_back({t.part.objId, t.name});
   return wo;
@@ -283,10 +291,16 @@ void makeScene(int k, const DatasetConfig& cfg, const JobAssets& a, const fs::pa
     t0 = Clock::now();
     PathTracerSettings pts = cfg.render;
     pts.seed = deriveSeed(cfg.seed, static_cast<uint64_t>(k) * 1000 + v, "render");
-    const ImageF rgb = renderRgb(shadingBvh, lights, textures, pts, gt);
+    ImageF rgb = renderRgb(shadingBvh, lights, textures, pts, gt);
     st.render += since(t0);
     t0 = Clock::now();
-    writer.addView(v, scene, gt, rgb);
+    // The sensor changes only the images written (docs/sensors.md); labels stay exact.
+    Rng sensorRng(deriveSeed(cfg.seed, static_cast<uint64_t>(k) * 1000 + v, "sensor"));
+    applyRgbSensor(cfg.sensor.rgb, rgb, sensorRng);
+    const ImageF depth = cfg.output.depth == "clean" ? cleanDepth(gt) : sensorDepth(cfg.sensor.depth, scene, gt, &es, sensorRng);
+    st.sensor += since(t0);
+    t0 = Clock::now();
+    writer.addView(v, scene, gt, toSrgb8(rgb), &depth);
     st.encodeWrite += since(t0);
     ++st.images;
     progress.imageDone();

@@ -27,7 +27,7 @@ struct GenerateOptions {
 struct StageSeconds {
   double collision = 0;  // building (or loading and checking) the collision pieces, once per job
   double datasetRoot = 0;  // camera.json, models/ (PLY and models_info with the diameter), once per job
-  double physics = 0, bvh = 0, groundTruth = 0, render = 0, encodeWrite = 0;
+  double physics = 0, bvh = 0, groundTruth = 0, render = 0, sensor = 0, encodeWrite = 0;
   int scenes = 0, images = 0, skipped = 0;
   int claimedElsewhere = 0;       // scenes another live process was making (its lock held)
   bool cocoWritten = false;       // every scene complete: coco_annotations.json written

@@ -121,15 +121,18 @@ namespace {
 
 // Whether the straight line from the surface point (camera frame) to the second view's centre is
 // blocked by the scene.
-bool shadowed(const EmbreeScene& es, const Rigid3d& worldFromCam, const Vec3d& pCam, double baselineMm) {
-  const Vec3d p = worldFromCam * pCam, c2 = worldFromCam * Vec3d(baselineMm, 0, 0);
+// The start is lifted off the surface along its camera-facing normal (by 2e-4 of the depth, at
+// least 0.05 mm), so that the float depth's rounding never makes the surface shadow itself.
+bool shadowed(const EmbreeScene& es, const Rigid3d& worldFromCam, const Vec3d& pCam, Vec3d nCam, double baselineMm) {
+  if (nCam.dot(pCam) > 0) nCam = -nCam;
+  const Vec3d p = worldFromCam * (pCam + nCam * std::max(0.05, 2e-4 * pCam.z())), c2 = worldFromCam * Vec3d(baselineMm, 0, 0);
   const Vec3d d = c2 - p;
   const double len = d.norm();
   RTCRay ray;
   const Vec3d dir = d / len;
   ray.org_x = float(p.x()), ray.org_y = float(p.y()), ray.org_z = float(p.z());
   ray.dir_x = float(dir.x()), ray.dir_y = float(dir.y()), ray.dir_z = float(dir.z());
-  ray.tnear = 0.05f, ray.tfar = float(len - 1), ray.time = 0, ray.mask = ~0u, ray.id = 0, ray.flags = 0;
+  ray.tnear = 0.0f, ray.tfar = float(len - 1), ray.time = 0, ray.mask = ~0u, ray.id = 0, ray.flags = 0;
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   rtcOccluded1(es.top(), &ctx, &ray);
@@ -181,7 +184,8 @@ ImageF sensorDepth(const DepthSensorModel& m, const Scene& scene, const GroundTr
       const double albedo = albedoAt(scene, gt, i, spec);
       if (albedo < m.darkAlbedo && r.uniform() > albedo / m.darkAlbedo) continue;  // too dark
       if (spec && r.uniform() < m.specularLoss) continue;                         // mirror-like: the return goes elsewhere
-      if (m.projectorShadow && es && shadowed(*es, scene.camera.worldFromCam, k.camRayThrough(sx, sy) * z, m.baselineMm)) continue;
+      if (m.projectorShadow && es && shadowed(*es, scene.camera.worldFromCam, k.camRayThrough(sx, sy) * z, n.squaredNorm() > 0 ? n.cast<double>().normalized() : -view, m.baselineMm))
+        continue;
       if (m.flyingPixelProbability > 0) {
         // At a depth edge, a value between the two sides (mixed returns).
         double other = 0;

@@ -31,8 +31,8 @@ void put(ImageU8& img, int x, int y, const Rgb8& c) {
 
 void drawLine(ImageU8& img, double x0, double y0, double x1, double y1, const Rgb8& c, int thickness) {
   const double len = std::hypot(x1 - x0, y1 - y0);
+  if (!(len < 1e5)) return;  // a projection far outside (or NaN): nothing sensible to draw
   const int steps = std::max(1, static_cast<int>(std::ceil(len * 2)));
-  if (!(len < 1e5)) return;  // a projection far outside: nothing sensible to draw
   const int r = thickness / 2;
   for (int i = 0; i <= steps; ++i) {
     const double s = double(i) / steps;

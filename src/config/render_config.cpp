@@ -28,7 +28,7 @@ static DenoiseSettings parseDenoise(const YamlNode& node) {
 
 PathTracerSettings parseRenderSettings(const YamlNode& node, PathTracerSettings s) {
   node.allowOnly({"spp", "max_bounces", "diffuse_bounces", "glossy_bounces", "roulette_depth", "filter", "filter_width", "exposure",
-                  "noise_threshold", "adaptive_min_samples", "denoise"},
+                  "noise_threshold", "adaptive_min_samples", "denoise", "aperture_mm", "focus_distance_mm"},
                  " for render");
   if (auto v = node.optional("spp")) s.spp = boundedInt(*v, 1, 1 << 20);
   if (auto v = node.optional("max_bounces")) s.maxBounces = boundedInt(*v, 0, 1024);
@@ -53,6 +53,15 @@ PathTracerSettings parseRenderSettings(const YamlNode& node, PathTracerSettings 
   }
   if (auto v = node.optional("adaptive_min_samples")) s.adaptiveMinSamples = boundedInt(*v, 0, 1 << 20);
   if (auto v = node.optional("denoise")) s.denoise = parseDenoise(*v);
+  if (auto v = node.optional("aperture_mm")) {
+    s.apertureMm = v->asDouble();
+    if (!(s.apertureMm >= 0 && s.apertureMm <= 200)) v->fail("aperture_mm must be in [0, 200] (0 = pinhole)");
+  }
+  if (auto v = node.optional("focus_distance_mm")) {
+    s.focusDistanceMm = v->asDouble();
+    if (!(s.focusDistanceMm > 0 && s.focusDistanceMm <= 1e6)) v->fail("focus_distance_mm must be in (0, 1e6]");
+  }
+  if (s.apertureMm > 0 && !(s.focusDistanceMm > 0)) node["aperture_mm"].fail("aperture_mm needs focus_distance_mm (the depth in focus)");
   return s;
 }
 
@@ -62,10 +71,13 @@ nlohmann::json renderRecord(const PathTracerSettings& s) {
     d.update({{"method", "a-trous, albedo-demodulated, guided by normal, depth, albedo, instance id and sample variance"},
               {"passes", s.denoise.passes}, {"color_sigma", s.denoise.colorSigma}, {"normal_power", s.denoise.normalPower},
               {"depth_sigma", s.denoise.depthSigma}, {"albedo_sigma", s.denoise.albedoSigma}});
-  return {{"spp", s.spp}, {"max_bounces", s.maxBounces}, {"diffuse_bounces", s.maxDiffuseBounces}, {"glossy_bounces", s.maxGlossyBounces},
-          {"roulette_depth", s.rouletteDepth}, {"filter", pixelFilterName(s.filter)}, {"filter_width", s.filterWidth},
-          {"exposure", s.exposure}, {"noise_threshold", s.noiseThreshold}, {"adaptive_min_samples", s.adaptiveMinSamples},
-          {"denoise", d}};
+  nlohmann::json r = {{"spp", s.spp}, {"max_bounces", s.maxBounces}, {"diffuse_bounces", s.maxDiffuseBounces}, {"glossy_bounces", s.maxGlossyBounces},
+                      {"roulette_depth", s.rouletteDepth}, {"filter", pixelFilterName(s.filter)}, {"filter_width", s.filterWidth},
+                      {"exposure", s.exposure}, {"noise_threshold", s.noiseThreshold}, {"adaptive_min_samples", s.adaptiveMinSamples},
+                      {"denoise", d}};
+  // Pinhole records keep their old bytes (and jobs their config hashes).
+  if (s.apertureMm > 0) r.update({{"aperture_mm", s.apertureMm}, {"focus_distance_mm", s.focusDistanceMm}});
+  return r;
 }
 
 }  // namespace binsynth

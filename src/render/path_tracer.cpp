@@ -487,7 +487,7 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
       alignas(64) RTCRayHit16 packet;
       Valid16 valid;
       std::array<PathState, 16> paths;
-      std::array<Vec3d, 16> dirs;
+      std::array<Vec3d, 16> dirs, origins;
       std::array<size_t, 16> index;
       std::array<PixelSampler, 16> samplers;
       for (int tile = r.begin(); tile != r.end(); ++tile) {
@@ -517,12 +517,23 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
                 samplers[j] = PixelSampler(st.seed, pixel, static_cast<uint32_t>(s));
                 const Vec2d uf = samplers[j].next2D();
                 const double px = x + filter.warp1(uf.x()), py = y + filter.warp1(uf.y());
-                dirs[j] = unit(rot * k.camRayThrough(px, py));
-                setPacketLane(packet, j, org, dirs[j]);
+                const Vec3d pinhole = k.camRayThrough(px, py);
+                if (st.apertureMm > 0) {
+                  // Thin lens: from a point of the lens disc towards where the pinhole ray
+                  // meets the focus plane z = focus.
+                  const Vec2d lens = concentricDisk(samplers[j].next2D()) * (0.5 * st.apertureMm);
+                  const Vec3d lensCam(lens.x(), lens.y(), 0.0);
+                  origins[j] = org + rot * lensCam;
+                  dirs[j] = unit(rot * (pinhole * st.focusDistanceMm - lensCam));
+                } else {
+                  origins[j] = org;
+                  dirs[j] = unit(rot * pinhole);
+                }
+                setPacketLane(packet, j, origins[j], dirs[j]);
               }
               rtcIntersect16(valid.v, es.top(), &ctx, &packet);
               for (int j = 0; j < 16; ++j)
-                if (valid.v[j]) paths[j] = PathState(org, dirs[j]);
+                if (valid.v[j]) paths[j] = PathState(origins[j], dirs[j]);
               traceLanes(c, packet, valid, paths, samplers, shadowCtx, rays);
               for (int j = 0; j < 16; ++j) {
                 if (!valid.v[j]) continue;

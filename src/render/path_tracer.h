@@ -25,6 +25,10 @@ struct PathTracerSettings {
   PixelFilter filter = PixelFilter::BlackmanHarris;
   double filterWidth = 1.5;   // pixels (Cycles' default Blackman-Harris width)
   double exposure = 0;        // stops: the image is scaled by 2^exposure
+  // Thin-lens depth of field: a lens of this diameter (mm, 0 = pinhole) focused at this depth
+  // (z, mm). A point at depth z is spread over a disc of diameter f A |1/z - 1/z_focus| pixels.
+  // Only the image is defocused: ground truth stays the pinhole's.
+  double apertureMm = 0, focusDistanceMm = 0;
   uint64_t seed = 0;
   int firstSample = 0;        // render samples [firstSample, firstSample + spp) (progressive/reference)
   // Adaptive sampling (Cycles' rule, render/adaptive_sampling.h): a pixel stops once the means

@@ -3,6 +3,7 @@
 // scrambled Sobol (0,2)-sequences, one independent 2D set per dimension pair (Burley 2020,
 // "Practical Hash-based Owen Scrambling"). Any sample of any pixel can be regenerated alone,
 // so images are identical for any thread count or tile order.
+#include <cmath>
 #include <cstdint>
 
 #include "core/math.h"
@@ -83,5 +84,15 @@ class PixelSampler {
   uint32_t sample_ = 0;
   uint32_t pair_ = 0;
 };
+
+// Shirley and Chiu's concentric map of the unit square onto the unit disc (area-preserving, low
+// distortion: stratified samples stay stratified).
+inline Vec2d concentricDisk(const Vec2d& u) {
+  const double a = 2 * u.x() - 1, b = 2 * u.y() - 1;
+  if (a == 0 && b == 0) return Vec2d::Zero();
+  constexpr double kQuarterPi = 0.78539816339744830962;
+  if (std::abs(a) > std::abs(b)) return a * Vec2d(std::cos(kQuarterPi * b / a), std::sin(kQuarterPi * b / a));
+  return b * Vec2d(std::cos(2 * kQuarterPi - kQuarterPi * a / b), std::sin(2 * kQuarterPi - kQuarterPi * a / b));
+}
 
 }  // namespace binsynth

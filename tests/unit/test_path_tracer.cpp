@@ -345,3 +345,56 @@ TEST(PathTracer, AdaptiveSamplingStopsConvergedPixelsWithoutBias) {
 }
 
 }  // namespace binsynth
+
+namespace binsynth {
+namespace {
+
+// The line spread of a white/black edge (white where x < 0) on a plane at depth z, rendered at
+// focus `focus` with aperture `aperture`: its variance in px^2, from the mean profile over rows.
+double edgeSpreadVariance(double z, double aperture, double focus) {
+  const PinholeIntrinsics k = smallIntrinsics(64, 12, 600);
+  Scene s = emptySceneAtOrigin(k);
+  s.materials[0] = lambert(0.9);
+  const int black = s.addMaterial(lambert(0.0));
+  const int half = addModel(s, makePlane(2 * z, 2 * z));
+  s.addInstance("white", half, pose({-z, 0, z}, 180, Vec3d::UnitX()), 0);
+  s.addInstance("black", half, pose({z, 0, z}, 180, Vec3d::UnitX()), black);
+  Light env;
+  env.type = LightType::Environment;
+  env.intensity = 1.0;
+  s.lights.push_back(env);
+  PathTracerSettings st;
+  st.spp = 256;
+  st.maxBounces = 1;
+  st.apertureMm = aperture;
+  st.focusDistanceMm = focus;
+  const ImageF img = renderScene(s, st).img;
+  std::vector<double> profile(k.width, 0.0);
+  for (int y = 0; y < k.height; ++y)
+    for (int x = 0; x < k.width; ++x) profile[x] += img.at(x, y, 1) / k.height;
+  const double hi = profile.front(), lo = profile.back();
+  double sum = 0, mean = 0, var = 0;
+  std::vector<double> lsf(k.width - 1);
+  for (int x = 0; x + 1 < k.width; ++x) lsf[x] = (profile[x] - profile[x + 1]) / (hi - lo), sum += lsf[x];
+  for (int x = 0; x + 1 < k.width; ++x) mean += lsf[x] * (x + 0.5) / sum;
+  for (int x = 0; x + 1 < k.width; ++x) var += lsf[x] * (x + 0.5 - mean) * (x + 0.5 - mean) / sum;
+  return var;
+}
+
+TEST(PathTracer, ThinLensBlursByTheCircleOfConfusion) {
+  const double pinhole = edgeSpreadVariance(300, 0, 300);
+  // In focus, the lens changes nothing measurable: the edge is as sharp as the pinhole's.
+  EXPECT_NEAR(edgeSpreadVariance(300, 8, 300), pinhole, 0.05);
+  // 10 cm behind the focus: a disc of diameter f A |1/z - 1/z_f| = 600 * 8 * (1/300 - 1/400) =
+  // 4 px. A uniform disc of radius r spreads a line with variance r^2 / 4 (= 1 px^2 here), on
+  // top of the pixel filter's.
+  const double r = 0.5 * 600 * 8 * (1.0 / 300 - 1.0 / 400);
+  const double measured = std::sqrt(4 * (edgeSpreadVariance(400, 8, 300) - pinhole));
+  EXPECT_NEAR(measured, r, 0.1 * r);
+  // Twice the aperture, twice the circle.
+  const double wide = std::sqrt(4 * (edgeSpreadVariance(400, 16, 300) - pinhole));
+  EXPECT_NEAR(wide, 2 * r, 0.2 * r);
+}
+
+}  // namespace
+}  // namespace binsynth

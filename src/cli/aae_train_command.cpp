@@ -54,19 +54,8 @@ void runOne(const YamlNode& root, const fs::path& out, const Args& a, const Glob
 
 // --models DIR: one training set per obj_id of DIR/models_info.json, in OUT/obj_XXXXXX/.
 int forModels(const Args& a, const GlobalOptions& global) {
-  const fs::path dir = fs::absolute(a.models), info = dir / "models_info.json";
-  std::ifstream in(info);
-  if (!in) throw InputError(info.string() + ": missing (--models takes a BOP models folder, e.g. a dataset's models/)");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const std::exception& e) {
-    throw InputError(info.string() + ": not valid JSON: " + e.what());
-  }
-  std::vector<int> ids;
-  for (auto it = j.begin(); it != j.end(); ++it) ids.push_back(std::atoi(it.key().c_str()));
-  std::sort(ids.begin(), ids.end());
-  if (ids.empty()) throw InputError(info.string() + ": no models");
+  const fs::path dir = fs::absolute(a.models);
+  const std::vector<int> ids = bopModelIds(dir);
   const YamlNode root = a.config.empty() ? YamlNode::loadString("{}", "<defaults>") : YamlNode::loadFile(a.config);
   for (const int id : ids) {
     const fs::path mesh = dir / fmt::format("obj_{:06d}.ply", id);

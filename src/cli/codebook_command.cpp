@@ -44,18 +44,7 @@ void runOne(const YamlNode& root, const fs::path& out, const GlobalOptions& glob
 // grid and render settings (its model and symmetry are replaced), or the shorthand's.
 int codebooksForModels(const Args& a, const GlobalOptions& global) {
   const fs::path dir = fs::absolute(a.models), info = dir / "models_info.json";
-  std::ifstream in(info);
-  if (!in) throw InputError(info.string() + ": missing (--models takes a BOP models folder, e.g. a dataset's models/)");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const std::exception& e) {
-    throw InputError(info.string() + ": not valid JSON: " + e.what());
-  }
-  std::vector<int> ids;
-  for (auto it = j.begin(); it != j.end(); ++it) ids.push_back(std::atoi(it.key().c_str()));
-  std::sort(ids.begin(), ids.end());
-  if (ids.empty()) throw InputError(info.string() + ": no models");
+  const std::vector<int> ids = bopModelIds(dir);
   const YamlNode base = a.config.empty() ? YamlNode::loadString(shorthandYaml(a, "-", "mm"), "--models") : YamlNode::loadFile(a.config);
   for (const int id : ids) {
     YAML::Node n = YAML::Clone(base.raw());

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace binsynth {
 
@@ -25,6 +27,10 @@ inline CLI::Validator nonEmptyPath() {
 
 // --shard i/N (e.g. $SLURM_ARRAY_TASK_ID/N) -> (i, N); an InputError naming the option otherwise.
 void parseShard(const std::string& text, int& index, int& count);
+
+// The obj_ids of a BOP models folder's models_info.json, sorted (--models); an InputError naming
+// the file when it is missing, not JSON or empty.
+std::vector<int> bopModelIds(const std::filesystem::path& modelsDir);
 
 // Where convex decompositions are cached by default ($XDG_CACHE_HOME or ~/.cache, /binsynth).
 std::filesystem::path defaultCacheDir();

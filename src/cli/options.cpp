@@ -1,4 +1,7 @@
 // Option parsing shared by several subcommands.
+#include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "cli/commands.h"
@@ -19,6 +22,23 @@ void parseShard(const std::string& text, int& index, int& count) {
     throw InputError("--shard '" + text + "': expected i/N, e.g. 0/4");
   }
   if (count < 1 || index < 0 || index >= count) throw InputError("--shard " + text + ": the index must be in [0, N)");
+}
+
+std::vector<int> bopModelIds(const std::filesystem::path& dir) {
+  const std::filesystem::path info = dir / "models_info.json";
+  std::ifstream in(info);
+  if (!in) throw InputError(info.string() + ": missing (--models takes a BOP models folder, e.g. a dataset's models/)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw InputError(info.string() + ": not valid JSON: " + e.what());
+  }
+  std::vector<int> ids;
+  for (auto it = j.begin(); it != j.end(); ++it) ids.push_back(std::atoi(it.key().c_str()));
+  std::sort(ids.begin(), ids.end());
+  if (ids.empty()) throw InputError(info.string() + ": no models");
+  return ids;
 }
 
 }  // namespace binsynth

@@ -9,14 +9,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-double fraction(const YamlNode& n, const std::string& key, double fallback, double hi) {
-  const auto v = n.optional(key);
-  if (!v) return fallback;
-  const double x = v->asDouble();
-  if (!(x >= 0 && x <= hi)) v->fail(key + " must be in [0, " + std::to_string(hi).substr(0, 4) + "]");
-  return x;
-}
-
 void parseOccluders(const YamlNode& n, AaeTrainSpec& s) {
   if (n.isScalar()) {
     s.occluders = static_cast<int>(n.asIntIn(0, 16));
@@ -24,7 +16,7 @@ void parseOccluders(const YamlNode& n, AaeTrainSpec& s) {
   }
   n.allowOnly({"count", "lateral", "mask"}, " for occluders");
   s.occluders = static_cast<int>(n.getIntIn("count", 1, 0, 16));
-  s.occluderLateral = fraction(n, "lateral", s.occluderLateral, 4);
+  s.occluderLateral = n.getDoubleIn("lateral", s.occluderLateral, 0, 4);
   const std::string mask = n.getString("mask", "target");
   if (mask != "target" && mask != "objects") n["mask"].fail("mask must be target (mask_x false on the target's visible pixels) or objects");
   s.maskObjects = mask == "objects";
@@ -58,7 +50,7 @@ AaeTrainJob parseAaeTrainConfig(const YamlNode& root, const std::vector<fs::path
     t->allowOnly({"count", "max_rel_offset", "light_box_cam", "ambient_jitter", "diffuse_jitter", "specular_jitter", "occluders", "chunk_size"},
                  " for train");
     s.count = static_cast<size_t>(t->getIntIn("count", 20000, 1, 100'000'000));
-    s.maxRelOffset = fraction(*t, "max_rel_offset", s.maxRelOffset, 1);
+    s.maxRelOffset = t->getDoubleIn("max_rel_offset", s.maxRelOffset, 0, 1);
     if (auto v = t->optional("light_box_cam")) {
       v->expectSequence();
       if (v->size() != 2) v->fail("light_box_cam is [[xmin, ymin, zmin], [xmax, ymax, zmax]] (mm, OpenCV camera frame)");
@@ -66,9 +58,9 @@ AaeTrainJob parseAaeTrainConfig(const YamlNode& root, const std::vector<fs::path
       s.lightMax = parseVec3(v->at(1));
       if (!(s.lightMin.array() <= s.lightMax.array()).all()) v->fail("light_box_cam: min must not exceed max");
     }
-    s.ambientJitter = fraction(*t, "ambient_jitter", s.ambientJitter, 1);
-    s.diffuseJitter = fraction(*t, "diffuse_jitter", s.diffuseJitter, 1);
-    s.specularJitter = fraction(*t, "specular_jitter", s.specularJitter, 1);
+    s.ambientJitter = t->getDoubleIn("ambient_jitter", s.ambientJitter, 0, 1);
+    s.diffuseJitter = t->getDoubleIn("diffuse_jitter", s.diffuseJitter, 0, 1);
+    s.specularJitter = t->getDoubleIn("specular_jitter", s.specularJitter, 0, 1);
     if (auto o = t->optional("occluders")) parseOccluders(*o, s);
     s.chunkSize = static_cast<size_t>(t->getIntIn("chunk_size", 1000, 1, 100000));
   }

@@ -24,14 +24,6 @@ std::pair<double, double> range(const YamlNode& n, double lo, double hi) {
   return {v[0], v[1]};
 }
 
-double within(const YamlNode& n, const std::string& key, double fallback, double lo, double hi) {
-  const auto v = n.optional(key);
-  if (!v) return fallback;
-  const double x = v->asDouble();
-  if (!(x >= lo && x <= hi)) v->fail(fmt::format("{} must be in [{}, {}]", key, lo, hi));
-  return x;
-}
-
 std::vector<NaiveObject> parseObjects(const YamlNode& list, const MaterialLibrary& lib) {
   list.expectSequence();
   if (list.size() == 0) list.fail("objects must list at least one part");
@@ -60,16 +52,16 @@ std::vector<AugmentParams> parseAugment(const YamlNode& list, NaiveConfig& c) {
     n.allowOnly({"type", "p", "range", "per_channel", "size", "channel_p"}, " for an augmentation");
     AugmentParams p;
     p.type = n["type"].asString();
-    p.probability = within(n, "p", 0.5, 0, 1);
+    p.probability = n.getDoubleIn("p", 0.5, 0, 1);
     if (p.type == "crop") {  // geometric: the job changes K instead (masks and poses stay exact)
       c.cropProbability = p.probability;
       if (auto r = n.optional("range")) c.cropMax = range(*r, 0, 0.45).second;
       continue;
     }
     if (auto r = n.optional("range")) std::tie(p.lo, p.hi) = range(*r, -1e4, 1e4);
-    p.perChannel = within(n, "per_channel", 0, 0, 1);
-    p.size = within(n, "size", p.size, 1e-4, 1);
-    p.channelProbability = within(n, "channel_p", p.channelProbability, 0, 1);
+    p.perChannel = n.getDoubleIn("per_channel", 0, 0, 1);
+    p.size = n.getDoubleIn("size", p.size, 1e-4, 1);
+    p.channelProbability = n.getDoubleIn("channel_p", p.channelProbability, 0, 1);
     try {
       makeAugmentation(p);
     } catch (const std::invalid_argument& e) {
@@ -87,9 +79,9 @@ void parseShading(const YamlNode& n, NaiveConfig& c) {
   const std::string type = n.getString("type", "phong");
   if (type != "phong" && type != "path") n["type"].fail("shading type must be phong or path");
   c.pathTraced = type == "path";
-  c.light.ambient = within(n, "ambient", c.light.ambient, 0, 4);
-  c.light.diffuse = within(n, "diffuse", c.light.diffuse, 0, 4);
-  c.light.specular = within(n, "specular", c.light.specular, 0, 4);
+  c.light.ambient = n.getDoubleIn("ambient", c.light.ambient, 0, 4);
+  c.light.diffuse = n.getDoubleIn("diffuse", c.light.diffuse, 0, 4);
+  c.light.specular = n.getDoubleIn("specular", c.light.specular, 0, 4);
   if (auto v = n.optional("light_box_cam")) {
     v->expectSequence();
     if (v->size() != 2) v->fail("light_box_cam is [[xmin, ymin, zmin], [xmax, ymax, zmax]] (mm, OpenCV camera frame)");
@@ -97,8 +89,8 @@ void parseShading(const YamlNode& n, NaiveConfig& c) {
     c.lightMax = parseVec3(v->at(1));
     if (!(c.lightMin.array() <= c.lightMax.array()).all()) v->fail("light_box_cam: min must not exceed max");
   }
-  c.lightJitter = within(n, "light_jitter", c.lightJitter, 0, 1);
-  c.colorJitter = within(n, "color_jitter", c.colorJitter, 0, 1);
+  c.lightJitter = n.getDoubleIn("light_jitter", c.lightJitter, 0, 1);
+  c.colorJitter = n.getDoubleIn("color_jitter", c.colorJitter, 0, 1);
   c.pathTracer.spp = 16;
   c.pathTracer.maxBounces = 2;
   if (auto p = n.optional("path_tracer")) c.pathTracer = parseRenderSettings(*p, c.pathTracer);
@@ -110,7 +102,7 @@ void parseBackgrounds(const YamlNode& n, NaiveConfig& c) {
     c.backgroundFolder = fs::path(n.file()).parent_path() / f->asString();
     if (!fs::is_directory(c.backgroundFolder)) f->fail("no such folder: " + c.backgroundFolder.string());
   }
-  c.backgroundMinScale = within(n, "min_scale", c.backgroundMinScale, 0.01, 1);
+  c.backgroundMinScale = n.getDoubleIn("min_scale", c.backgroundMinScale, 0.01, 1);
 }
 
 }  // namespace
@@ -143,7 +135,7 @@ NaiveConfig parseNaiveConfig(const std::string& file, const std::vector<fs::path
     if (!(d[0] > 0 && d[0] <= d[1] && d[1] <= d[2])) v->fail("distance_mm is [min, mode, max] (a triangular distribution), 0 < min <= mode <= max");
     c.distanceMin = d[0], c.distanceMode = d[1], c.distanceMax = d[2];
   }
-  c.positionFraction = within(root, "position_fraction", c.positionFraction, 0, 1);
+  c.positionFraction = root.getDoubleIn("position_fraction", c.positionFraction, 0, 1);
   if (auto s = root.optional("shading")) parseShading(*s, c);
   if (auto b = root.optional("backgrounds")) parseBackgrounds(*b, c);
   if (auto a = root.optional("augment")) c.augment = parseAugment(*a, c);

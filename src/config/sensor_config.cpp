@@ -6,21 +6,13 @@ namespace binsynth {
 
 namespace {
 
-double within(const YamlNode& n, const std::string& key, double fallback, double lo, double hi) {
-  const auto v = n.optional(key);
-  if (!v) return fallback;
-  const double x = v->asDouble();
-  if (!(x >= lo && x <= hi)) v->fail(fmt::format("{} must be in [{}, {}]", key, lo, hi));
-  return x;
-}
-
 void parseDepth(const YamlNode& n, DepthSensorModel& d) {
   n.allowOnly({"enabled", "min_range_mm", "max_range_mm", "axial", "axial_angle", "disparity_sigma_px", "baseline_mm", "lateral_sigma_px",
                "flying_pixel_probability", "flying_edge_mm", "max_incidence_deg", "dark_albedo", "specular_loss", "quantum_mm", "projector_shadow"},
               " for sensor depth");
   d.enabled = n.getBool("enabled", true);
-  d.minRangeMm = within(n, "min_range_mm", d.minRangeMm, 0, 1e6);
-  d.maxRangeMm = within(n, "max_range_mm", d.maxRangeMm, 0, 1e9);
+  d.minRangeMm = n.getDoubleIn("min_range_mm", d.minRangeMm, 0, 1e6);
+  d.maxRangeMm = n.getDoubleIn("max_range_mm", d.maxRangeMm, 0, 1e9);
   if (d.minRangeMm > d.maxRangeMm) n["min_range_mm"].fail("min_range_mm exceeds max_range_mm");
   if (auto v = n.optional("axial")) {
     if (d.kind == DepthSensorModel::Kind::ActiveStereo) v->fail("axial [a, b, c] is for time-of-flight presets; stereo uses disparity_sigma_px");
@@ -28,27 +20,27 @@ void parseDepth(const YamlNode& n, DepthSensorModel& d) {
     if (a[0] < 0 || a[1] < 0) v->fail("axial [a, b, c]: a and b must be >= 0 (mm)");
     d.axialA = a[0], d.axialB = a[1], d.axialC = a[2];
   }
-  d.axialAngle = within(n, "axial_angle", d.axialAngle, 0, 100);
-  d.disparitySigmaPx = within(n, "disparity_sigma_px", d.disparitySigmaPx, 0, 10);
-  d.baselineMm = within(n, "baseline_mm", d.baselineMm, 0, 1000);
+  d.axialAngle = n.getDoubleIn("axial_angle", d.axialAngle, 0, 100);
+  d.disparitySigmaPx = n.getDoubleIn("disparity_sigma_px", d.disparitySigmaPx, 0, 10);
+  d.baselineMm = n.getDoubleIn("baseline_mm", d.baselineMm, 0, 1000);
   if (d.kind == DepthSensorModel::Kind::ActiveStereo && !(d.baselineMm > 0)) n.fail("a stereo sensor needs baseline_mm > 0");
-  d.lateralSigmaPx = within(n, "lateral_sigma_px", d.lateralSigmaPx, 0, 20);
-  d.flyingPixelProbability = within(n, "flying_pixel_probability", d.flyingPixelProbability, 0, 1);
-  d.flyingEdgeMm = within(n, "flying_edge_mm", d.flyingEdgeMm, 0, 1e4);
-  d.maxIncidenceDeg = within(n, "max_incidence_deg", d.maxIncidenceDeg, 0, 90);
-  d.darkAlbedo = within(n, "dark_albedo", d.darkAlbedo, 0, 1);
-  d.specularLoss = within(n, "specular_loss", d.specularLoss, 0, 1);
-  d.quantumMm = within(n, "quantum_mm", d.quantumMm, 0, 1000);
+  d.lateralSigmaPx = n.getDoubleIn("lateral_sigma_px", d.lateralSigmaPx, 0, 20);
+  d.flyingPixelProbability = n.getDoubleIn("flying_pixel_probability", d.flyingPixelProbability, 0, 1);
+  d.flyingEdgeMm = n.getDoubleIn("flying_edge_mm", d.flyingEdgeMm, 0, 1e4);
+  d.maxIncidenceDeg = n.getDoubleIn("max_incidence_deg", d.maxIncidenceDeg, 0, 90);
+  d.darkAlbedo = n.getDoubleIn("dark_albedo", d.darkAlbedo, 0, 1);
+  d.specularLoss = n.getDoubleIn("specular_loss", d.specularLoss, 0, 1);
+  d.quantumMm = n.getDoubleIn("quantum_mm", d.quantumMm, 0, 1000);
   d.projectorShadow = n.getBool("projector_shadow", d.projectorShadow);
 }
 
 void parseRgb(const YamlNode& n, RgbSensorModel& c) {
   n.allowOnly({"enabled", "full_well", "read_noise", "exposure_jitter_stops", "white_balance_jitter"}, " for sensor rgb");
   c.enabled = n.getBool("enabled", true);
-  c.fullWellElectrons = within(n, "full_well", c.fullWellElectrons, 0, 1e7);
-  c.readNoise = within(n, "read_noise", c.readNoise, 0, 1);
-  c.exposureJitterStops = within(n, "exposure_jitter_stops", c.exposureJitterStops, 0, 4);
-  c.whiteBalanceJitter = within(n, "white_balance_jitter", c.whiteBalanceJitter, 0, 1);
+  c.fullWellElectrons = n.getDoubleIn("full_well", c.fullWellElectrons, 0, 1e7);
+  c.readNoise = n.getDoubleIn("read_noise", c.readNoise, 0, 1);
+  c.exposureJitterStops = n.getDoubleIn("exposure_jitter_stops", c.exposureJitterStops, 0, 4);
+  c.whiteBalanceJitter = n.getDoubleIn("white_balance_jitter", c.whiteBalanceJitter, 0, 1);
 }
 
 SensorModel preset(const YamlNode& where, const std::string& name) {

@@ -1,5 +1,7 @@
 #include "config/yaml_node.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <map>
 #include <fstream>
@@ -145,6 +147,12 @@ int64_t YamlNode::asIntIn(int64_t lo, int64_t hi) const {
   return v;
 }
 
+double YamlNode::asDoubleIn(double lo, double hi) const {
+  const double v = asDouble();
+  if (!(v >= lo && v <= hi)) fail(fmt::format("must be in [{}, {}], got {}", lo, hi, v));
+  return v;
+}
+
 bool YamlNode::asBool() const {
   if (!node_.IsScalar()) fail("expected true or false");
   bool v;
@@ -170,6 +178,9 @@ double YamlNode::getDouble(const std::string& key, double fallback) const { retu
 int64_t YamlNode::getInt(const std::string& key, int64_t fallback) const { return has(key) ? (*this)[key].asInt() : fallback; }
 int64_t YamlNode::getIntIn(const std::string& key, int64_t fallback, int64_t lo, int64_t hi) const {
   return has(key) ? (*this)[key].asIntIn(lo, hi) : fallback;
+}
+double YamlNode::getDoubleIn(const std::string& key, double fallback, double lo, double hi) const {
+  return has(key) ? (*this)[key].asDoubleIn(lo, hi) : fallback;
 }
 bool YamlNode::getBool(const std::string& key, bool fallback) const { return has(key) ? (*this)[key].asBool() : fallback; }
 std::string YamlNode::getString(const std::string& key, const std::string& fallback) const {

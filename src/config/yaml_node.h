@@ -49,6 +49,7 @@ class YamlNode {
   double asDouble() const;
   int64_t asInt() const;
   int64_t asIntIn(int64_t lo, int64_t hi) const;  // an integer in [lo, hi]
+  double asDoubleIn(double lo, double hi) const;  // a number in [lo, hi]
   bool asBool() const;
   std::string asString() const;
   std::vector<double> asDoubles(size_t expectedCount) const;  // 0 = any length
@@ -64,6 +65,7 @@ class YamlNode {
   int64_t getInt(const std::string& key, int64_t fallback) const;
   // An integer in [lo, hi], or the fallback when the key is absent.
   int64_t getIntIn(const std::string& key, int64_t fallback, int64_t lo, int64_t hi) const;
+  double getDoubleIn(const std::string& key, double fallback, double lo, double hi) const;
   bool getBool(const std::string& key, bool fallback) const;
   std::string getString(const std::string& key, const std::string& fallback) const;
 

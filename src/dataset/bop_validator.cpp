@@ -1,5 +1,7 @@
 #include "dataset/bop_validator.h"
 
+#include "core/json_file.h"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -42,17 +44,6 @@ bool loadJson(const fs::path& f, json& j, Checker& c) {
     return c.add(f.string() + ": not valid JSON: " + e.what());
   }
   return true;
-}
-
-bool loadJsonIfPresent(const fs::path& f, json& j) {
-  std::ifstream in(f);
-  if (!in) return false;
-  try {
-    j = json::parse(in);
-    return true;
-  } catch (...) {
-    return false;
-  }
 }
 
 bool numbers(const json& v, size_t n) {
@@ -269,7 +260,7 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems, in
   };
   checkSymmetries(root, modelsInfo, model, c);
   json record;
-  const bool sensorDepthOnly = loadJsonIfPresent(root / "binsynth_dataset.json", record) && record.value("depth_images", std::string("clean")) == "sensor";
+  const bool sensorDepthOnly = readJsonFile(root / "binsynth_dataset.json", record) && record.value("depth_images", std::string("clean")) == "sensor";
   std::map<int, std::shared_ptr<const PartSurface>> surfaces;
   auto surfaceOf = [&](int id) -> std::shared_ptr<const PartSurface> {
     auto it = surfaces.find(id);

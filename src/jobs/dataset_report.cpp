@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/json_file.h"
 #include "core/math.h"
 #include "dataset/bop_validator.h"
 #include "image/draw.h"
@@ -55,17 +56,6 @@ struct ViewResult {
   std::string note;             // what was missing
 };
 
-bool readJson(const fs::path& f, json& j) {
-  std::ifstream in(f);
-  if (!in) return false;
-  try {
-    j = json::parse(in);
-    return true;
-  } catch (...) {
-    return false;
-  }
-}
-
 // Every view of every scene of every split (folders holding scene folders with scene_gt.json).
 std::vector<ViewRef> indexDataset(const fs::path& root, int& scenes) {
   std::vector<ViewRef> views;
@@ -80,8 +70,8 @@ std::vector<ViewRef> indexDataset(const fs::path& root, int& scenes) {
     std::sort(dirs.begin(), dirs.end());
     for (const fs::path& sd : dirs) {
       json gt, cam, info;
-      if (!readJson(sd / "scene_gt.json", gt) || !readJson(sd / "scene_camera.json", cam)) continue;
-      const bool haveInfo = readJson(sd / "scene_gt_info.json", info);
+      if (!readJsonFile(sd / "scene_gt.json", gt) || !readJsonFile(sd / "scene_camera.json", cam)) continue;
+      const bool haveInfo = readJsonFile(sd / "scene_gt_info.json", info);
       ++scenes;
       std::vector<std::pair<int, std::string>> keys;
       for (auto it = gt.begin(); it != gt.end(); ++it) keys.emplace_back(std::atoi(it.key().c_str()), it.key());
@@ -210,7 +200,7 @@ ViewResult renderView(const ViewRef& v, const fs::path& out, const std::string& 
 std::map<int, double> diametersOf(const fs::path& root) {
   std::map<int, double> d;
   json info;
-  if (readJson(root / "models" / "models_info.json", info))
+  if (readJsonFile(root / "models" / "models_info.json", info))
     for (auto it = info.begin(); it != info.end(); ++it) d[std::atoi(it.key().c_str())] = it.value().value("diameter", 50.0);
   return d;
 }
@@ -321,7 +311,7 @@ ReportStats writeDatasetReport(const fs::path& root, const fs::path& out, const 
   std::vector<ViewResult> res(n);
   tbb::parallel_for(size_t(0), n, [&](size_t i) { res[i] = renderView(views[pick[i]], out / "views", fmt::format("v{:03d}", i), diameters); });
   json record;
-  const bool ours = readJson(root / "binsynth_dataset.json", record);
+  const bool ours = readJsonFile(root / "binsynth_dataset.json", record);
   std::string html = fmt::format("<!doctype html><html><head><meta charset=\"utf-8\"><title>{0}</title><style>{1}</style></head><body><h1>{0}</h1>"
                                  "<p>{2} scenes, {3} images, {4} instances; {5} views sampled evenly.</p>\n",
                                  escapeXml(fs::absolute(root).string()), kStyle, st.scenes, st.images, st.instances, n);

@@ -126,15 +126,13 @@ ImageU8 naiveImage(const NaiveConfig& c, uint64_t index, const Scene& scene, con
       const size_t i = gt.index(x, y);
       const int inst = gt.instance[i];
       if (inst < 0) continue;
-      for (int ch = 0; ch < 3; ++ch) {
-        if (c.pathTraced) {
-          img.at(x, y, ch) = linearToSrgb8(path.at(x, y, ch));
-        } else {
-          const Vec3d colour = scene.materials[scene.instances[inst].partMaterials[0]].baseColor.cast<double>();
-          const Vec3d v = phongShade(light, colour, k.camRayThrough(x, y) * double(gt.depth[i]), gt.normal[i].cast<double>());
-          img.at(x, y, ch) = static_cast<uint8_t>(std::lround(255.0 * std::clamp(v[ch], 0.0, 1.0)));
-        }
+      if (c.pathTraced) {
+        for (int ch = 0; ch < 3; ++ch) img.at(x, y, ch) = linearToSrgb8(path.at(x, y, ch));
+        continue;
       }
+      const Vec3d colour = scene.materials[scene.instances[inst].partMaterials[0]].baseColor.cast<double>();
+      const Vec3d v = phongShade(light, colour, k.camRayThrough(x, y) * double(gt.depth[i]), gt.normal[i].cast<double>());
+      for (int ch = 0; ch < 3; ++ch) img.at(x, y, ch) = static_cast<uint8_t>(std::lround(255.0 * std::clamp(v[ch], 0.0, 1.0)));
     }
   AugmentationPipeline(c.augment).apply(img, rng);
   return img;

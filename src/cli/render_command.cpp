@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "config/material_library.h"
 #include "config/scene_file.h"
+#include "config/sensor_config.h"
 #include "core/atomic_file.h"
 #include "dataset/encode.h"
 #include "dataset/gt_info.h"
@@ -52,7 +53,8 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
     opts.materialDirs.push_back(defaultMaterialsDir());
     // Everything that can fail on bad input happens before the first file is written.
     PathTracerSettings pts;
-    const Scene scene = loadSceneFile(args->scene, opts, &pts);
+    SensorModel sensor;
+    const Scene scene = loadSceneFile(args->scene, opts, &pts, &sensor);
     if (args->spp > 0) pts.spp = args->spp;
     if (args->exposureGiven) pts.exposure = args->exposure;
     pts.seed = deriveSeed(global.seedGiven ? global.seed : 0, 0, "render");
@@ -68,14 +70,21 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
     const GroundTruth gt = renderGroundTruth(es, gto);
     const double gtSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     PathTracerStats stats;
-    const ImageF rgb = args->preview ? shadePreview(scene, gt) : renderRgb(shadingBvh, lights, textures, pts, gt, &stats);
+    ImageF rgb = args->preview ? shadePreview(scene, gt) : renderRgb(shadingBvh, lights, textures, pts, gt, &stats);
+    // The sensor changes only the images written (docs/sensors.md); labels stay exact.
+    Rng sensorRng(deriveSeed(global.seedGiven ? global.seed : 0, 0, "sensor"));
+    applyRgbSensor(sensor.rgb, rgb, sensorRng);
+    SensorOutput sensorOut;
+    const ImageF depth = sensor.depth.enabled ? sensorDepth(sensor.depth, scene, gt, &es, sensorRng) : ImageF();
+    if (sensor.depth.enabled) sensorOut.depthMm = &depth;
+    if (sensor.depth.enabled || sensor.rgb.enabled) sensorOut.record = sensorRecord(sensor);
     if (args->preview)
       spdlog::info("ground truth and preview {}x{}, {} instances, {} triangles in {:.3f} s", gt.width, gt.height, scene.instances.size(),
                    es.stats().triangles, gtSeconds);
     else
       spdlog::info("ground truth in {:.3f} s; path traced {}x{} at {} spp in {:.3f} s ({:.2f} Mrays/s)", gtSeconds, gt.width, gt.height,
                    pts.spp, stats.seconds, stats.rays / std::max(1e-9, stats.seconds) / 1e6);
-    writeRenderOutput(args->out, scene, gt, rgb, args->depthScale, !args->noAmodal);
+    writeRenderOutput(args->out, scene, gt, rgb, args->depthScale, !args->noAmodal, sensorOut);
     spdlog::info("wrote {}", args->out);
     return 0;
   };

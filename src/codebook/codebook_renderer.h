@@ -20,7 +20,7 @@
 namespace binsynth {
 
 struct CodebookRenderSettings {
-  PinholeIntrinsics k{720, 540, 1075.65, 1073.90, 360, 270};
+  PinholeIntrinsics k{720, 540, 1075.65, 1073.90, 360, 270, {}};
   double distance = 700;         // mm
   int cropSize = 128;
   double padFactor = 1.2;

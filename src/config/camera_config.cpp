@@ -2,8 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-
-#include <cmath>
+#include <fmt/format.h>
 
 #include "config/pose_config.h"
 
@@ -56,6 +55,38 @@ PinholeIntrinsics parseIntrinsics(const YamlNode& cam) {
   return k;
 }
 
+LensDistortion parseDistortion(const YamlNode& node, const PinholeIntrinsics& k) {
+  static const char* const kNames[8] = {"k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6"};
+  std::array<double, 8> c{};
+  if (node.isMap()) {
+    node.allowOnly({"k1", "k2", "p1", "p2", "k3", "k4", "k5", "k6"}, " for distortion");
+    for (int i = 0; i < 8; ++i)
+      if (auto v = node.optional(kNames[i])) c[i] = v->asDouble();
+  } else {
+    const std::vector<double> v = node.asDoubles(0);
+    if (v.size() != 4 && v.size() != 5 && v.size() != 8)
+      node.fail("give 4, 5 or 8 coefficients in OpenCV's order [k1, k2, p1, p2, k3, k4, k5, k6], got " + std::to_string(v.size()));
+    std::copy(v.begin(), v.end(), c.begin());
+  }
+  for (int i = 0; i < 8; ++i)
+    if (!std::isfinite(c[i]) || std::abs(c[i]) > 1e4) node.fail(fmt::format("{} = {} is not a finite coefficient of sensible size (|v| <= 1e4)", kNames[i], c[i]));
+  const LensDistortion d(c);
+  // Every image point (and a 2 px rim, for the pixel filter) must have one ray.
+  double worst = 0;
+  bool folds = false;
+  for (double u : {-2.5, 0.5 * (k.width - 1), k.width + 1.5})
+    for (double v : {-2.5, 0.5 * (k.height - 1), k.height + 1.5}) {
+      const Vec2d xd((u - k.cx) / k.fx, (v - k.cy) / k.fy);
+      worst = std::max(worst, xd.norm());
+      folds |= !d.distortedInDomain(xd);
+    }
+  if (folds)
+    node.fail(fmt::format("this lens model folds over inside the image: its radial map stops growing at a distorted radius of {:.3f} "
+                          "(normalised), but the image reaches {:.3f}; check the coefficients and their order (OpenCV's k1, k2, p1, p2, k3)",
+                          d.validDistortedRadius(), worst));
+  return d;
+}
+
 Rigid3d parseWorldFromCam(const YamlNode& pose) {
   pose.allowOnly({"look_at", "cam_R_w2c", "cam_t_w2c"});
   if (auto la = pose.optional("look_at")) {
@@ -75,9 +106,10 @@ Rigid3d parseWorldFromCam(const YamlNode& pose) {
 }
 
 PinholeCamera parseCamera(const YamlNode& cam) {
-  cam.allowOnly({"resolution", "intrinsics", "fov_deg", "pose"});
+  cam.allowOnly({"resolution", "intrinsics", "fov_deg", "pose", "distortion"});
   PinholeCamera c;
   c.intrinsics = parseIntrinsics(cam);
+  if (auto d = cam.optional("distortion")) c.intrinsics.distortion = parseDistortion(*d, c.intrinsics);
   c.worldFromCam = parseWorldFromCam(cam["pose"]);
   return c;
 }

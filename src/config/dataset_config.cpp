@@ -20,10 +20,10 @@ namespace fs = std::filesystem;
 
 bool intrinsicsPreset(const std::string& name, PinholeIntrinsics& k) {
   // Nominal values of common sensors (datasheet-level, not a calibration of any one unit).
-  if (name == "azure_kinect_720p") k = {1280, 720, 607.0, 607.0, 639.5, 365.5};
-  else if (name == "azure_kinect_720p_half") k = {640, 360, 303.5, 303.5, 319.5, 182.5};
-  else if (name == "realsense_d435_640x480") k = {640, 480, 615.0, 615.0, 319.5, 239.5};
-  else if (name == "linemod_640x480") k = {640, 480, 572.4114, 573.57043, 325.2611, 242.04899};
+  if (name == "azure_kinect_720p") k = {1280, 720, 607.0, 607.0, 639.5, 365.5, {}};
+  else if (name == "azure_kinect_720p_half") k = {640, 360, 303.5, 303.5, 319.5, 182.5, {}};
+  else if (name == "realsense_d435_640x480") k = {640, 480, 615.0, 615.0, 319.5, 239.5, {}};
+  else if (name == "linemod_640x480") k = {640, 480, 572.4114, 573.57043, 325.2611, 242.04899, {}};
   else return false;
   return true;
 }
@@ -282,7 +282,7 @@ static void parseFloor(const YamlNode& n, const YamlNode& root, FloorConfig& flo
 
 static CameraSampling parseCameraSampling(const YamlNode& n) {
   CameraSampling cam;
-  n.allowOnly({"preset", "resolution", "intrinsics", "cap_angle_deg", "height_mm", "look_jitter_mm", "roll_max_deg"}, " for camera");
+  n.allowOnly({"preset", "resolution", "intrinsics", "distortion", "cap_angle_deg", "height_mm", "look_jitter_mm", "roll_max_deg"}, " for camera");
   if (auto p = n.optional("preset")) {
     if (!intrinsicsPreset(p->asString(), cam.intrinsics))
       p->fail("unknown camera preset '" + p->asString() + "' (azure_kinect_720p, azure_kinect_720p_half, realsense_d435_640x480, linemod_640x480)");
@@ -290,6 +290,7 @@ static CameraSampling parseCameraSampling(const YamlNode& n) {
   } else if (n.has("intrinsics") || n.has("resolution")) {
     cam.intrinsics = parseIntrinsics(n);
   }
+  if (auto d = n.optional("distortion")) cam.intrinsics.distortion = parseDistortion(*d, cam.intrinsics);
   if (auto v = n.optional("cap_angle_deg")) {
     cam.capAngleDeg = v->asDouble();
     if (!(cam.capAngleDeg >= 0 && cam.capAngleDeg < 80)) v->fail("cap_angle_deg must be in [0, 80)");

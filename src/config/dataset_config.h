@@ -40,7 +40,7 @@ struct PartType {
 
 // camera: where each view's camera is drawn (a cap above the bin centre).
 struct CameraSampling {
-  PinholeIntrinsics intrinsics{640, 480, 615.0, 615.0, 319.5, 239.5};
+  PinholeIntrinsics intrinsics{640, 480, 615.0, 615.0, 319.5, 239.5, {}};
   double capAngleDeg = 20, heightMin = 270, heightMax = 330, lookJitter = 15, rollMaxDeg = 180;
 };
 

@@ -28,7 +28,7 @@ struct NaiveConfig {
   std::string name = "naive";
   std::vector<NaiveObject> objects;
   int images = 1000, imagesPerChunk = 100;  // a chunk is one BOP scene folder of train_naive/
-  PinholeIntrinsics k{640, 480, 560, 560, 320, 240};  // the reference: f = (W + H) / 2, centred
+  PinholeIntrinsics k{640, 480, 560, 560, 320, 240, {}};  // the reference: f = (W + H) / 2, centred
   int minInstances = 5, maxInstances = 20;
   double distanceMin = 1600.0 / 3, distanceMode = 800, distanceMax = 3200.0 / 3;  // triangular (mm)
   double positionFraction = 0.35;  // |tx| <= f tz W / fx (and likewise y)

@@ -7,6 +7,7 @@
 #include "config/mesh_config.h"
 #include "config/pose_config.h"
 #include "config/render_config.h"
+#include "config/sensor_config.h"
 #include "core/error.h"
 
 namespace binsynth {
@@ -125,10 +126,10 @@ void ObjectLoader::addObject(const YamlNode& obj) {
   }
 }
 
-Scene loadSceneFile(const fs::path& file, const SceneFileOptions& options, PathTracerSettings* render) {
+Scene loadSceneFile(const fs::path& file, const SceneFileOptions& options, PathTracerSettings* render, SensorModel* sensor) {
   const YamlNode root = YamlNode::loadFile(file);
   root.expectMap();
-  root.allowOnly({"camera", "materials", "objects", "lights", "render"});
+  root.allowOnly({"camera", "materials", "objects", "lights", "render", "sensor"});
   Scene scene;
   scene.camera = parseCamera(root["camera"]);
   std::vector<fs::path> dirs = {fs::path(file).parent_path() / "materials"};
@@ -152,6 +153,10 @@ Scene loadSceneFile(const fs::path& file, const SceneFileOptions& options, PathT
   if (auto r = root.optional("render")) {
     const PathTracerSettings parsed = parseRenderSettings(*r);
     if (render) *render = parsed;
+  }
+  if (auto sn = root.optional("sensor")) {
+    const SensorModel parsed = parseSensor(*sn);
+    if (sensor) *sensor = parsed;
   }
   return scene;
 }

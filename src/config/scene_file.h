@@ -6,6 +6,7 @@
 #include "config/material_library.h"
 #include "render/path_tracer.h"
 #include "scene/scene.h"
+#include "sensor/sensor_model.h"
 
 namespace binsynth {
 
@@ -13,8 +14,10 @@ struct SceneFileOptions {
   std::vector<std::filesystem::path> materialDirs;  // searched after the scene's own materials:
 };
 
-// `render` (optional) receives the file's `render:` settings for the path tracer.
-Scene loadSceneFile(const std::filesystem::path& file, const SceneFileOptions& options, PathTracerSettings* render = nullptr);
+// `render` (optional) receives the file's `render:` settings for the path tracer, `sensor` its
+// `sensor:` model (the ideal one when the file has none).
+Scene loadSceneFile(const std::filesystem::path& file, const SceneFileOptions& options, PathTracerSettings* render = nullptr,
+                    SensorModel* sensor = nullptr);
 
 // Loads the objects of an `objects:` list into `scene` (shared by the scene, drop and
 // codebook configs). Meshes are cached by (path, units, repair) so copies are instanced.

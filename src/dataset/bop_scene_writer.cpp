@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include "core/atomic_file.h"
+#include "dataset/camera_json.h"
 #include "dataset/coco_rle.h"
 #include "dataset/encode.h"
 #include "dataset/gt_info.h"
@@ -14,13 +15,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-json rowMajor(const Mat3d& m) {
-  json a = json::array();
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) a.push_back(m(r, c));
-  return a;
-}
-json vec3(const Vec3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+json rowMajor(const Mat3d& m) { return rowMajorJson(m); }
+json vec3(const Vec3d& v) { return vec3Json(v); }
 
 // Amodal in-image box with COCO's +1 convention; {-1} when the mask is empty.
 std::array<int, 4> cocoBox(const AmodalMask& m, int width, int height) {
@@ -65,8 +61,10 @@ void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt
   if (opts_.cleanDepthFolder) writePng16(dir_ / "depth_gt" / (im + ".png"), encodeDepth16(gt, opts_.depthScale));
 
   const Rigid3d camFromWorld = scene.camera.camFromWorld();
-  camera_[std::to_string(imId)] = {{"cam_K", rowMajor(K.K())}, {"depth_scale", opts_.depthScale}, {"cam_R_w2c", rowMajor(camFromWorld.linear())},
-                                   {"cam_t_w2c", vec3(camFromWorld.translation())}};
+  json& cam = camera_[std::to_string(imId)];
+  cam = {{"cam_K", rowMajor(K.K())}, {"depth_scale", opts_.depthScale}, {"cam_R_w2c", rowMajor(camFromWorld.linear())},
+         {"cam_t_w2c", vec3(camFromWorld.translation())}};
+  addDistortionJson(K, cam);
   coco_["images"].push_back({{"id", imId}, {"file_name", "rgb/" + im + "." + ext}, {"width", K.width}, {"height", K.height},
                              {"date_captured", ""}, {"license", 1}, {"coco_url", ""}, {"flickr_url", ""}});
   const std::vector<VisibleMask> visible = visibleMasks(gt, K, opts_.depthScale, opts_.visibility);

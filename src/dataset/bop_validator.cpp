@@ -13,6 +13,7 @@
 
 #include "assets/model_loader.h"
 #include "dataset/bop_dataset_writer.h"
+#include "dataset/camera_json.h"
 #include "dataset/bop_symmetry.h"
 #include "dataset/dataset_coco.h"
 #include "dataset/pile_check.h"
@@ -135,7 +136,11 @@ static bool amodalBox(const EmbreeDevice& device, const std::shared_ptr<const Mo
     for (const auto& v : part.mesh.positions) {
       const Vec3d pc = camFromModel * v.cast<double>();
       if (pc.z() <= 0) return false;
-      const Vec2d uv = K.project(pc);
+      Vec2d uv;
+      if (!K.projectInDomain(pc, uv)) {  // beyond a lens distortion's one-to-one region: the whole canvas
+        lo[0] = lo[1] = -1e300, hi[0] = hi[1] = 1e300;
+        continue;
+      }
       for (int a = 0; a < 2; ++a) lo[a] = std::min(lo[a], uv[a]), hi[a] = std::max(hi[a], uv[a]);
     }
   const int x0 = std::max(-K.width, static_cast<int>(std::floor(std::max(lo[0], -1e7))) - 2);
@@ -329,6 +334,10 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems, in
         PinholeIntrinsics K;
         const auto k9 = cm["cam_K"];
         K.fx = k9[0], K.cx = k9[2], K.fy = k9[4], K.cy = k9[5];
+        if (const std::string why = readDistortionJson(cm, K); !why.empty()) {
+          c.add(where + ": " + why);
+          continue;
+        }
         K.width = depth.width;
         K.height = depth.height;
         for (size_t g = 0; g < list.size(); ++g) {

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/atomic_file.h"
+#include "dataset/camera_json.h"
 #include "dataset/encode.h"
 #include "dataset/gt_info.h"
 #include "image/image_io.h"
@@ -13,24 +14,25 @@ namespace binsynth {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-static json rowMajor(const Mat3d& m) {
-  json a = json::array();
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) a.push_back(m(r, c));
-  return a;
-}
-static json vec(const Vec3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+static json rowMajor(const Mat3d& m) { return rowMajorJson(m); }
+static json vec(const Vec3d& v) { return vec3Json(v); }
 
 void writeRenderOutput(const fs::path& dir, const Scene& scene, const GroundTruth& gt, const ImageF& rgbLinear, double depthScale,
-                       bool withAmodal) {
+                       bool withAmodal, const SensorOutput& sensor) {
   ensureDirectory(dir);
   // A re-run into the same folder first retracts the completion marker.
   std::error_code ec;
   fs::remove(dir / "gt.json", ec);
+  for (const char* f : {"depth_gt.exr", "depth_gt.png"}) fs::remove(dir / f, ec);
   writePng(dir / "rgb.png", toSrgb8(rgbLinear));
   writeExr(dir / "rgb.exr", rgbLinear);
-  writeExr(dir / "depth.exr", depthImage(gt));
-  writePng16(dir / "depth.png", encodeDepth16(gt, depthScale));
+  if (sensor.depthMm) {
+    writeExr(dir / "depth.exr", *sensor.depthMm);
+    writePng16(dir / "depth.png", encodeDepth16(*sensor.depthMm, depthScale));
+  }
+  const std::string exact = sensor.depthMm ? "depth_gt" : "depth";
+  writeExr(dir / (exact + ".exr"), depthImage(gt));
+  writePng16(dir / (exact + ".png"), encodeDepth16(gt, depthScale));
   writeExr(dir / "normals.exr", normalImage(gt));
   writePng(dir / "normals.png", normalPreview(gt));
   writePng16(dir / "instances.png", instanceIdImage(gt));
@@ -41,11 +43,16 @@ void writeRenderOutput(const fs::path& dir, const Scene& scene, const GroundTrut
   j["width"] = k.width;
   j["height"] = k.height;
   j["cam_K"] = rowMajor(k.K());
+  addDistortionJson(k, j);
   j["cam_R_w2c"] = rowMajor(camFromWorld.linear());
   j["cam_t_w2c"] = vec(camFromWorld.translation());
   j["depth_scale"] = depthScale;
   j["depth_unit"] = "mm";
   j["visible_mask_mode"] = "exact";
+  if (!sensor.record.is_null()) {
+    j["sensor"] = sensor.record;
+    if (sensor.depthMm) j["depth_images"] = "sensor (depth.*); the exact depth is in depth_gt.*";
+  }
   j["instances"] = json::array();
   if (withAmodal) {
     ensureDirectory(dir / "mask");

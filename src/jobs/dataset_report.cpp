@@ -14,6 +14,7 @@
 #include "core/json_file.h"
 #include "core/math.h"
 #include "dataset/bop_validator.h"
+#include "dataset/camera_json.h"
 #include "image/draw.h"
 #include "image/image_io.h"
 #include "jobs/report_plots.h"
@@ -37,6 +38,7 @@ struct ViewRef {
   std::string split;
   int scene = 0, image = 0;
   Mat3d K = Mat3d::Identity();
+  LensDistortion distortion;  // cam_dist, if any
   double depthScale = 1;
   bool hasCamPose = false;
   Vec3d camCentre = Vec3d::Zero();
@@ -82,6 +84,8 @@ std::vector<ViewRef> indexDataset(const fs::path& root, int& scenes) {
         v.sceneDir = sd, v.split = split.filename().string(), v.scene = std::atoi(sd.filename().c_str()), v.image = im;
         const json& c = cam[key];
         for (int i = 0; i < 9; ++i) v.K(i / 3, i % 3) = c["cam_K"][i].get<double>();
+        PinholeIntrinsics withDistortion;
+        if (readDistortionJson(c, withDistortion).empty()) v.distortion = withDistortion.distortion;
         v.depthScale = c.value("depth_scale", 1.0);
         if (c.contains("cam_R_w2c") && c.contains("cam_t_w2c")) {
           Mat3d R;
@@ -132,8 +136,10 @@ void drawAxes(ImageU8& img, const ViewRef& v, const std::map<int, double>& diame
     const auto d = diameters.find(in.objId);
     const double len = d != diameters.end() ? 0.4 * d->second : 20.0;
     auto project = [&](const Vec3d& pModel) {
-      const Vec3d p = v.K * (in.R * pModel + in.t);
-      return Vec2d(p.x() / p.z(), p.y() / p.z());
+      const Vec3d pc = in.R * pModel + in.t;
+      const Vec2d xd = v.distortion.distort(Vec2d(pc.x() / pc.z(), pc.y() / pc.z()));  // the image is distorted: so are its axes
+      const Vec3d p = v.K * Vec3d(xd.x(), xd.y(), 1.0);
+      return Vec2d(p.x(), p.y());
     };
     if (in.t.z() <= 1e-6) continue;
     const Vec2d o = project(Vec3d::Zero());

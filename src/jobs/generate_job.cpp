@@ -15,6 +15,7 @@
 #include "dataset/bop_model_writer.h"
 #include "dataset/bop_scene_writer.h"
 #include "dataset/bop_dataset_writer.h"
+#include "dataset/camera_json.h"
 #include "dataset/dataset_coco.h"
 #include "dataset/encode.h"
 #include "core/hash.h"
@@ -94,8 +95,9 @@ JobAssets prepareAssets(const DatasetConfig& cfg, const GenerateOptions& opts, d
 DatasetJobContent datasetContent(const DatasetConfig& cfg) {
   DatasetJobContent c;
   const PinholeIntrinsics& K = cfg.camera.intrinsics;
-  c.cameraJson = json{{"cx", K.cx}, {"cy", K.cy}, {"depth_scale", cfg.output.depthScale}, {"fx", K.fx}, {"fy", K.fy}, {"height", K.height}, {"width", K.width}}
-                     .dump(2) + "\n";
+  json camera = {{"cx", K.cx}, {"cy", K.cy}, {"depth_scale", cfg.output.depthScale}, {"fx", K.fx}, {"fy", K.fy}, {"height", K.height}, {"width", K.width}};
+  addDistortionJson(K, camera);
+  c.cameraJson = camera.dump(2) + "\n";
   for (const PartType& t : cfg.parts) {
     json entry = modelInfo(*t.part.model);
     addSymmetryFields(t.symmetry, entry);

@@ -19,11 +19,14 @@ struct CameraRays {
   Mat3d worldFromCamRot;
   float org[3];
   const PinholeIntrinsics* k;
-  void dir(double u, double v, float out[3]) const {
-    const Vec3d d = worldFromCamRot * k->camRayThrough(u, v);
+  // False when a lens distortion leaves (u, v) without a ray (canvas points beyond its one-to-one region).
+  bool dir(double u, double v, float out[3], Vec3d& c) const {
+    const bool ok = k->rayInDomain(u, v, c);
+    const Vec3d d = worldFromCamRot * c;
     out[0] = static_cast<float>(d.x());
     out[1] = static_cast<float>(d.y());
     out[2] = static_cast<float>(d.z());
+    return ok;
   }
 };
 
@@ -61,15 +64,16 @@ void tracePrimary(const EmbreeScene& es, GroundTruth& gt) {
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     alignas(64) RTCRayHit16 rh;
     Valid16 valid;
+    Vec3d camRays[16];  // camera-frame directions (z = 1)
     for (int tile = range.begin(); tile != range.end(); ++tile) {
       const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
       for (int by = ty0; by < std::min(ty0 + kTile, H); by += 4) {
         for (int bx = tx0; bx < std::min(tx0 + kTile, W); bx += 4) {
           for (int j = 0; j < 16; ++j) {
             const int x = bx + (j & 3), y = by + (j >> 2);
-            valid.v[j] = (x < W && y < H) ? -1 : 0;
             float d[3];
-            cam.dir(x, y, d);
+            const bool hasRay = cam.dir(x, y, d, camRays[j]);
+            valid.v[j] = (x < W && y < H && hasRay) ? -1 : 0;
             initRayHitLane(rh, j, cam.org, d);
           }
           rtcIntersect16(valid.v, es.top(), &ctx, &rh);
@@ -86,7 +90,7 @@ void tracePrimary(const EmbreeScene& es, GroundTruth& gt) {
             Vec3f nModel = (1.0f - u - v) * mesh.normals[tri[0]] + u * mesh.normals[tri[1]] + v * mesh.normals[tri[2]];
             if (!(nModel.squaredNorm() > 1e-20f)) nModel = Vec3f(rh.hit.Ng_x[j], rh.hit.Ng_y[j], rh.hit.Ng_z[j]);
             Vec3f nCam = (camFromModelRot[inst] * nModel).normalized();
-            const Vec3f dirCam = k.camRayThrough(x, y).cast<float>();
+            const Vec3f dirCam = camRays[j].cast<float>();
             if (nCam.dot(dirCam) > 0) nCam = -nCam;
             gt.depth[p] = rh.ray.tfar[j];  // direction has z = 1 in the camera frame: t is z
             gt.instance[p] = static_cast<int32_t>(inst);
@@ -151,7 +155,9 @@ static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, const Grou
       for (int j = 0; j < 16; ++j) {
         const int lx = bx + (j & 3), ly = by + (j >> 2);
         const int x = x0 + lx, y = y0 + ly;
-        valid.v[j] = (lx < mask.w && ly < mask.h) ? -1 : 0;
+        Vec3d ray;
+        const bool hasRay = k.rayInDomain(x, y, ray);  // a distortion may leave canvas points without a ray
+        valid.v[j] = (lx < mask.w && ly < mask.h && hasRay) ? -1 : 0;
         if (valid.v[j] && visibleIds && inImage(x, y) && visibleIds->instance[visibleIds->index(x, y)] == instIndex) {
           const size_t m = static_cast<size_t>(ly) * mask.w + lx;
           mask.covered[m] = 1;
@@ -160,7 +166,7 @@ static void traceInstanceAmodal(const EmbreeScene& es, int instIndex, const Grou
         }
         active += valid.v[j] != 0;
         needDepth |= options.amodalDepth && valid.v[j] && inImage(x, y);
-        const Vec3d d = rot * k.camRayThrough(x, y);
+        const Vec3d d = rot * ray;
         const float dir[3] = {float(d.x()), float(d.y()), float(d.z())};
         initRayHitLane(rh, j, org, dir);
       }

@@ -6,9 +6,18 @@
 
 namespace binsynth {
 
-bool projectedRect(const Aabb3d& box, const Rigid3d& camFromModel, const PinholeIntrinsics& k, int xmin, int ymin, int xmax, int ymax,
-                   int& x0, int& y0, int& x1, int& y1) {
-  double umin = std::numeric_limits<double>::infinity(), umax = -umin, vmin = umin, vmax = -umin;
+namespace {
+
+enum class Footprint { AllBehind, Unbounded, Bounded };
+
+Polygon2 convexHull(Polygon2 pts);
+
+// The image points whose convex hull holds the box's silhouette: the 8 projected corners or,
+// with a lens distortion, the distorted outline of their pinhole hull sampled densely (the
+// distortion bends its straight edges). Unbounded when a corner is behind the camera or the
+// outline leaves the distortion's one-to-one region.
+Footprint footprint(const Aabb3d& box, const Rigid3d& camFromModel, const PinholeIntrinsics& k, Polygon2& pts) {
+  pts.clear();
   bool behind = false, allBehind = true;
   for (int c = 0; c < 8; ++c) {
     const Vec3d p = camFromModel * box.corner(c);
@@ -17,16 +26,41 @@ bool projectedRect(const Aabb3d& box, const Rigid3d& camFromModel, const Pinhole
       continue;
     }
     allBehind = false;
-    const Vec2d uv = k.project(p);
+    pts.push_back(k.distortion.any() ? Vec2d(p.x() / p.z(), p.y() / p.z()) : k.project(p));
+  }
+  if (allBehind) return Footprint::AllBehind;
+  if (behind) return Footprint::Unbounded;
+  if (!k.distortion.any()) return Footprint::Bounded;
+  const Polygon2 hull = convexHull(pts);  // normalised pinhole coordinates
+  constexpr int kSamples = 32;            // per edge: the chord of a bent edge stays far below a pixel
+  pts.clear();
+  for (size_t i = 0; i < hull.size(); ++i)
+    for (int s = 0; s < kSamples; ++s) {
+      const Vec2d q = hull[i] + (hull[(i + 1) % hull.size()] - hull[i]) * (double(s) / kSamples);
+      if (!k.distortion.undistortedInDomain(q)) return Footprint::Unbounded;
+      const Vec2d d = k.distortion.distort(q);
+      pts.emplace_back(k.fx * d.x() + k.cx, k.fy * d.y() + k.cy);
+    }
+  return Footprint::Bounded;
+}
+
+}  // namespace
+
+bool projectedRect(const Aabb3d& box, const Rigid3d& camFromModel, const PinholeIntrinsics& k, int xmin, int ymin, int xmax, int ymax,
+                   int& x0, int& y0, int& x1, int& y1) {
+  Polygon2 pts;
+  const Footprint f = footprint(box, camFromModel, k, pts);
+  if (f == Footprint::AllBehind) return false;
+  if (f == Footprint::Unbounded) {  // the projection is unbounded: use the whole clip area
+    x0 = xmin, y0 = ymin, x1 = xmax, y1 = ymax;
+    return true;
+  }
+  double umin = std::numeric_limits<double>::infinity(), umax = -umin, vmin = umin, vmax = -umin;
+  for (const Vec2d& uv : pts) {
     umin = std::min(umin, uv.x());
     umax = std::max(umax, uv.x());
     vmin = std::min(vmin, uv.y());
     vmax = std::max(vmax, uv.y());
-  }
-  if (allBehind) return false;
-  if (behind) {  // the projection is unbounded: use the whole clip area
-    x0 = xmin, y0 = ymin, x1 = xmax, y1 = ymax;
-    return true;
   }
   auto clampTo = [](double v, int lo, int hi) { return static_cast<int>(std::clamp(v, double(lo), double(hi))); };
   x0 = clampTo(std::floor(umin) - 1, xmin, xmax);
@@ -37,12 +71,15 @@ bool projectedRect(const Aabb3d& box, const Rigid3d& camFromModel, const Pinhole
 }
 
 Polygon2 projectedHull(const Aabb3d& box, const Rigid3d& camFromModel, const PinholeIntrinsics& k) {
-  std::vector<Vec2d> pts;
-  for (int c = 0; c < 8; ++c) {
-    const Vec3d p = camFromModel * box.corner(c);
-    if (p.z() <= 1e-6) return {};
-    pts.push_back(k.project(p));
-  }
+  Polygon2 pts;
+  if (footprint(box, camFromModel, k, pts) != Footprint::Bounded) return {};
+  return convexHull(std::move(pts));
+}
+
+namespace {
+
+// Andrew's monotone chain, counter-clockwise in image coordinates.
+Polygon2 convexHull(Polygon2 pts) {
   std::sort(pts.begin(), pts.end(), [](const Vec2d& a, const Vec2d& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   auto cross = [](const Vec2d& o, const Vec2d& a, const Vec2d& b) {
     return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
@@ -60,6 +97,8 @@ Polygon2 projectedHull(const Aabb3d& box, const Rigid3d& camFromModel, const Pin
   h.resize(n > 1 ? n - 1 : n);
   return h;
 }
+
+}  // namespace
 
 bool bandSpan(const Polygon2& poly, double ya, double yb, double& xmin, double& xmax) {
   auto clip = [](const Polygon2& in, double y, bool keepAbove) {

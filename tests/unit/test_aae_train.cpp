@@ -75,10 +75,14 @@ TEST(AaeTrain, OccludersHideOnlyTheTarget) {
     ASSERT_EQ(a.rotation, o.rotation);  // the occluders come after the pair's other draws
     for (size_t k = 0; k < o.maskX.size(); ++k) {
       // The target's visible pixels are target pixels of the same crop without occluders.
-      if (!o.maskX[k]) EXPECT_FALSE(a.maskX[k]) << i << " " << k;
+      if (!o.maskX[k]) {
+        EXPECT_FALSE(a.maskX[k]) << i << " " << k;
+      }
       if (!a.maskX[k] && o.maskX[k]) ++hidden;
       if (o.x.object[k] != 255 && o.x.object[k] != 0) ++occluderPixels;
-      if (!o.maskX[k] && !a.maskX[k]) EXPECT_EQ(o.x.depth[k], a.x.depth[k]);  // same surface where the target shows
+      if (!o.maskX[k] && !a.maskX[k]) {
+        EXPECT_EQ(o.x.depth[k], a.x.depth[k]);  // same surface where the target shows
+      }
     }
   }
   EXPECT_GT(hidden, 1000);

@@ -10,3 +10,5 @@ add_executable(bench_vs_cycles bench_vs_cycles.cpp)
 target_link_libraries(bench_vs_cycles PRIVATE binsynth_core)
 # The Cycles side of bench_vs_cycles, beside the executable.
 configure_file(cycles_render.py ${CMAKE_BINARY_DIR}/bin/cycles_render.py COPYONLY)
+add_executable(bench_sensor bench_sensor.cpp)
+target_link_libraries(bench_sensor PRIVATE binsynth_core)

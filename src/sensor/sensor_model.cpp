@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/normal_stream.h"
 #include "render/embree_scene.h"
 
 namespace binsynth {
@@ -18,31 +19,6 @@ double gauss(Rng& rng) {  // Box-Muller, one value (per-view draws)
   const double u1 = std::max(rng.uniform(), 1e-300), u2 = rng.uniform();
   return std::sqrt(-2 * std::log(u1)) * std::cos(2 * kPi * u2);
 }
-
-// Standard normal values in pairs (Marsaglia's polar method: one log and one square root per
-// two values, no trigonometry), for the per-pixel draws.
-class Normals {
- public:
-  explicit Normals(Rng& rng) : rng_(rng) {}
-  double next() {
-    if (have_) {
-      have_ = false;
-      return spare_;
-    }
-    double u, v, s;
-    do {
-      u = rng_.nextU32() * (2.0 / 4294967296.0) - 1, v = rng_.nextU32() * (2.0 / 4294967296.0) - 1, s = u * u + v * v;  // 32 bits are plenty for noise
-    } while (s >= 1 || s == 0);
-    const double f = std::sqrt(-2 * std::log(s) / s);
-    spare_ = v * f, have_ = true;
-    return u * f;
-  }
-
- private:
-  Rng& rng_;
-  double spare_ = 0;
-  bool have_ = false;
-};
 
 }  // namespace
 
@@ -119,24 +95,39 @@ ImageF cleanDepth(const GroundTruth& gt) {
 
 namespace {
 
-// Whether the straight line from the surface point (camera frame) to the second view's centre is
-// blocked by the scene.
-// The start is lifted off the surface along its camera-facing normal (by 2e-4 of the depth, at
-// least 0.05 mm), so that the float depth's rounding never makes the surface shadow itself.
-bool shadowed(const EmbreeScene& es, const Rigid3d& worldFromCam, const Vec3d& pCam, Vec3d nCam, double baselineMm) {
-  if (nCam.dot(pCam) > 0) nCam = -nCam;
-  const Vec3d p = worldFromCam * (pCam + nCam * std::max(0.05, 2e-4 * pCam.z())), c2 = worldFromCam * Vec3d(baselineMm, 0, 0);
-  const Vec3d d = c2 - p;
-  const double len = d.norm();
-  RTCRay ray;
-  const Vec3d dir = d / len;
-  ray.org_x = float(p.x()), ray.org_y = float(p.y()), ray.org_z = float(p.z());
-  ray.dir_x = float(dir.x()), ray.dir_y = float(dir.y()), ray.dir_z = float(dir.z());
-  ray.tnear = 0.0f, ray.tfar = float(len - 1), ray.time = 0, ray.mask = ~0u, ray.id = 0, ray.flags = 0;
+// The second view's visibility of each candidate (stereo's projector shadow): the straight
+// line from the surface point (camera frame) to the second view's centre, traced through the
+// scene in 16-wide packets (all lines of a row converge on one point). The start is
+// lifted off the surface along its camera-facing normal (by 2e-4 of the depth, at least
+// 0.05 mm), so that the float depth's rounding never makes the surface shadow itself.
+struct ShadowQuery {
+  Vec3d pCam, nCam;
+  bool blocked = false;
+};
+
+void traceShadows(const EmbreeScene& es, const Rigid3d& worldFromCam, double baselineMm, std::vector<ShadowQuery>& q) {
+  const Vec3d c2 = worldFromCam * Vec3d(baselineMm, 0, 0);
   RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  rtcOccluded1(es.top(), &ctx, &ray);
-  return ray.tfar < 0;  // Embree sets tfar to -inf on a hit
+  rtcInitIntersectContext(&ctx);  // not flagged coherent: rtcOccluded16 so flagged hung inside Embree 3.13 on bin scenes
+  alignas(64) RTCRay16 ray;
+  Valid16 valid;
+  for (size_t b = 0; b < q.size(); b += 16) {
+    for (int j = 0; j < 16; ++j) {
+      valid.v[j] = b + j < q.size() ? -1 : 0;
+      ShadowQuery& s = q[std::min(b + j, q.size() - 1)];  // unused lanes repeat the last query
+      const Vec3d n = s.nCam.dot(s.pCam) > 0 ? -s.nCam : s.nCam;
+      const Vec3d p = worldFromCam * (s.pCam + n * std::max(0.05, 2e-4 * s.pCam.z()));
+      const Vec3d d = c2 - p;
+      const double len = d.norm();
+      const Vec3d dir = d / len;
+      ray.org_x[j] = float(p.x()), ray.org_y[j] = float(p.y()), ray.org_z[j] = float(p.z());
+      ray.dir_x[j] = float(dir.x()), ray.dir_y[j] = float(dir.y()), ray.dir_z[j] = float(dir.z());
+      ray.tnear[j] = 0.0f, ray.tfar[j] = float(len - 1), ray.time[j] = 0, ray.mask[j] = ~0u, ray.id[j] = 0, ray.flags[j] = 0;
+    }
+    rtcOccluded16(valid.v, es.top(), &ctx, &ray);
+    for (int j = 0; j < 16; ++j)
+      if (valid.v[j]) q[b + j].blocked = ray.tfar[j] < 0;  // Embree sets tfar to -inf on a hit
+  }
 }
 
 double albedoAt(const Scene& scene, const GroundTruth& gt, size_t i, bool& specular) {
@@ -155,51 +146,68 @@ double albedoAt(const Scene& scene, const GroundTruth& gt, size_t i, bool& specu
 ImageF sensorDepth(const DepthSensorModel& m, const Scene& scene, const GroundTruth& gt, const EmbreeScene* es, Rng& rng) {
   ImageF out = cleanDepth(gt);
   if (!m.enabled) return out;
-  const ImageF clean = out;
+  const std::vector<float>& clean = gt.depth;
   const PinholeIntrinsics& k = scene.camera.intrinsics;
   const int W = gt.width, H = gt.height;
   const uint64_t seed = (static_cast<uint64_t>(rng.nextU32()) << 32) | rng.nextU32();
   const double cosMax = std::cos(m.maxIncidenceDeg * kPi / 180), focal = 0.5 * (k.fx + k.fy);
+  const bool shadows = m.projectorShadow && es;
   tbb::parallel_for(0, H, [&](int y) {
     setTracingFloatMode();
-    Rng r(deriveSeed(seed, static_cast<uint64_t>(y), "depth-row"));  // rows are independent streams: any threads
-    Normals normal(r);
+    // Rows are independent streams (any threads): one for the draws before the shadow test,
+    // one for those after, so that the shadow rays of a row can go in packets in between.
+    Rng before(deriveSeed(seed, static_cast<uint64_t>(y), "depth-row")), after(deriveSeed(seed, static_cast<uint64_t>(y), "depth-row-noise"));
+    NormalStream nb(before), na(after);
+    struct Candidate {
+      int x, i;       // output pixel, and the pixel it reads (lateral shift)
+      double z, cosT;
+    };
+    std::vector<Candidate> cand;
+    std::vector<ShadowQuery> queries;
+    cand.reserve(W);
     for (int x = 0; x < W; ++x) {
-      float& o = out.pixels[static_cast<size_t>(y) * W + x];
-      o = 0;
-      if (!(clean.pixels[static_cast<size_t>(y) * W + x] > 0) && m.lateralSigmaPx == 0) continue;  // background stays empty
+      out.pixels[static_cast<size_t>(y) * W + x] = 0;
+      if (!(clean[static_cast<size_t>(y) * W + x] > 0) && m.lateralSigmaPx == 0) continue;  // background stays empty
       int sx = x, sy = y;
       if (m.lateralSigmaPx > 0) {
-        sx = std::clamp(x + static_cast<int>(std::lround(m.lateralSigmaPx * normal.next())), 0, W - 1);
-        sy = std::clamp(y + static_cast<int>(std::lround(m.lateralSigmaPx * normal.next())), 0, H - 1);
+        sx = std::clamp(x + static_cast<int>(std::lround(m.lateralSigmaPx * nb.next())), 0, W - 1);
+        sy = std::clamp(y + static_cast<int>(std::lround(m.lateralSigmaPx * nb.next())), 0, H - 1);
       }
       const size_t i = static_cast<size_t>(sy) * W + sx;
-      double z = clean.pixels[i];
+      const double z = clean[i];
       if (!(z > 0) || z < m.minRangeMm || z > m.maxRangeMm) continue;
-      const Vec3d view = k.camRayThrough(sx, sy).normalized();
+      const Vec3d ray = k.camRayThrough(sx, sy), view = ray.normalized();
       const Vec3f n = gt.normal[i];
-      const double cosT = n.squaredNorm() > 0 ? std::abs(view.dot(n.cast<double>().normalized())) : 1.0;
+      const bool hasNormal = n.squaredNorm() > 0;
+      const double cosT = hasNormal ? std::abs(view.dot(n.cast<double>().normalized())) : 1.0;
       if (cosT < cosMax) continue;  // grazing: no return
       bool spec;
       const double albedo = albedoAt(scene, gt, i, spec);
-      if (albedo < m.darkAlbedo && r.uniform() > albedo / m.darkAlbedo) continue;  // too dark
-      if (spec && r.uniform() < m.specularLoss) continue;                         // mirror-like: the return goes elsewhere
-      if (m.projectorShadow && es && shadowed(*es, scene.camera.worldFromCam, k.camRayThrough(sx, sy) * z, n.squaredNorm() > 0 ? n.cast<double>().normalized() : -view, m.baselineMm))
-        continue;
+      if (albedo < m.darkAlbedo && nb.uniform() > albedo / m.darkAlbedo) continue;  // too dark
+      if (spec && nb.uniform() < m.specularLoss) continue;                          // mirror-like: the return goes elsewhere
+      cand.push_back({x, static_cast<int>(i), z, cosT});
+      if (shadows) queries.push_back({ray * z, hasNormal ? n.cast<double>().normalized() : -view});
+    }
+    if (shadows) traceShadows(*es, scene.camera.worldFromCam, m.baselineMm, queries);
+    for (size_t c = 0; c < cand.size(); ++c) {
+      if (shadows && queries[c].blocked) continue;  // the second view cannot see the point
+      double z = cand[c].z;
+      const int sx = cand[c].i % W, sy = cand[c].i / W;
       if (m.flyingPixelProbability > 0) {
         // At a depth edge, a value between the two sides (mixed returns).
         double other = 0;
         const int nx[4] = {sx - 1, sx + 1, sx, sx}, ny[4] = {sy, sy, sy - 1, sy + 1};
         for (int q = 0; q < 4; ++q) {
           if (nx[q] < 0 || ny[q] < 0 || nx[q] >= W || ny[q] >= H) continue;
-          const double zn = clean.pixels[static_cast<size_t>(ny[q]) * W + nx[q]];
+          const double zn = clean[static_cast<size_t>(ny[q]) * W + nx[q]];
           if (zn > 0 && std::abs(zn - z) > m.flyingEdgeMm && std::abs(zn - z) > std::abs(other - z)) other = zn;
         }
-        if (other > 0 && r.uniform() < m.flyingPixelProbability) z += r.uniform() * (other - z);
+        if (other > 0 && na.uniform() < m.flyingPixelProbability) z += na.uniform() * (other - z);
       }
-      z += normal.next() * axialSigmaMm(m, z, std::acos(std::min(1.0, cosT)), focal);
+      const double theta = std::acos(std::min(1.0f, static_cast<float>(cand[c].cosT)));  // float: a noise level needs no more
+      z += na.next() * axialSigmaMm(m, z, theta, focal);
       if (m.quantumMm > 0) z = std::round(z / m.quantumMm) * m.quantumMm;
-      o = static_cast<float>(std::max(0.0, z));
+      out.pixels[static_cast<size_t>(y) * W + cand[c].x] = static_cast<float>(std::max(0.0, z));
     }
   });
   return out;
@@ -210,16 +218,19 @@ void applyRgbSensor(const RgbSensorModel& m, ImageF& img, Rng& rng) {
   const double exposure = std::exp2(m.exposureJitterStops * gauss(rng));
   const double gains[3] = {exposure * (1 + m.whiteBalanceJitter * gauss(rng)), exposure, exposure * (1 + m.whiteBalanceJitter * gauss(rng))};
   const uint64_t seed = (static_cast<uint64_t>(rng.nextU32()) << 32) | rng.nextU32();
+  const float invWell = m.fullWellElectrons > 0 ? static_cast<float>(1.0 / m.fullWellElectrons) : 0.0f;
+  const float read2 = static_cast<float>(m.readNoise * m.readNoise);
+  const float g[3] = {static_cast<float>(gains[0]), static_cast<float>(gains[1]), static_cast<float>(gains[2])};
+  const int channels = std::min(3, img.channels);
   tbb::parallel_for(0, img.height, [&](int y) {
     Rng r(deriveSeed(seed, static_cast<uint64_t>(y), "rgb-row"));
-    Normals normal(r);
-    for (int x = 0; x < img.width; ++x)
-      for (int c = 0; c < std::min(3, img.channels); ++c) {
-        float& v = img.at(x, y, c);
-        const double signal = std::max(0.0, double(v) * gains[c]);
+    NormalStream normal(r);
+    float* row = &img.at(0, y);
+    for (int x = 0; x < img.width; ++x, row += img.channels)
+      for (int c = 0; c < channels; ++c) {
+        const float signal = std::max(0.0f, row[c] * g[c]);
         // Shot and read noise are independent Gaussians: one draw with the summed variance.
-        const double var = (m.fullWellElectrons > 0 ? signal / m.fullWellElectrons : 0.0) + m.readNoise * m.readNoise;
-        v = static_cast<float>(std::max(0.0, signal + std::sqrt(var) * normal.next()));
+        row[c] = std::max(0.0f, signal + std::sqrt(signal * invWell + read2) * static_cast<float>(normal.next()));
       }
   });
 }

@@ -2,6 +2,7 @@
 // lost pixels are those the model states (within 10 %), the ideal sensor changes nothing, the
 // same stream gives the same bytes, and stereo loses what its second view cannot see.
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <cmath>
 
@@ -166,4 +167,38 @@ TEST(Sensor, StereoLosesWhatTheSecondViewCannotSee) {
 }
 
 }  // namespace
+}  // namespace binsynth
+
+namespace binsynth {
+
+TEST(Sensor, SameBytesOnOneAndTwoThreads) {
+  // Every effect on (lateral shifts, losses, flying pixels, shadow packets, RGB noise).
+  const PinholeIntrinsics k = test::smallIntrinsics(200, 150, 180);
+  Scene s = test::emptySceneAtOrigin(k);
+  const int wall = test::addModel(s, makePlane(4000, 4000)), box = test::addModel(s, makeBox(Vec3d(40, 40, 40)));
+  s.addInstance("wall", wall, test::pose(Vec3d(0, 0, 600), 180, Vec3d::UnitY()), 0, 1);
+  s.addInstance("box", box, test::pose(Vec3d(10, -5, 350), 30, Vec3d(1, 1, 0)), 0, 2);
+  EmbreeDevice dev;
+  EmbreeScene es(dev, s);
+  const GroundTruth gt = renderGroundTruth(es);
+  const SensorModel m = sensorPreset("realsense_d435");
+  auto run = [&](int threads) {
+    tbb::task_arena arena(threads);
+    std::pair<ImageF, ImageF> out;
+    arena.execute([&] {
+      Rng rng(42);
+      out.first = ImageF(gt.width, gt.height, 3, 0.2f);
+      applyRgbSensor(m.rgb, out.first, rng);
+      out.second = sensorDepth(m.depth, s, gt, &es, rng);
+    });
+    return out;
+  };
+  const auto one = run(1), two = run(2);
+  EXPECT_EQ(one.first.pixels, two.first.pixels);
+  EXPECT_EQ(one.second.pixels, two.second.pixels);
+  int valid = 0;
+  for (float d : one.second.pixels) valid += d > 0;
+  EXPECT_GT(valid, gt.width * gt.height / 2);
+}
+
 }  // namespace binsynth

@@ -67,7 +67,7 @@ std::vector<VisibleMask> bop19VisibleMasks(const GroundTruth& gt, const PinholeI
         if (!a.covered[ai] || !(a.depth[ai] > 0)) continue;
         // misc.depth_im_to_dist_im_fast: the same factor for both images at a pixel (the length
         // of the pixel's ray per unit of depth; with a lens distortion, of the bent ray).
-        const Vec3d ray = k.camRayThrough(x, y);
+        const Vec3d ray = gt.camRay(k, x, y);
         const double f = std::sqrt(1 + ray.x() * ray.x() + ray.y() * ray.y());
         const double zScene = encodeDepthValue(gt.depth[gt.index(x, y)], depthScale) * depthScale;  // as written
         const double distGt = a.depth[ai] * f, distIm = zScene * f;

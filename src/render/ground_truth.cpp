@@ -43,6 +43,8 @@ void tracePrimary(const EmbreeScene& es, GroundTruth& gt) {
   gt.instance.assign(n, -1);
   gt.part.assign(n, -1);
   gt.normal.assign(n, Vec3f::Zero());
+  if (k.distortion.any()) gt.rayXY.assign(n, Vec2f::Zero());
+  else gt.rayXY.clear();
 
   CameraRays cam;
   cam.worldFromCamRot = scene.camera.worldFromCam.linear();
@@ -74,6 +76,7 @@ void tracePrimary(const EmbreeScene& es, GroundTruth& gt) {
             float d[3];
             const bool hasRay = cam.dir(x, y, d, camRays[j]);
             valid.v[j] = (x < W && y < H && hasRay) ? -1 : 0;
+            if (valid.v[j] && !gt.rayXY.empty()) gt.rayXY[gt.index(x, y)] = camRays[j].head<2>().cast<float>();
             initRayHitLane(rh, j, cam.org, d);
           }
           rtcIntersect16(valid.v, es.top(), &ctx, &rh);

@@ -36,9 +36,16 @@ struct GroundTruth {
   std::vector<int32_t> instance;   // visible instance index or -1
   std::vector<int16_t> part;       // model part hit (material lookup), -1 = none
   std::vector<Vec3f> normal;       // camera space, zero where nothing was hit
+  std::vector<Vec2f> rayXY;        // with a lens distortion only: each pixel's ray (x, y, 1) in the camera frame (else empty: K^-1 [u, v, 1])
   std::vector<AmodalMask> amodal;  // per scene instance; empty mask for non-annotated ones
   int64_t amodalRays = 0;          // rays the amodal pass traced (for the benchmark)
   size_t index(int x, int y) const { return static_cast<size_t>(y) * width + x; }
+  // The camera-frame ray of pixel (x, y), scaled to z = 1 (without Newton's method under a lens).
+  Vec3d camRay(const PinholeIntrinsics& k, int x, int y) const {
+    if (rayXY.empty()) return k.camRayThrough(x, y);
+    const Vec2f& r = rayXY[index(x, y)];
+    return {r.x(), r.y(), 1.0};
+  }
 };
 
 struct GroundTruthOptions {

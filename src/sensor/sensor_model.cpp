@@ -176,7 +176,7 @@ ImageF sensorDepth(const DepthSensorModel& m, const Scene& scene, const GroundTr
       const size_t i = static_cast<size_t>(sy) * W + sx;
       const double z = clean[i];
       if (!(z > 0) || z < m.minRangeMm || z > m.maxRangeMm) continue;
-      const Vec3d ray = k.camRayThrough(sx, sy), view = ray.normalized();
+      const Vec3d ray = gt.camRay(k, sx, sy), view = ray.normalized();
       const Vec3f n = gt.normal[i];
       const bool hasNormal = n.squaredNorm() > 0;
       const double cosT = hasNormal ? std::abs(view.dot(n.cast<double>().normalized())) : 1.0;

@@ -78,6 +78,10 @@ TEST(LensDistortion, BoxCornersLandOnTheMaskEdgesWhereTheLensPutsThem) {
     EXPECT_LE(best, 1.0) << "corner " << c;
   }
   EXPECT_GT(moved, 4.0) << "the lens must move the corners for this test to mean anything";
+  // The rays the pass keeps for later stages are the lens's.
+  ASSERT_EQ(gt.rayXY.size(), size_t(gt.width) * gt.height);
+  for (int y = 0; y < gt.height; y += 7)
+    for (int x = 0; x < gt.width; x += 5) EXPECT_LT((gt.camRay(k, x, y) - k.camRayThrough(x, y)).norm(), 1e-6);
   // The hull-restricted amodal mask misses nothing the full primary pass sees.
   int64_t primary = 0;
   for (int32_t id : gt.instance) primary += id == 0;

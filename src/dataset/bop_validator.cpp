@@ -13,8 +13,8 @@
 
 #include "assets/model_loader.h"
 #include "dataset/bop_dataset_writer.h"
-#include "dataset/camera_json.h"
 #include "dataset/bop_symmetry.h"
+#include "dataset/camera_json.h"
 #include "dataset/dataset_coco.h"
 #include "dataset/pile_check.h"
 #include "image/image_io.h"

@@ -20,7 +20,7 @@ struct PinholeIntrinsics {
   // Direction through image point (u, v) in camera coordinates, scaled so that z = 1: a hit at
   // parameter t along it has depth z = t exactly.
   // With a distortion, the ray the lens bends onto that point (outside the distortion's
-  // one-to-one region: the ray at its edge; see inDomain).
+  // one-to-one region: the ray at its edge; see rayInDomain).
   Vec3d camRayThrough(double u, double v) const {
     const Vec2d xd((u - cx) / fx, (v - cy) / fy);
     if (!distortion.any()) return {xd.x(), xd.y(), 1.0};
@@ -34,8 +34,6 @@ struct PinholeIntrinsics {
     ray = {x.x(), x.y(), 1.0};
     return ok;
   }
-  // Whether image point (u, v) has a ray (always, without a distortion).
-  bool inDomain(double u, double v) const { return !distortion.any() || distortion.distortedInDomain({(u - cx) / fx, (v - cy) / fy}); }
   // The image point of a camera-frame point in front of the camera (distorted, when there is a distortion).
   Vec2d project(const Vec3d& pCam) const {
     const Vec2d xd = distortion.distort(Vec2d(pCam.x() / pCam.z(), pCam.y() / pCam.z()));

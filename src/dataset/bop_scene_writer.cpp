@@ -15,8 +15,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-json rowMajor(const Mat3d& m) { return rowMajorJson(m); }
-json vec3(const Vec3d& v) { return vec3Json(v); }
 
 // Amodal in-image box with COCO's +1 convention; {-1} when the mask is empty.
 std::array<int, 4> cocoBox(const AmodalMask& m, int width, int height) {
@@ -62,8 +60,8 @@ void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt
 
   const Rigid3d camFromWorld = scene.camera.camFromWorld();
   json& cam = camera_[std::to_string(imId)];
-  cam = {{"cam_K", rowMajor(K.K())}, {"depth_scale", opts_.depthScale}, {"cam_R_w2c", rowMajor(camFromWorld.linear())},
-         {"cam_t_w2c", vec3(camFromWorld.translation())}};
+  cam = {{"cam_K", rowMajorJson(K.K())}, {"depth_scale", opts_.depthScale}, {"cam_R_w2c", rowMajorJson(camFromWorld.linear())},
+         {"cam_t_w2c", vec3Json(camFromWorld.translation())}};
   addDistortionJson(K, cam);
   coco_["images"].push_back({{"id", imId}, {"file_name", "rgb/" + im + "." + ext}, {"width", K.width}, {"height", K.height},
                              {"date_captured", ""}, {"license", 1}, {"coco_url", ""}, {"flickr_url", ""}});
@@ -94,7 +92,7 @@ void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt
     const int inst = annotated[g];
     const Instance& instance = scene.instances[inst];
     const Rigid3d camFromModel = camFromWorld * instance.worldFromModel;
-    gtList.push_back({{"obj_id", instance.objId}, {"cam_R_m2c", rowMajor(camFromModel.linear())}, {"cam_t_m2c", vec3(camFromModel.translation())}});
+    gtList.push_back({{"obj_id", instance.objId}, {"cam_R_m2c", rowMajorJson(camFromModel.linear())}, {"cam_t_m2c", vec3Json(camFromModel.translation())}});
     const InstanceGtInfo& info = infos[inst];
     infoList.push_back({{"bbox_obj", info.bboxObj.array()}, {"bbox_visib", info.bboxVisib.array()}, {"px_count_all", info.pxCountAll},
                         {"px_count_valid", info.pxCountValid}, {"px_count_visib", info.pxCountVisib}, {"visib_fract", info.visibFract}});

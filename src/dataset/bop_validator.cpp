@@ -332,9 +332,7 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems, in
         const json& list = gt[key];
         if (haveInfo && (!info.contains(key) || info[key].size() != list.size())) c.add(where + ": scene_gt_info.json does not match scene_gt.json");
         PinholeIntrinsics K;
-        const auto k9 = cm["cam_K"];
-        K.fx = k9[0], K.cx = k9[2], K.fy = k9[4], K.cy = k9[5];
-        if (const std::string why = readDistortionJson(cm, K); !why.empty()) {
+        if (const std::string why = readIntrinsicsJson(cm, K); !why.empty()) {
           c.add(where + ": " + why);
           continue;
         }

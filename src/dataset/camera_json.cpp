@@ -1,5 +1,7 @@
 #include "dataset/camera_json.h"
 
+#include <algorithm>
+
 namespace binsynth {
 using nlohmann::json;
 
@@ -20,7 +22,11 @@ void addDistortionJson(const PinholeIntrinsics& k, json& j) {
   j["cam_dist"] = a;
 }
 
-std::string readDistortionJson(const json& entry, PinholeIntrinsics& k) {
+std::string readIntrinsicsJson(const json& entry, PinholeIntrinsics& k) {
+  const json& K = entry.contains("cam_K") ? entry["cam_K"] : json();
+  if (!K.is_array() || K.size() != 9 || !std::all_of(K.begin(), K.end(), [](const json& v) { return v.is_number(); }))
+    return "cam_K must be 9 numbers";
+  k.fx = K[0], k.cx = K[2], k.fy = K[4], k.cy = K[5];
   k.distortion = LensDistortion();
   if (!entry.contains("cam_dist")) return "";
   const json& a = entry["cam_dist"];

@@ -14,8 +14,6 @@ namespace binsynth {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-static json rowMajor(const Mat3d& m) { return rowMajorJson(m); }
-static json vec(const Vec3d& v) { return vec3Json(v); }
 
 void writeRenderOutput(const fs::path& dir, const Scene& scene, const GroundTruth& gt, const ImageF& rgbLinear, double depthScale,
                        bool withAmodal, const SensorOutput& sensor) {
@@ -42,10 +40,10 @@ void writeRenderOutput(const fs::path& dir, const Scene& scene, const GroundTrut
   json j;
   j["width"] = k.width;
   j["height"] = k.height;
-  j["cam_K"] = rowMajor(k.K());
+  j["cam_K"] = rowMajorJson(k.K());
   addDistortionJson(k, j);
-  j["cam_R_w2c"] = rowMajor(camFromWorld.linear());
-  j["cam_t_w2c"] = vec(camFromWorld.translation());
+  j["cam_R_w2c"] = rowMajorJson(camFromWorld.linear());
+  j["cam_t_w2c"] = vec3Json(camFromWorld.translation());
   j["depth_scale"] = depthScale;
   j["depth_unit"] = "mm";
   j["visible_mask_mode"] = "exact";
@@ -69,8 +67,8 @@ void writeRenderOutput(const fs::path& dir, const Scene& scene, const GroundTrut
     e["name"] = inst.name;
     e["obj_id"] = inst.objId;
     e["annotated"] = inst.annotated;
-    e["cam_R_m2c"] = rowMajor(camFromModel.linear());
-    e["cam_t_m2c"] = vec(camFromModel.translation());
+    e["cam_R_m2c"] = rowMajorJson(camFromModel.linear());
+    e["cam_t_m2c"] = vec3Json(camFromModel.translation());
     if (withAmodal && inst.annotated) {
       const InstanceGtInfo& info = infos[i];
       e["bbox_obj"] = info.bboxObj.array();

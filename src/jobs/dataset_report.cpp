@@ -37,8 +37,7 @@ struct ViewRef {
   fs::path sceneDir;
   std::string split;
   int scene = 0, image = 0;
-  Mat3d K = Mat3d::Identity();
-  LensDistortion distortion;  // cam_dist, if any
+  PinholeIntrinsics camera;  // cam_K and cam_dist
   double depthScale = 1;
   bool hasCamPose = false;
   Vec3d camCentre = Vec3d::Zero();
@@ -83,9 +82,7 @@ std::vector<ViewRef> indexDataset(const fs::path& root, int& scenes) {
         ViewRef v;
         v.sceneDir = sd, v.split = split.filename().string(), v.scene = std::atoi(sd.filename().c_str()), v.image = im;
         const json& c = cam[key];
-        for (int i = 0; i < 9; ++i) v.K(i / 3, i % 3) = c["cam_K"][i].get<double>();
-        PinholeIntrinsics withDistortion;
-        if (readDistortionJson(c, withDistortion).empty()) v.distortion = withDistortion.distortion;
+        if (!readIntrinsicsJson(c, v.camera).empty()) continue;  // validation reports it
         v.depthScale = c.value("depth_scale", 1.0);
         if (c.contains("cam_R_w2c") && c.contains("cam_t_w2c")) {
           Mat3d R;
@@ -136,10 +133,7 @@ void drawAxes(ImageU8& img, const ViewRef& v, const std::map<int, double>& diame
     const auto d = diameters.find(in.objId);
     const double len = d != diameters.end() ? 0.4 * d->second : 20.0;
     auto project = [&](const Vec3d& pModel) {
-      const Vec3d pc = in.R * pModel + in.t;
-      const Vec2d xd = v.distortion.distort(Vec2d(pc.x() / pc.z(), pc.y() / pc.z()));  // the image is distorted: so are its axes
-      const Vec3d p = v.K * Vec3d(xd.x(), xd.y(), 1.0);
-      return Vec2d(p.x(), p.y());
+      return v.camera.project(in.R * pModel + in.t);  // through the lens, as the image
     };
     if (in.t.z() <= 1e-6) continue;
     const Vec2d o = project(Vec3d::Zero());

@@ -144,8 +144,8 @@ double albedoAt(const Scene& scene, const GroundTruth& gt, size_t i, bool& specu
 }  // namespace
 
 ImageF sensorDepth(const DepthSensorModel& m, const Scene& scene, const GroundTruth& gt, const EmbreeScene* es, Rng& rng) {
-  ImageF out = cleanDepth(gt);
-  if (!m.enabled) return out;
+  if (!m.enabled) return cleanDepth(gt);
+  ImageF out(gt.width, gt.height, 1, 0.0f);  // 0 = no return
   const std::vector<float>& clean = gt.depth;
   const PinholeIntrinsics& k = scene.camera.intrinsics;
   const int W = gt.width, H = gt.height;
@@ -166,7 +166,6 @@ ImageF sensorDepth(const DepthSensorModel& m, const Scene& scene, const GroundTr
     std::vector<ShadowQuery> queries;
     cand.reserve(W);
     for (int x = 0; x < W; ++x) {
-      out.pixels[static_cast<size_t>(y) * W + x] = 0;
       if (!(clean[static_cast<size_t>(y) * W + x] > 0) && m.lateralSigmaPx == 0) continue;  // background stays empty
       int sx = x, sy = y;
       if (m.lateralSigmaPx > 0) {

@@ -144,17 +144,7 @@ TEST(GroundTruth, TruncatedObjectCountsOffImagePixelsLikeEnlargedCanvas) {
   EXPECT_LT(gt.amodal[0].pxCountInImage, info.pxCountAll) << "the object must be truncated for this test";
   EXPECT_GT(gt.amodal[0].pxCountInImage, 0);
 
-  PinholeIntrinsics big = k;
-  big.width = 3 * k.width;
-  big.height = 3 * k.height;
-  big.cx += k.width;
-  big.cy += k.height;
-  Scene s3 = emptySceneAtOrigin(big);
-  s3.models = s.models;
-  s3.addInstance("cut", box, s.instances[0].worldFromModel, 0);
-  const GroundTruth gt3 = render(s3);
-  int64_t count = 0;
-  for (int32_t id : gt3.instance) count += id == 0;
+  const int64_t count = pixelsOnThreeTimesCanvas(s, 0);
   EXPECT_EQ(info.pxCountAll, count);
   // bbox_obj is the unclipped 3x-canvas box, so it starts left of and above the image.
   EXPECT_LT(info.bboxObj.x, 0);

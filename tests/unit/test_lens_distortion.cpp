@@ -134,15 +134,7 @@ TEST(LensDistortion, FlatPlaneKeepsItsDepthAndTruncatedCountsMatchTheEnlargedCan
   const GroundTruth gt = render(s);
   const InstanceGtInfo info = computeGtInfo(gt, 0);
   EXPECT_LT(gt.amodal[0].pxCountInImage, info.pxCountAll) << "the object must be truncated for this test";
-  PinholeIntrinsics big = k;  // the same lens about the same principal point, on a 3x canvas
-  big.width = 3 * k.width, big.height = 3 * k.height, big.cx += k.width, big.cy += k.height;
-  Scene s3 = emptySceneAtOrigin(big);
-  s3.models = s.models;
-  s3.addInstance("cut", box, s.instances[0].worldFromModel, 0);
-  const GroundTruth gt3 = render(s3);
-  int64_t count = 0;
-  for (int32_t id : gt3.instance) count += id == 0;
-  EXPECT_EQ(info.pxCountAll, count);
+  EXPECT_EQ(info.pxCountAll, pixelsOnThreeTimesCanvas(s, 0));  // the same lens about the same principal point
 }
 
 }  // namespace binsynth

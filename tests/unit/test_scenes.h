@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "assets/primitives.h"
+#include "render/ground_truth.h"
 #include "scene/scene.h"
 
 namespace binsynth::test {
@@ -42,6 +43,23 @@ inline Scene emptySceneAtOrigin(const PinholeIntrinsics& k) {
   s.camera.worldFromCam = Rigid3d::Identity();
   s.addMaterial(Material{});
   return s;
+}
+
+// The pixels instance `i` covers when the camera of `s` sees a canvas three times its image's
+// size (same pose, principal point and lens): BOP's px_count_all, the slow way.
+inline int64_t pixelsOnThreeTimesCanvas(const Scene& s, int i) {
+  Scene big = s;
+  PinholeIntrinsics& k = big.camera.intrinsics;
+  const int w = k.width, h = k.height;
+  k.width = 3 * w, k.height = 3 * h, k.cx += w, k.cy += h;
+  EmbreeDevice dev;
+  const EmbreeScene es(dev, big);
+  GroundTruthOptions o;
+  o.amodal = false;
+  const GroundTruth gt = renderGroundTruth(es, o);
+  int64_t count = 0;
+  for (int32_t id : gt.instance) count += id == i;
+  return count;
 }
 
 }  // namespace binsynth::test

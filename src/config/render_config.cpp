@@ -4,16 +4,17 @@ namespace binsynth {
 
 static int boundedInt(const YamlNode& n, int lo, int hi) { return static_cast<int>(n.asIntIn(lo, hi)); }
 
-// denoise: true | false | {passes, color_sigma, normal_power, depth_sigma, albedo_sigma}
+// denoise: true | false | {passes, color_sigma, normal_power, depth_sigma, albedo_sigma, edge_samples}
 static DenoiseSettings parseDenoise(const YamlNode& node) {
   DenoiseSettings d;
   if (!node.isMap()) {
     d.enabled = node.asBool();
     return d;
   }
-  node.allowOnly({"passes", "color_sigma", "normal_power", "depth_sigma", "albedo_sigma"}, " for render.denoise");
+  node.allowOnly({"passes", "color_sigma", "normal_power", "depth_sigma", "albedo_sigma", "edge_samples"}, " for render.denoise");
   d.enabled = true;
   if (auto v = node.optional("passes")) d.passes = boundedInt(*v, 1, 10);
+  if (auto v = node.optional("edge_samples")) d.edgeSamples = boundedInt(*v, 1, 64);
   auto positive = [](const YamlNode& v, double hi) {
     const double x = v.asDouble();
     if (!(x > 0 && x <= hi)) v.fail("must be in (0, " + std::to_string(int(hi)) + "]");
@@ -70,7 +71,7 @@ nlohmann::json renderRecord(const PathTracerSettings& s) {
   if (s.denoise.enabled)
     d.update({{"method", "a-trous, albedo-demodulated, guided by normal, depth, albedo, instance id and sample variance"},
               {"passes", s.denoise.passes}, {"color_sigma", s.denoise.colorSigma}, {"normal_power", s.denoise.normalPower},
-              {"depth_sigma", s.denoise.depthSigma}, {"albedo_sigma", s.denoise.albedoSigma}});
+              {"depth_sigma", s.denoise.depthSigma}, {"albedo_sigma", s.denoise.albedoSigma}, {"edge_samples", s.denoise.edgeSamples}});
   nlohmann::json r = {{"spp", s.spp}, {"max_bounces", s.maxBounces}, {"diffuse_bounces", s.maxDiffuseBounces}, {"glossy_bounces", s.maxGlossyBounces},
                       {"roulette_depth", s.rouletteDepth}, {"filter", pixelFilterName(s.filter)}, {"filter_width", s.filterWidth},
                       {"exposure", s.exposure}, {"noise_threshold", s.noiseThreshold}, {"adaptive_min_samples", s.adaptiveMinSamples},

@@ -125,16 +125,16 @@ double PrincipledBsdf::pdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes) const 
   return p;
 }
 
-BsdfSample PrincipledBsdf::sample(const Vec3d& wo, double uLobe, const Vec2d& u, Lobes lobes) const {
+BsdfSample PrincipledBsdf::sample(const Vec3d& wo, const Vec2d& u, Lobes lobes) const {
   BsdfSample s;
   if (wo.z() <= 0 || !lobes.any()) return s;
   const double pg = glossyPick(specularProbability(wo), lobes);
-  if (uLobe < pg) {
-    const Vec3d h = sampleVisibleNormal(wo, u);
+  if (u.x() < pg) {
+    const Vec3d h = sampleVisibleNormal(wo, Vec2d(remapWithin(u.x(), 0, pg), u.y()));
     s.wi = 2 * wo.dot(h) * h - wo;
     s.lobe = Lobe::Glossy;
   } else {
-    s.wi = sampleCosineHemisphere(u);
+    s.wi = sampleCosineHemisphere(Vec2d(remapWithin(u.x(), pg, 1 - pg), u.y()));
     s.lobe = Lobe::Diffuse;
   }
   if (s.wi.z() <= 0) return BsdfSample{};

@@ -41,8 +41,8 @@ class PrincipledBsdf {
   Vec3d eval(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const { return evalLobes(wo, wi, lobes).sum(); }
   BsdfValue evalLobes(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const;
   double pdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const;
-  // uLobe picks the lobe, u the direction.
-  BsdfSample sample(const Vec3d& wo, double uLobe, const Vec2d& u, Lobes lobes = {}) const;
+  // u.x picks the lobe and, rescaled within the choice (remapWithin), u is the direction.
+  BsdfSample sample(const Vec3d& wo, const Vec2d& u, Lobes lobes = {}) const;
 
   const Vec3d& baseColor() const { return f0_; }
   // Lobes that reflect anything (a metal has no diffuse lobe, a specular-0 dielectric no glossy one).

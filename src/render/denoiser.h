@@ -20,13 +20,17 @@ namespace binsynth {
 
 struct DenoiseSettings {
   bool enabled = false;
-  // Chosen on the bench_vs_cycles pile (scripts/bench_vs_cycles --tune): 3-5 passes and colour
-  // sigma 1.5-2 were within 0.05 dB; SVGF's 5 passes and sigma 4 lost 1.9 dB at part edges.
-  int passes = 4;            // steps 1, 2, 4, ... px: a footprint of 2 (2^passes - 1) px
-  double colorSigma = 1.5;
-  double normalPower = 64.0;
+  // Chosen on the bench_vs_cycles pile (scripts/bench_vs_cycles --tune, docs/rendering.md).
+  int passes = 3;            // steps 1, 2, 4, ... px: a footprint of 2 (2^passes - 1) px
+  double colorSigma = 2.5;
+  double normalPower = 256.0;
   double depthSigma = 1.0;
   double albedoSigma = 0.1;
+  // Pixels at an instance edge (an id in their 3x3 neighbourhood differs from their own) take
+  // edgeSamples x spp samples: the filter pools nothing across an edge, so the part of a pixel's
+  // footprint on the neighbouring instance is estimated from that pixel's own samples alone.
+  // The path tracer does this when it is given the ids (PixelFeatures::layerIds).
+  int edgeSamples = 8;
 };
 
 // `instance`: visible instance id per pixel (-1 = none), same size, or empty (no id guide).

@@ -86,14 +86,16 @@ SphericalRect sphericalRectOf(const Light& l, const Vec3d& x) {
 }
 }  // namespace
 
-LightSample LightSet::sample(const Vec3d& x, double uPick, const Vec2d& u) const {
+LightSample LightSet::sample(const Vec3d& x, const Vec2d& uPickAndPlace) const {
   LightSample s;
   const int count = static_cast<int>(lights_.size());
   if (count == 0 || pickCdf_[count] <= 0) return s;  // no light to sample (only a constant sky)
+  const double uPick = uPickAndPlace.x() * pickCdf_[count];
   int i = 0;
   while (i < count - 1 && (uPick >= pickCdf_[i + 1] || pickCdf_[i + 1] == pickCdf_[i])) ++i;  // a handful of lights: linear search
   const double pick = pick_[i];
   if (pick <= 0) return s;
+  const Vec2d u(remapWithin(uPick, pickCdf_[i], pick), uPickAndPlace.y());
   const Light& l = lights_[i];
   switch (l.type) {
     case LightType::Point:

@@ -46,7 +46,8 @@ class LightSet {
 
   bool empty() const { return lights_.empty(); }
   size_t size() const { return lights_.size(); }
-  LightSample sample(const Vec3d& x, double uPick, const Vec2d& u) const;
+  // u.x picks the light and, rescaled within the choice (remapWithin), u places the sample on it.
+  LightSample sample(const Vec3d& x, const Vec2d& uPickAndPlace) const;
   // Nearest emitter (rect, sphere) hit by the unit ray (o, d) before tmax.
   bool intersect(const Vec3d& o, const Vec3d& d, double tmax, LightHit& hit) const;
   // Density (solid angle, with the light choice) with which sample() would pick direction d

@@ -256,17 +256,20 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
   // Russian roulette as Cycles plays it: from surface hit `rouletteDepth` on, continue with
   // probability sqrt(max throughput) (sqrt: terminate later than the plain throughput would),
   // deciding before this vertex's light sample so that a dead path casts no more rays.
-  const Vec2d uPick = sampler.next2D();  // x: light choice, y: roulette
+  const double uRoulette = sampler.next1D();
   if (depth >= st.rouletteDepth) {
     const double pContinue = std::min(1.0, std::sqrt(path.beta.maxCoeff()));
-    if (uPick.y() >= pContinue) return shadow;
+    if (uRoulette >= pContinue) return shadow;
     path.beta /= pContinue;
   }
 
-  // Next-event estimation.
+  // Next-event estimation. The light and, below, the lobe are each chosen with the first
+  // coordinate of the 2D point that then places the sample, rescaled within the choice
+  // (remapWithin), as Cycles does: each light's samples and each lobe's directions stay a
+  // stratified set.
   const Vec2d uLight = sampler.next2D();
   if (!lights.empty()) {
-    const LightSample ls = lights.sample(s.p, uPick.x(), uLight);
+    const LightSample ls = lights.sample(s.p, uLight);
     if (ls.pdf > 0 && ls.Li.maxCoeff() > 0 && ls.wi.dot(s.ng) > 0) {
       const Vec3d wi = frame.toLocal(ls.wi);
       const double cosI = std::abs(wi.z());
@@ -299,9 +302,8 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
   if (skyOnly && !(lights.hasConstantSky() && present.any())) return shadow;
 
   // Continue by sampling the lobes that may continue.
-  const Vec2d uBsdf = sampler.next2D();
   const Vec2d uDir = sampler.next2D();
-  const BsdfSample bs = bsdf.sample(wo, uBsdf.x(), uDir, skyOnly ? present : cont);
+  const BsdfSample bs = bsdf.sample(wo, uDir, skyOnly ? present : cont);
   if (bs.lobe == Lobe::None) return shadow;
   const Vec3d wiWorld = frame.toWorld(bs.wi);
   if (wiWorld.dot(s.ng) <= 0) return shadow;  // shading normal points below the geometry
@@ -441,6 +443,25 @@ struct FeatureSums {
   }
 };
 
+// Pixels with another instance id (or none) in their 3x3 neighbourhood; empty without ids.
+std::vector<uint8_t> instanceEdges(const std::vector<int32_t>& ids, int w, int h) {
+  if (ids.size() != size_t(w) * h) return {};
+  std::vector<uint8_t> edge(ids.size(), 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int32_t id = ids[size_t(y) * w + x];
+      for (int dy = -1; dy <= 1 && !edge[size_t(y) * w + x]; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int qx = x + dx, qy = y + dy;
+          if (qx >= 0 && qy >= 0 && qx < w && qy < h && ids[size_t(qy) * w + qx] != id) {
+            edge[size_t(y) * w + x] = 1;
+            break;
+          }
+        }
+    }
+  return edge;
+}
+
 }  // namespace
 
 ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const TextureCache& tex, const PathTracerSettings& st,
@@ -458,9 +479,14 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
   // Sampling runs in rounds that end at the adaptive checkpoints (one round without them).
   std::vector<int> roundEnds = st.noiseThreshold > 0 ? adaptiveCheckpoints(st.spp, st.adaptiveMinSamples) : std::vector<int>{};
   roundEnds.push_back(st.spp);
+  const size_t mainRounds = roundEnds.size();
+  // Then a last round for the instance edges' extra samples (DenoiseSettings::edgeSamples).
+  std::vector<uint8_t> edges;
+  if (features && st.denoise.enabled && st.denoise.edgeSamples > 1) edges = instanceEdges(features->layerIds, ww, wh);
+  if (!edges.empty()) roundEnds.push_back(st.spp * st.denoise.edgeSamples);
   // Per pixel: the sum of its samples, of its even-numbered ones (adaptive sampling only) and
   // how many it took.
-  const bool adaptive = roundEnds.size() > 1;
+  const bool adaptive = mainRounds > 1;
   const size_t pixelCount = size_t(ww) * wh;
   std::vector<Vec3d> sumAll(pixelCount, Vec3d::Zero()), sumEven(adaptive ? pixelCount : 0, Vec3d::Zero());
   std::vector<int> taken(pixelCount, 0);
@@ -549,7 +575,9 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
           }
       }
     });
-    if (round + 1 < roundEnds.size()) {
+    if (round + 1 == mainRounds && round + 1 < roundEnds.size()) {
+      toSample = edges;
+    } else if (round + 1 < roundEnds.size()) {
       std::vector<uint8_t> converged(pixelCount);
       tbb::parallel_for(size_t(0), pixelCount, [&](size_t p) {
         converged[p] = !toSample[p] || adaptiveError(sumAll[p], sumEven[p], taken[p]) < st.noiseThreshold;

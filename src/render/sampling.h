@@ -39,6 +39,15 @@ inline Vec3d sampleUniformCone(const Vec2d& u, double cosMax) {
 
 // v / |v| with one division instead of three (Eigen's normalized() divides each component):
 // the shading code normalises several vectors per path vertex.
+// A discrete choice made with u in [0, 1) among bins [lo, lo + width): u rescaled to [0, 1)
+// within the chosen bin, so that the same number can also place the sample in that bin's
+// continuous domain. A stratified 2D point set stays stratified within each choice (Cycles
+// picks lights and BSDF closures this way); a separate dimension for the choice would leave
+// each choice a random subset of the points.
+inline double remapWithin(double u, double lo, double width) {
+  return std::clamp((u - lo) / width, 0.0, 0x1.fffffffffffffp-1);
+}
+
 inline Vec3d unit(const Vec3d& v) { return v * (1.0 / std::sqrt(v.squaredNorm())); }
 
 inline double powerHeuristic(double a, double b) {

@@ -120,6 +120,49 @@ TEST(Denoiser, AnInstanceEdgeStaysWithinHalfAPixel) {
   EXPECT_LT(mse(out, n.reference), mse(n.color, n.reference) / 4);
 }
 
+TEST(Denoiser, InstanceEdgePixelsAloneTakeTheExtraSamples) {
+  // Two coplanar strips; with ids and edgeSamples 8, the pixels whose 3x3 neighbourhood holds
+  // another id take 8 x spp samples, every other pixel stays byte-identical to a plain render.
+  Scene s = litFloor();
+  s.instances.clear();
+  const int strip = addModel(s, makePlane(500, 1000));
+  s.addInstance("left", strip, pose({-250 + 3.3, 0, 0}), 0);
+  s.addInstance("right", strip, pose({250 + 3.3, 0, 0}), 0);
+  EmbreeDevice dev;
+  const EmbreeScene es(dev, s);
+  const LightSet lights(s.lights);
+  const TextureCache tex(s);
+  GroundTruth gt;
+  tracePrimary(es, gt);
+  PathTracerSettings st;
+  st.spp = 4;
+  st.seed = 1;
+  st.denoise.enabled = true;
+  st.denoise.edgeSamples = 1;
+  PixelFeatures plainF, edgeF;
+  plainF.layerIds = edgeF.layerIds = gt.instance;
+  PathTracerStats plainStats, edgeStats;
+  const ImageF plain = renderPathTraced(es, lights, tex, st, &plainStats, &plainF);
+  st.denoise.edgeSamples = 8;
+  const ImageF edged = renderPathTraced(es, lights, tex, st, &edgeStats, &edgeF);
+  const int w = gt.width, h = gt.height;
+  int edges = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      bool edge = false;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (x + dx >= 0 && y + dy >= 0 && x + dx < w && y + dy < h && gt.instance[gt.index(x + dx, y + dy)] != gt.instance[gt.index(x, y)]) edge = true;
+      edges += edge;
+      bool same = true;
+      for (int c = 0; c < 3; ++c) same = same && plain.at(x, y, c) == edged.at(x, y, c);
+      EXPECT_EQ(same, !edge) << x << "," << y;
+    }
+  EXPECT_GE(edges, 2 * h);  // a seam two pixels wide down the image
+  EXPECT_EQ(plainStats.samples, int64_t(st.spp) * w * h);
+  EXPECT_EQ(edgeStats.samples, int64_t(st.spp) * (w * h + 7 * edges));
+}
+
 TEST(Denoiser, SameResultOnOneAndTwoThreads) {
   const Noisy n = renderNoisy(litFloor());
   ImageF a, b;

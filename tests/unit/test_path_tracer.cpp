@@ -118,8 +118,7 @@ TEST(PathTracer, GgxPdfIntegratesToOneAndMatchesSampling) {
       int above = 0;
       for (int k = 0; k < N; ++k) {
         PixelSampler sm(7, uint32_t(k % 1000), uint32_t(k / 1000));
-        const Vec2d u = sm.next2D();
-        const BsdfSample bs = bsdf.sample(wo, sm.next1D(), u);
+        const BsdfSample bs = bsdf.sample(wo, sm.next2D());
         if (bs.lobe == Lobe::None) continue;
         ++above;
         double phi = std::atan2(bs.wi.y(), bs.wi.x());
@@ -150,8 +149,7 @@ TEST(PathTracer, EvalMatchesPdfTimesWeightForSampledDirections) {
   const Vec3d wo = Vec3d(0.3, 0.1, 0.9).normalized();
   for (int k = 0; k < 1000; ++k) {
     PixelSampler sm(3, 1, uint32_t(k));
-    const Vec2d u = sm.next2D();
-    const BsdfSample bs = bsdf.sample(wo, sm.next1D(), u);
+    const BsdfSample bs = bsdf.sample(wo, sm.next2D());
     if (bs.lobe == Lobe::None) continue;
     EXPECT_NEAR(bs.pdf, bsdf.pdf(wo, bs.wi), 1e-9);
     EXPECT_LT((bs.f - bsdf.eval(wo, bs.wi)).norm(), 1e-12);
@@ -197,12 +195,12 @@ TEST(PathTracer, AreaLightNeeAndBsdfSamplingAgree) {
     double nee = 0, bsdfEst = 0, mis = 0;
     for (int k = 0; k < N; ++k) {
       PixelSampler sm(11, 5, uint32_t(k));
-      const Vec2d pick = sm.next2D(), ul = sm.next2D(), ub = sm.next2D(), ud = sm.next2D();
-      const LightSample ls = lights.sample(x, pick.x(), ul);
+      const Vec2d ul = sm.next2D(), ud = sm.next2D();
+      const LightSample ls = lights.sample(x, ul);
       double fromLight = 0;
       if (ls.pdf > 0) fromLight = luminance(bsdf.eval(wo, ls.wi).cwiseProduct(ls.Li)) * ls.wi.z() / ls.pdf;
       nee += fromLight;
-      const BsdfSample bs = bsdf.sample(wo, ub.x(), ud);
+      const BsdfSample bs = bsdf.sample(wo, ud);
       double fromBsdf = 0, wB = 0;
       LightHit hit;
       if (bs.lobe != Lobe::None && lights.intersect(x, bs.wi, 1e30, hit)) {

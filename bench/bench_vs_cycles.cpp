@@ -5,7 +5,8 @@
 // seconds and PSNR against each renderer's own reference at 16/32/64/128 spp, and the
 // equal-noise time ratio: the time each renderer needs for the PSNR Cycles has at 50 spp.
 // Usage: bench_vs_cycles PART.ply OUT_DIR [--blender PATH] [--script cycles_render.py]
-//        [--ref-spp 2048] [--scenes const_env,hdr_multi,metal] [--denoise]
+//        [--ref-spp 2048] [--scenes const_env,hdr_multi,metal] [--denoise | --denoise-only [--spp 16,32] | --tune]
+//        [--edge-samples N]
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
@@ -35,6 +36,7 @@
 #include "render/path_tracer.h"
 #include "render/denoiser.h"
 #include "render/texture.h"
+#include "window_psnr.h"
 
 using namespace binsynth;
 namespace fs = std::filesystem;
@@ -43,6 +45,8 @@ using json = nlohmann::json;
 namespace {
 
 const std::vector<int> kSweep{16, 32, 64, 128};
+// Denoised binsynth reaches Cycles' 50-spp PSNR below 16 spp: its own, lower sweep.
+const std::vector<int> kDenoisedSweep{2, 4, 8, 16, 32};
 
 struct Options {
   std::string part, out, blender = "blender", script;
@@ -51,12 +55,15 @@ struct Options {
   bool denoise = false;
   bool denoiseOnly = false;  // binsynth alone: raw and denoised against its reference (no Blender)
   bool tune = false;         // denoiser parameter grid on 16 spp (binsynth alone)
+  int edgeSamples = DenoiseSettings{}.edgeSamples;  // denoised runs: samples per spp at instance edges
+  std::vector<int> onlySweep = kSweep;  // --denoise-only: the sample counts (--spp a,b,...)
 };
 
 // What one renderer produced at one spp: seconds (scene build + render) and the image.
 struct Run {
   int spp = 0;
   double seconds = 0, denoiseSeconds = 0;
+  double meanSpp = 0;  // denoised runs: samples per pixel with the instance edges' extra ones
   ImageF image;
 };
 
@@ -206,13 +213,14 @@ Run renderBinsynth(const BenchScene& b, int spp, uint64_t seed, bool window, boo
   st.seed = seed;
   if (window) st.windowX0 = b.window[0], st.windowY0 = b.window[1], st.windowW = b.window[2], st.windowH = b.window[3];
   if (denoise) {
+    st.denoise.enabled = true;  // the tracer's part of it: extra samples at instance edges
     PixelFeatures features;
     features.layerIds = ids.instance;
-    const ImageF noisy = renderPathTraced(es, lights, tex, st, nullptr, &features);
+    PathTracerStats stats;
+    const ImageF noisy = renderPathTraced(es, lights, tex, st, &stats, &features);
+    run.meanSpp = double(stats.samples) / (double(noisy.width) * noisy.height);
     const auto td = std::chrono::steady_clock::now();
-    DenoiseSettings d;
-    d.enabled = true;
-    run.image = denoiseImage(noisy, features, ids.instance, d);
+    run.image = denoiseImage(noisy, features, ids.instance, st.denoise);
     run.denoiseSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - td).count();
   } else {
     run.image = renderPathTraced(es, lights, tex, st);
@@ -241,26 +249,6 @@ Run renderCycles(const Options& o, const fs::path& sceneJson, const fs::path& ex
   return run;
 }
 
-float srgb(float v) {
-  v = std::clamp(v, 0.0f, 1.0f);
-  return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f;
-}
-
-// PSNR of the sRGB-encoded, clamped images (what an 8-bit PNG shows), over the window; `a` is a
-// full frame or a window-sized image, `ref` window-sized.
-double windowPsnr(const ImageF& a, const ImageF& ref, const int* win) {
-  const int ox = a.width == ref.width ? 0 : win[0], oy = a.width == ref.width ? 0 : win[1];
-  double se = 0;
-  for (int y = 0; y < ref.height; ++y)
-    for (int x = 0; x < ref.width; ++x)
-      for (int c = 0; c < 3; ++c) {
-        const double e = srgb(a.at(x + ox, y + oy, c)) - srgb(ref.at(x, y, c));
-        se += e * e;
-      }
-  const double mse = se / (3.0 * ref.width * ref.height);
-  return mse > 0 ? -10 * std::log10(mse) : 99;
-}
-
 // The offset of `win` inside `full` that matches it best (a border render that is off by a row
 // would show here rather than as a PSNR that stops rising).
 std::pair<int, int> bestWindowOffset(const ImageF& full, const ImageF& win, const int* w) {
@@ -272,8 +260,8 @@ std::pair<int, int> bestWindowOffset(const ImageF& full, const ImageF& win, cons
       for (int y = 0; y < win.height; ++y)
         for (int x = 0; x < win.width; ++x)
           for (int c = 0; c < 3; ++c) {
-            const double e = srgb(full.at(std::clamp(x + w[0] + dx, 0, full.width - 1), std::clamp(y + w[1] + dy, 0, full.height - 1), c)) -
-                             srgb(win.at(x, y, c));
+            const double e = srgbEncoded(full.at(std::clamp(x + w[0] + dx, 0, full.width - 1), std::clamp(y + w[1] + dy, 0, full.height - 1), c)) -
+                             srgbEncoded(win.at(x, y, c));
             se += e * e;
           }
       if (se < best) best = se, at = {dx, dy};
@@ -351,6 +339,7 @@ void writeSideBySide(const fs::path& file, const ImageF& left, const ImageF& rig
 // Raw and denoised binsynth against binsynth's reference, without Blender (to tune the denoiser).
 void denoiseOnly(const Options& o, const BenchScene& b, const fs::path& dir) {
   const Run ref = renderBinsynth(b, o.refSpp, 12345, true, false);
+  writeExr(dir / "binsynth_ref.exr", ref.image);
   if (o.tune) {
     EmbreeDevice device;
     const EmbreeScene es(device, b.scene, BvhPrecision::Fast);
@@ -359,27 +348,30 @@ void denoiseOnly(const Options& o, const BenchScene& b, const fs::path& dir) {
     const TextureCache tex(b.scene);
     PathTracerSettings st = b.settings;
     st.spp = 16, st.seed = 1;
+    st.denoise.enabled = true;  // the tracer's extra samples at instance edges (--edge-samples)
     PixelFeatures f;
     if (!std::getenv("BENCH_NO_LAYERS")) f.layerIds = gt.instance;
     const ImageF noisy = renderPathTraced(es, lights, tex, st, nullptr, &f);
     std::printf("raw 16 spp: %.2f dB\n", windowPsnr(noisy, ref.image, b.window));
     for (int passes : {3, 4, 5})
-      for (double color : {0.5, 1.0, 1.5})
+      for (double color : {1.5, 2.5, 4.0, 6.0})
         for (double normal : {64.0, 256.0})
           for (double albedo : {0.03, 0.1}) {
-            DenoiseSettings d;
+            DenoiseSettings d = st.denoise;
             d.enabled = true, d.passes = passes, d.colorSigma = color, d.normalPower = normal, d.albedoSigma = albedo;
-            std::printf("passes %d color %.0f normal %.0f albedo %.1f: %.2f dB\n", passes, color, normal, albedo,
+            std::printf("passes %d color %.1f normal %.0f albedo %.2f: %.2f dB\n", passes, color, normal, albedo,
                         windowPsnr(denoiseImage(noisy, f, gt.instance, d), ref.image, b.window));
           }
     return;
   }
-  std::printf("\n== %s (binsynth only): %s; reference %d spp on the window\n%6s %12s %12s %12s %12s %12s\n", b.name.c_str(), b.description.c_str(),
-              o.refSpp, "spp", "raw_s", "raw_dB", "denoised_s", "denoised_dB", "denoiser_s");
-  for (int spp : kSweep) {
+  std::printf("\n== %s (binsynth only): %s; reference %d spp on the window\n%6s %12s %12s %12s %12s %12s %12s\n", b.name.c_str(), b.description.c_str(),
+              o.refSpp, "spp", "raw_s", "raw_dB", "mean_spp", "denoised_s", "denoised_dB", "denoiser_s");
+  for (int spp : o.onlySweep) {
     const Run raw = renderBinsynth(b, spp, 1, false, false), den = renderBinsynth(b, spp, 1, false, true);
-    std::printf("%6d %12.2f %12.2f %12.2f %12.2f %12.3f\n", spp, raw.seconds, windowPsnr(raw.image, ref.image, b.window), den.seconds,
-                windowPsnr(den.image, ref.image, b.window), den.denoiseSeconds);
+    std::printf("%6d %12.2f %12.2f %12.1f %12.2f %12.2f %12.3f\n", spp, raw.seconds, windowPsnr(raw.image, ref.image, b.window), den.meanSpp,
+                den.seconds, windowPsnr(den.image, ref.image, b.window), den.denoiseSeconds);
+    writeExr(dir / ("binsynth_" + std::to_string(spp) + ".exr"), raw.image);
+    writeExr(dir / ("denoised_" + std::to_string(spp) + ".exr"), den.image);
     if (spp == 16) {
       writeSideBySide(dir / "raw_vs_denoised_16spp.png", raw.image, den.image);
       writeSideBySide(dir / "denoised_16spp_vs_reference_window.png", crop(den.image, b.window), ref.image);
@@ -407,31 +399,35 @@ void benchScene(const Options& o, const BenchScene& b) {
               100 * agree, (1 - agree) * gt.width * gt.height, partIou, partIou >= 0.999 ? "" : "  ** BELOW TARGET **");
   const Run refB = renderBinsynth(b, o.refSpp, 12345, true, false);
   const Run refC = renderCycles(o, sceneJson, dir / "cycles_ref.exr", o.refSpp, 12345, "--window");
+  writeExr(dir / "binsynth_ref.exr", refB.image);  // beside Cycles' EXRs, for error maps
   if (refC.image.width != b.window[2] || refC.image.height != b.window[3])
     throw std::runtime_error("Cycles' border render is " + std::to_string(refC.image.width) + "x" + std::to_string(refC.image.height) + ", not the window");
   std::printf("references: binsynth %.1f s, Cycles %.1f s; mean linear value binsynth/Cycles %.3f (same scene, ~1 expected)\n", refB.seconds,
               refC.seconds, meanLinear(refB.image) / meanLinear(refC.image));
   std::vector<Run> runsB, runsC, runsD;
   std::vector<double> psnrB, psnrC, psnrD;
-  std::printf("%6s %12s %12s %12s %12s", "spp", "binsynth_s", "cycles_s", "binsynth_dB", "cycles_dB");
-  if (o.denoise) std::printf(" %12s %12s", "denoised_s", "denoised_dB");
-  std::printf("\n");
+  std::printf("%6s %12s %12s %12s %12s\n", "spp", "binsynth_s", "cycles_s", "binsynth_dB", "cycles_dB");
   for (int spp : kSweep) {
     runsB.push_back(renderBinsynth(b, spp, 1, false, false));
+    writeExr(dir / ("binsynth_" + std::to_string(spp) + ".exr"), runsB.back().image);
     runsC.push_back(renderCycles(o, sceneJson, dir / ("cycles_" + std::to_string(spp) + ".exr"), spp, 1, ""));
     psnrB.push_back(windowPsnr(runsB.back().image, refB.image, b.window));
     psnrC.push_back(windowPsnr(runsC.back().image, refC.image, b.window));
-    std::printf("%6d %12.2f %12.2f %12.2f %12.2f", spp, runsB.back().seconds, runsC.back().seconds, psnrB.back(), psnrC.back());
-    if (o.denoise) {
+    std::printf("%6d %12.2f %12.2f %12.2f %12.2f\n", spp, runsB.back().seconds, runsC.back().seconds, psnrB.back(), psnrC.back());
+  }
+  if (o.denoise) {
+    std::printf("denoised binsynth (edge samples x%d):\n%6s %12s %12s %12s %12s\n", b.settings.denoise.edgeSamples, "spp", "mean_spp", "seconds",
+                "dB", "denoiser_s");
+    for (int spp : kDenoisedSweep) {
       runsD.push_back(renderBinsynth(b, spp, 1, false, true));
+      writeExr(dir / ("denoised_" + std::to_string(spp) + ".exr"), runsD.back().image);
       psnrD.push_back(windowPsnr(runsD.back().image, refB.image, b.window));
-      std::printf(" %12.2f %12.2f (denoiser %.2f s)", runsD.back().seconds, psnrD.back(), runsD.back().denoiseSeconds);
+      std::printf("%6d %12.1f %12.2f %12.2f %12.2f\n", spp, runsD.back().meanSpp, runsD.back().seconds, psnrD.back(), runsD.back().denoiseSeconds);
       if (spp == 16) {
-        writeSideBySide(dir / "raw_vs_denoised_16spp.png", runsB.back().image, runsD.back().image);
+        writeSideBySide(dir / "raw_vs_denoised_16spp.png", runsB.front().image, runsD.back().image);
         writeSideBySide(dir / "denoised_16spp_vs_reference_window.png", crop(runsD.back().image, b.window), refB.image);
       }
     }
-    std::printf("\n");
   }
   for (const auto& [name, full, ref] : {std::tuple{"binsynth", &runsB.back().image, &refB.image}, std::tuple{"Cycles", &runsC.back().image, &refC.image}}) {
     const auto [dx, dy] = bestWindowOffset(*full, *ref, b.window);
@@ -448,10 +444,10 @@ void benchScene(const Options& o, const BenchScene& b) {
               target50, sppB, tB, tC, tC / tB);
   if (o.denoise) {
     const auto [aD, sD] = fitTime(runsD);
-    const double sppD = sppForPsnr(kSweep, psnrD, target50);
-    if (psnrD[0] >= target50)  // below the sweep: no extrapolation, a bound from the 16-spp run
-      std::printf("denoised binsynth: already %.2f dB above at %d spp (%.2f s): at least %.2fx Cycles' time\n", psnrD[0] - target50, kSweep[0],
-                  runsD[0].seconds, tC / runsD[0].seconds);
+    const double sppD = sppForPsnr(kDenoisedSweep, psnrD, target50);
+    if (psnrD[0] >= target50)  // below the sweep: no extrapolation, a bound from its first run
+      std::printf("denoised binsynth: already %.2f dB above at %d spp (%.2f s): at least %.2fx Cycles' time\n", psnrD[0] - target50,
+                  kDenoisedSweep[0], runsD[0].seconds, tC / runsD[0].seconds);
     else
       std::printf("denoised binsynth at that PSNR: %.1f spp, %.2f s: %.2fx Cycles' time\n", sppD, aD + sD * sppD, tC / (aD + sD * sppD));
   }
@@ -463,7 +459,7 @@ void benchScene(const Options& o, const BenchScene& b) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s PART.ply OUT_DIR [--blender PATH] [--script cycles_render.py] [--ref-spp N] [--scenes a,b] [--denoise]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s PART.ply OUT_DIR [--blender PATH] [--script cycles_render.py] [--ref-spp N] [--scenes a,b] [--denoise | --denoise-only [--spp a,b] | --tune] [--edge-samples N]\n", argv[0]);
     return 2;
   }
   Options o;
@@ -477,7 +473,12 @@ int main(int argc, char** argv) {
     else if (a == "--denoise") o.denoise = true;
     else if (a == "--denoise-only") o.denoise = o.denoiseOnly = true;
     else if (a == "--tune") o.denoise = o.denoiseOnly = o.tune = true;
-    else if (a == "--scenes" && i + 1 < argc) {
+    else if (a == "--edge-samples" && i + 1 < argc) o.edgeSamples = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--spp" && i + 1 < argc) {
+      o.onlySweep.clear();
+      std::stringstream ss(argv[++i]);
+      for (std::string s; std::getline(ss, s, ',');) o.onlySweep.push_back(std::max(1, std::atoi(s.c_str())));
+    } else if (a == "--scenes" && i + 1 < argc) {
       o.scenes.clear();
       std::stringstream ss(argv[++i]);
       for (std::string s; std::getline(ss, s, ',');) o.scenes.push_back(s);
@@ -493,6 +494,10 @@ int main(int argc, char** argv) {
   const std::vector<Rigid3d> poses = dropPile(part, bin);
   std::printf("pile: %zu parts of %s (%zu triangles) dropped by binsynth in a 200x150x80 bin; 2 threads each renderer\n", poses.size(),
               o.part.c_str(), part.model->triangleCount());
-  for (const std::string& name : o.scenes) benchScene(o, makeBenchScene(name, part, bin, poses, o.out));
+  for (const std::string& name : o.scenes) {
+    BenchScene b = makeBenchScene(name, part, bin, poses, o.out);
+    b.settings.denoise.edgeSamples = o.edgeSamples;
+    benchScene(o, b);
+  }
   return 0;
 }

@@ -354,6 +354,15 @@ std::vector<int> shardScenes(const DatasetConfig& cfg, const GenerateOptions& op
 
 }  // namespace
 
+Scene datasetViewScene(const DatasetConfig& cfg, int k, int v, const GenerateOptions& opts) {
+  double collisionSeconds = 0;
+  const JobAssets assets = prepareAssets(cfg, opts, collisionSeconds);
+  Scene scene = dressScene(k, cfg, assets, settlePile(k, cfg, assets));
+  Rng camRng(deriveSeed(cfg.seed, k, "camera"));
+  for (int i = 0; i <= v; ++i) scene.camera.worldFromCam = sampleCamera(camRng, cfg);  // makeScene's draws, in order
+  return scene;
+}
+
 StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const GenerateOptions& opts) {
   if (opts.shardCount < 1 || opts.shardIndex < 0 || opts.shardIndex >= opts.shardCount)
     throw InputError(fmt::format("--shard {}/{}: the index must be in [0, N)", opts.shardIndex, opts.shardCount));

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "config/dataset_config.h"
+#include "scene/scene.h"
 
 namespace binsynth {
 
@@ -41,6 +42,10 @@ struct StageSeconds {
 };
 
 StageSeconds runGenerate(const DatasetConfig& cfg, const std::filesystem::path& outDir, const GenerateOptions& opts);
+
+// Scene id k (first_scene + its index) seen by view v, exactly as runGenerate renders it (pile,
+// materials, lights, camera), without writing anything: for benchmarks on a dataset's own views.
+Scene datasetViewScene(const DatasetConfig& cfg, int k, int v, const GenerateOptions& opts);
 
 // Scene k belongs to shard i of N when k % N == i.
 bool sceneInShard(int scene, int shardIndex, int shardCount);

@@ -1,7 +1,7 @@
 // Raw against denoised path tracing on one view of a dataset config, exactly as `generate`
 // renders it (the config's pile, materials, lights, camera and render settings): seconds per
 // 640x480 image and PSNR against a high-sample reference of another seed on a centre window, at
-// 16/32/64/128 spp raw and denoised, and at the config's own settings.
+// 8/16/32/64/128 spp raw and denoised, and at the config's own settings.
 // Usage: bench_denoise_view CONFIG.yaml [--scene K] [--view V] [--ref-spp 4096] [--cache DIR]
 #include <spdlog/spdlog.h>
 
@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
     const Timed t = render(shading, lights, tex, st, gt);
     std::printf("%-34s %8.1f %10.2f %10.2f\n", name.c_str(), t.meanSpp, t.seconds, windowPsnr(t.image, reference.image, win));
   };
-  for (int spp : {16, 32, 64, 128}) {
+  for (int spp : {8, 16, 32, 64, 128}) {
     PathTracerSettings st = cfg.render;
     st.spp = spp;
     st.denoise.enabled = false;

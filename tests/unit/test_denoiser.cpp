@@ -21,15 +21,21 @@ struct Noisy {
   std::vector<int32_t> ids;
 };
 
+// What the path tracer needs of a scene, and the ground truth's ids.
+struct Traced {
+  EmbreeDevice dev;
+  EmbreeScene es;
+  LightSet lights;
+  TextureCache tex;
+  GroundTruth gt;
+  explicit Traced(const Scene& s) : es(dev, s), lights(s.lights), tex(s) { tracePrimary(es, gt); }
+};
+
 // 16 spp with features, a 2048-spp reference of another seed, and the ground truth's ids;
 // `layered`: the tracer splits each pixel's samples by those ids.
 Noisy renderNoisy(const Scene& s, bool layered = false) {
-  EmbreeDevice dev;
-  const EmbreeScene es(dev, s);
-  const LightSet lights(s.lights);
-  const TextureCache tex(s);
-  GroundTruth gt;
-  tracePrimary(es, gt);
+  const Traced t(s);
+  const auto& [dev, es, lights, tex, gt] = t;
   Noisy n;
   n.ids = gt.instance;
   PathTracerSettings st;
@@ -128,12 +134,8 @@ TEST(Denoiser, InstanceEdgePixelsAloneTakeTheExtraSamples) {
   const int strip = addModel(s, makePlane(500, 1000));
   s.addInstance("left", strip, pose({-250 + 3.3, 0, 0}), 0);
   s.addInstance("right", strip, pose({250 + 3.3, 0, 0}), 0);
-  EmbreeDevice dev;
-  const EmbreeScene es(dev, s);
-  const LightSet lights(s.lights);
-  const TextureCache tex(s);
-  GroundTruth gt;
-  tracePrimary(es, gt);
+  const Traced t(s);
+  const auto& [dev, es, lights, tex, gt] = t;
   PathTracerSettings st;
   st.spp = 4;
   st.seed = 1;

@@ -1,6 +1,7 @@
 // binsynth's path tracer against Blender Cycles on the same scenes, side by side in one run, at
 // equal quality. A pile is dropped by binsynth's physics; the scene (meshes, poses, K,
 // principled materials, lights, bounce limits) goes to Cycles through bench/cycles_render.py.
+// First the radiometry check (each light alone on diffuse materials: the same mean in both).
 // Per scene: the geometry check (Cycles' object-index pass against binsynth's visible ids),
 // seconds and PSNR against each renderer's own reference at 16/32/64/128 spp, and the
 // equal-noise time ratio: the time each renderer needs for the PSNR Cycles has at 50 spp.
@@ -379,6 +380,33 @@ void denoiseOnly(const Options& o, const BenchScene& b, const fs::path& dir) {
   }
 }
 
+// The radiometry check: the benchmark pile with diffuse-only materials (no specular layer,
+// roughness 0.5, where Blender's Disney diffuse is closest to a Lambertian one), lit by one of
+// the benchmark's lights at a time. Both renderers must agree on the window's mean, whatever
+// their noise: a wrong unit conversion in cycles_render.py shows here and not as a PSNR gap
+// (Blender 3.4's area lamps were 4/pi too dim with P = pi L A; their radiance is P / (4 A)).
+void radiometryCheck(const Options& o, const PartConfig& part, const BinSpec& bin, const std::vector<Rigid3d>& poses) {
+  const BenchScene constEnv = makeBenchScene("const_env", part, bin, poses, o.out), multi = makeBenchScene("hdr_multi", part, bin, poses, o.out);
+  const std::vector<std::pair<std::string, Light>> cases{{"rect", constEnv.scene.lights.at(0)}, {"constant_sky", constEnv.scene.lights.at(1)},
+                                                          {"sphere", multi.scene.lights.at(2)}, {"sky_map", multi.scene.lights.at(3)}};
+  constexpr int kSpp = 256;
+  std::printf("\n== radiometry: the pile with diffuse materials, one light at a time, %d spp on the window; mean binsynth/Cycles (1 +- 0.03 expected)\n",
+              kSpp);
+  for (const auto& [name, light] : cases) {
+    BenchScene b = constEnv;
+    b.name = "radiometry_" + name;
+    for (Material& m : b.scene.materials) m.specular = 0, m.metallic = 0, m.roughness = 0.5f;
+    b.scene.lights = {light};
+    const fs::path dir = fs::path(o.out) / b.name;
+    fs::create_directories(dir);
+    std::ofstream(dir / "scene.json") << exportScene(b).dump();
+    const Run rb = renderBinsynth(b, kSpp, 7, true, false), rc = renderCycles(o, dir / "scene.json", dir / "cycles.exr", kSpp, 7, "--window");
+    writeExr(dir / "binsynth.exr", rb.image);
+    const double ratio = meanLinear(rb.image) / meanLinear(rc.image);
+    std::printf("%-14s %.4f%s\n", name.c_str(), ratio, std::abs(ratio - 1) <= 0.03 ? "" : "  ** THE RENDERERS DISAGREE **");
+  }
+}
+
 void benchScene(const Options& o, const BenchScene& b) {
   const fs::path dir = fs::path(o.out) / b.name;
   fs::create_directories(dir);
@@ -494,6 +522,7 @@ int main(int argc, char** argv) {
   const std::vector<Rigid3d> poses = dropPile(part, bin);
   std::printf("pile: %zu parts of %s (%zu triangles) dropped by binsynth in a 200x150x80 bin; 2 threads each renderer\n", poses.size(),
               o.part.c_str(), part.model->triangleCount());
+  if (!o.denoiseOnly) radiometryCheck(o, part, bin, poses);
   for (const std::string& name : o.scenes) {
     BenchScene b = makeBenchScene(name, part, bin, poses, o.out);
     b.settings.denoise.edgeSamples = o.edgeSamples;

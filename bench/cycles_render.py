@@ -157,7 +157,9 @@ for li, l in enumerate(d["lights"]):
         sx, sy = l["size"][0] * MM, l["size"][1] * MM
         ld.shape = "RECTANGLE"
         ld.size, ld.size_y = sx, sy
-        ld.energy = l["intensity"] * math.pi * sx * sy  # radiance L of a Lambertian emitter: P = pi L A
+        # Blender 3.4's area lamp of power P emits radiance P / (4 A), not the Lambertian P / (pi A):
+        # measured by bench_vs_cycles' radiometry check (with pi L A its rect lights were 4/pi too dim).
+        ld.energy = l["intensity"] * 4 * sx * sy
         z = -Vector(l["direction"])
         x = Vector(l["u_axis"])
         y = z.cross(x)

@@ -21,7 +21,10 @@ struct PathTracerSettings {
   int maxBounces = 8;         // surface interactions after the camera ray
   int maxDiffuseBounces = 8;  // Cycles-style per-lobe limits
   int maxGlossyBounces = 8;
-  int rouletteDepth = 1;      // Russian roulette from this surface hit on (0 = the camera ray's); Cycles: 1
+  // Russian roulette from this surface hit on (0 = the camera ray's hit, 1 = the first bounce's).
+  // 2 as Cycles: its bounce counter is 1 at the first bounce's hit, and it plays roulette only
+  // past min_bounce + 1 = 1.
+  int rouletteDepth = 2;
   PixelFilter filter = PixelFilter::BlackmanHarris;
   double filterWidth = 1.5;   // pixels (Cycles' default Blackman-Harris width)
   double exposure = 0;        // stops: the image is scaled by 2^exposure

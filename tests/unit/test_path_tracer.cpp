@@ -184,6 +184,51 @@ TEST(PathTracer, LambertPlaneUnderPointLightMatchesClosedForm) {
   }
 }
 
+namespace {
+// Irradiance / radiance (sr) at a point from a parallel emitting rectangle [x0, x1] x [y0, y1]
+// at height h above it (coordinates relative to the point's foot): the integral of
+// cos cos' / r^2 = h^2 / r^4 over the rectangle, from the closed form for a rectangle with a
+// corner above the point, combined with signs.
+double parallelRectIrradiance(double x0, double x1, double y0, double y1, double h) {
+  const auto corner = [h](double X, double Y) {
+    const double a = std::abs(X) / h, b = std::abs(Y) / h, sa = std::sqrt(1 + a * a), sb = std::sqrt(1 + b * b);
+    const double sign = (X < 0) != (Y < 0) ? -1.0 : 1.0;
+    return sign * 0.5 * (a / sa * std::atan(b / sa) + b / sb * std::atan(a / sb));
+  };
+  return corner(x1, y1) - corner(x0, y1) - corner(x1, y0) + corner(x0, y0);
+}
+}  // namespace
+
+TEST(PathTracer, LambertPlaneUnderRectLightMatchesClosedForm) {
+  // A rect light's `intensity` is its emitted radiance: the reflected radiance of a Lambertian
+  // plane is albedo / pi x L x the integral above (the benchmark against Cycles relies on it).
+  Scene s = emptySceneAtOrigin(smallIntrinsics(40, 30, 40));
+  s.materials[0] = lambert(0.7);
+  const int plane = addModel(s, makePlane(2000, 2000));
+  s.addInstance("plane", plane, pose({0, 0, 500}, 180, Vec3d::UnitX()), 0);  // faces the camera
+  Light rl;
+  rl.type = LightType::Rect;
+  rl.position = Vec3d(200, 20, 100);  // beside the view, facing the plane 400 mm away
+  rl.direction = Vec3d(0, 0, 1);
+  rl.uAxis = Vec3d(1, 0, 0), rl.vAxis = Vec3d(0, 1, 0);
+  rl.size = Vec2d(150, 100);
+  rl.intensity = 5.0;
+  s.lights.push_back(rl);
+  PathTracerSettings st;
+  st.spp = 256;
+  st.maxBounces = 0;  // direct light only
+  st.filter = PixelFilter::Box;
+  st.filterWidth = 1e-6;  // sample the pixel centre
+  const Rendered r = renderScene(s, st);
+  const PinholeIntrinsics& k = s.camera.intrinsics;
+  for (auto [x, y] : {std::pair{3, 4}, {20, 15}, {35, 27}, {10, 25}}) {
+    const Vec3d p = k.camRayThrough(x, y) * 500.0;  // on the plane z = 500
+    const double x0 = rl.position.x() - 75 - p.x(), y0 = rl.position.y() - 50 - p.y();
+    const double expected = 0.7 / kPi * rl.intensity * parallelRectIrradiance(x0, x0 + 150, y0, y0 + 100, 400);
+    EXPECT_NEAR(r.img.at(x, y, 0), expected, 5e-3 * expected) << x << "," << y;
+  }
+}
+
 TEST(PathTracer, AreaLightNeeAndBsdfSamplingAgree) {
   // Direct light at a point under a rect light, estimated by light sampling only and by BSDF
   // sampling only (rays that hit the emitter); both are unbiased, so they must agree.

@@ -25,8 +25,9 @@ constexpr double kMapMeanR = 0.445060801, kMapMeanG = 0.402853070, kMapMeanB = 0
 // After: 0.00249352 and 0.00236168 (rect lights by solid angle, the constant sky handled as
 // Cycles does, lights picked by their irradiance at the scene centre), then 0.00185451 and
 // 0.00225823 (the light and the BSDF lobe chosen with the coordinate that then places the
-// sample, rescaled). A change of sampling that adds more than 5 % of noise fails.
-constexpr double kConstMse16 = 0.00185451 * 1.05, kMapMse16 = 0.00225823 * 1.05;
+// sample, rescaled), then 0.00182446 and 0.00175085 (Russian roulette from the second
+// bounce's hit on, as Cycles). A change of sampling that adds more than 5 % of noise fails.
+constexpr double kConstMse16 = 0.00182446 * 1.05, kMapMse16 = 0.00175085 * 1.05;
 
 // A floor, a grey sphere and a metal box lit by a rect light and a sphere light, under a
 // constant sky (BlenderProc's bounce limits: 3, no glossy continuation) or, with `skyMap`, an

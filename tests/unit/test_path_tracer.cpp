@@ -40,6 +40,25 @@ Material lambert(double albedo) {
   m.metallic = 0;
   return m;
 }
+
+// A Lambertian (albedo 0.7) plane z = 500 facing the camera at the origin, for closed forms.
+Scene lambertPlaneFacingTheCamera() {
+  Scene s = emptySceneAtOrigin(smallIntrinsics(40, 30, 40));
+  s.materials[0] = lambert(0.7);
+  const int plane = addModel(s, makePlane(2000, 2000));
+  s.addInstance("plane", plane, pose({0, 0, 500}, 180, Vec3d::UnitX()), 0);
+  return s;
+}
+
+// Direct light only, sampled at the pixel centres.
+PathTracerSettings directLightAtPixelCentres(int spp) {
+  PathTracerSettings st;
+  st.spp = spp;
+  st.maxBounces = 0;
+  st.filter = PixelFilter::Box;
+  st.filterWidth = 1e-6;
+  return st;
+}
 }  // namespace
 
 TEST(PathTracer, WhiteFurnace) {
@@ -159,21 +178,13 @@ TEST(PathTracer, EvalMatchesPdfTimesWeightForSampledDirections) {
 }
 
 TEST(PathTracer, LambertPlaneUnderPointLightMatchesClosedForm) {
-  Scene s = emptySceneAtOrigin(smallIntrinsics(40, 30, 40));
-  s.materials[0] = lambert(0.7);
-  const int plane = addModel(s, makePlane(2000, 2000));
-  s.addInstance("plane", plane, pose({0, 0, 500}, 180, Vec3d::UnitX()), 0);  // faces the camera
+  Scene s = lambertPlaneFacingTheCamera();
   Light pl;
   pl.type = LightType::Point;
   pl.position = Vec3d(100, -50, 100);
   pl.intensity = 3.0;  // W/sr
   s.lights.push_back(pl);
-  PathTracerSettings st;
-  st.spp = 4;
-  st.maxBounces = 0;  // direct light only
-  st.filter = PixelFilter::Box;
-  st.filterWidth = 1e-6;  // sample the pixel centre
-  const Rendered r = renderScene(s, st);
+  const Rendered r = renderScene(s, directLightAtPixelCentres(4));
   const PinholeIntrinsics& k = s.camera.intrinsics;
   for (auto [x, y] : {std::pair{3, 4}, {20, 15}, {35, 27}, {10, 25}}) {
     const Vec3d p = k.camRayThrough(x, y) * 500.0;  // on the plane z = 500
@@ -202,10 +213,7 @@ double parallelRectIrradiance(double x0, double x1, double y0, double y1, double
 TEST(PathTracer, LambertPlaneUnderRectLightMatchesClosedForm) {
   // A rect light's `intensity` is its emitted radiance: the reflected radiance of a Lambertian
   // plane is albedo / pi x L x the integral above (the benchmark against Cycles relies on it).
-  Scene s = emptySceneAtOrigin(smallIntrinsics(40, 30, 40));
-  s.materials[0] = lambert(0.7);
-  const int plane = addModel(s, makePlane(2000, 2000));
-  s.addInstance("plane", plane, pose({0, 0, 500}, 180, Vec3d::UnitX()), 0);  // faces the camera
+  Scene s = lambertPlaneFacingTheCamera();
   Light rl;
   rl.type = LightType::Rect;
   rl.position = Vec3d(200, 20, 100);  // beside the view, facing the plane 400 mm away
@@ -214,12 +222,7 @@ TEST(PathTracer, LambertPlaneUnderRectLightMatchesClosedForm) {
   rl.size = Vec2d(150, 100);
   rl.intensity = 5.0;
   s.lights.push_back(rl);
-  PathTracerSettings st;
-  st.spp = 256;
-  st.maxBounces = 0;  // direct light only
-  st.filter = PixelFilter::Box;
-  st.filterWidth = 1e-6;  // sample the pixel centre
-  const Rendered r = renderScene(s, st);
+  const Rendered r = renderScene(s, directLightAtPixelCentres(256));
   const PinholeIntrinsics& k = s.camera.intrinsics;
   for (auto [x, y] : {std::pair{3, 4}, {20, 15}, {35, 27}, {10, 25}}) {
     const Vec3d p = k.camRayThrough(x, y) * 500.0;  // on the plane z = 500

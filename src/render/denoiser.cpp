@@ -61,14 +61,33 @@ std::vector<Guide> makeGuides(const PixelFeatures& f, const std::vector<int32_t>
   return g;
 }
 
+constexpr float kB3[5] = {1.0f / 16, 1.0f / 4, 3.0f / 8, 1.0f / 4, 1.0f / 16};  // the a-trous kernel
+
+// The weight the guides alone give q = p + step (i, j): ids, normals, depth, albedo.
+struct GuideWeight {
+  float invDepth, invAlbedo2;
+  int normalSquarings;
+  explicit GuideWeight(const DenoiseSettings& s)
+      : invDepth(1.0f / float(s.depthSigma)), invAlbedo2(1.0f / float(s.albedoSigma * s.albedoSigma)),
+        normalSquarings(std::max(0, int(std::lround(std::log2(std::max(1.0, s.normalPower)))))) {}
+  float operator()(const Guide& gp, const Guide& gq, int i, int j, int step) const {
+    if (gq.id != gp.id) return 0.0f;
+    float nw = std::max(0.0f, gp.nx * gq.nx + gp.ny * gq.ny + gp.nz * gq.nz);
+    if (gp.z <= 0 || gq.z <= 0) nw = gp.z <= 0 && gq.z <= 0 ? 1.0f : 0.0f;  // escaped rays only with each other
+    for (int n = 0; n < normalSquarings; ++n) nw *= nw;
+    if (nw < 1e-6f) return 0.0f;
+    const float dzExpected = (gp.dzdx * std::abs(i) + gp.dzdy * std::abs(j)) * float(step) + 1e-3f * gp.z;
+    const float da = (gp.ar - gq.ar) * (gp.ar - gq.ar) + (gp.ag - gq.ag) * (gp.ag - gq.ag) + (gp.ab - gq.ab) * (gp.ab - gq.ab);
+    return nw * std::exp(-(std::abs(gp.z - gq.z) * invDepth / dzExpected + da * invAlbedo2));
+  }
+};
+
 // One a-trous pass with a 5x5 B3-spline kernel at `step` px.
 Planes atrousPass(const Planes& in, const std::vector<Guide>& guide, int step, const DenoiseSettings& s) {
-  static const float k[5] = {1.0f / 16, 1.0f / 4, 3.0f / 8, 1.0f / 4, 1.0f / 16};
   const int w = in.w, h = in.h;
   Planes out = in;
-  const float invColor = 1.0f / float(s.colorSigma), invAlbedo2 = 1.0f / float(s.albedoSigma * s.albedoSigma);
-  const float invDepth = 1.0f / float(s.depthSigma);
-  const int normalSquarings = std::max(0, int(std::lround(std::log2(std::max(1.0, s.normalPower)))));
+  const float invColor = 1.0f / float(s.colorSigma);
+  const GuideWeight guideWeight(s);
   tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
     for (int y = rows.begin(); y != rows.end(); ++y)
       for (int x = 0; x < w; ++x) {
@@ -92,17 +111,9 @@ Planes atrousPass(const Planes& in, const std::vector<Guide>& guide, int step, c
             const int xx = x + i * step;
             if (xx < 0 || xx >= w) continue;
             const size_t q = size_t(yy) * w + xx;
-            const Guide& gq = guide[q];
-            if (gq.id != gp.id) continue;
-            float nw = std::max(0.0f, gp.nx * gq.nx + gp.ny * gq.ny + gp.nz * gq.nz);
-            if (gp.z <= 0 || gq.z <= 0) nw = gp.z <= 0 && gq.z <= 0 ? 1.0f : 0.0f;  // escaped rays only with each other
-            for (int n = 0; n < normalSquarings; ++n) nw *= nw;
-            if (nw < 1e-6f) continue;
-            const float dzExpected = (gp.dzdx * std::abs(i) + gp.dzdy * std::abs(j)) * float(step) + 1e-3f * gp.z;
-            const float da = (gp.ar - gq.ar) * (gp.ar - gq.ar) + (gp.ag - gq.ag) * (gp.ag - gq.ag) + (gp.ab - gq.ab) * (gp.ab - gq.ab);
-            const float e = std::abs(gp.z - gq.z) * invDepth / dzExpected + da * invAlbedo2 +
-                            std::abs(lp - lum(in.r[q], in.g[q], in.b[q])) * colorScale;
-            const float wq = k[i + 2] * k[j + 2] * nw * std::exp(-e);
+            const float gw = guideWeight(gp, guide[q], i, j, step);
+            if (gw == 0.0f) continue;
+            const float wq = kB3[i + 2] * kB3[j + 2] * gw * std::exp(-std::abs(lp - lum(in.r[q], in.g[q], in.b[q])) * colorScale);
             sw += wq, sr += wq * in.r[q], sg += wq * in.g[q], sb += wq * in.b[q], sv += wq * wq * in.var[q];
           }
         }
@@ -113,6 +124,28 @@ Planes atrousPass(const Planes& in, const std::vector<Guide>& guide, int step, c
 }
 
 }  // namespace
+
+std::vector<float> poolingShare(const PixelFeatures& f, const std::vector<int32_t>& instance, const DenoiseSettings& s) {
+  const int w = f.depth.width, h = f.depth.height;
+  const std::vector<Guide> guide = makeGuides(f, instance);
+  const GuideWeight guideWeight(s);
+  std::vector<float> share(size_t(w) * h, 1.0f);
+  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y != rows.end(); ++y)
+      for (int x = 0; x < w; ++x) {
+        const Guide& gp = guide[size_t(y) * w + x];
+        float sum = 0;
+        for (int step : {1, 2})
+          for (int j = -2; j <= 2; ++j)
+            for (int i = -2; i <= 2; ++i) {
+              const int xx = x + i * step, yy = y + j * step;
+              if (xx >= 0 && yy >= 0 && xx < w && yy < h) sum += kB3[i + 2] * kB3[j + 2] * guideWeight(gp, guide[size_t(yy) * w + xx], i, j, step);
+            }
+        share[size_t(y) * w + x] = 0.5f * sum;
+      }
+  });
+  return share;
+}
 
 ImageF denoiseImage(const ImageF& color, const PixelFeatures& f, const std::vector<int32_t>& instance, const DenoiseSettings& s) {
   const int w = color.width, h = color.height;

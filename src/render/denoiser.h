@@ -26,12 +26,21 @@ struct DenoiseSettings {
   double normalPower = 256.0;
   double depthSigma = 1.0;
   double albedoSigma = 0.1;
-  // Pixels at an instance edge (an id in their 3x3 neighbourhood differs from their own) take
-  // edgeSamples x spp samples: the filter pools nothing across an edge, so the part of a pixel's
-  // footprint on the neighbouring instance is estimated from that pixel's own samples alone.
-  // The path tracer does this when it is given the ids (PixelFeatures::layerIds).
+  // Pixels the filter pools little take edgeSamples x spp samples, in a last round:
+  //  - instance edges (an id in their 3x3 neighbourhood differs from their own; with
+  //    PixelFeatures::layerIds): the part of their footprint on the neighbouring instance is
+  //    estimated from their own samples alone;
+  //  - pixels whose poolingShare, on the features of the first spp samples, is below poolShare
+  //    (rims, creases, depth steps, thin or strongly curved features). 0: instance edges only.
   int edgeSamples = 8;
+  double poolShare = 0.3;
 };
+
+// Per pixel, the share of a flat region's weight that the guide weights (ids, normals, depth,
+// albedo; not the colour) of the first two passes give its neighbourhood, averaged over the two:
+// 1 inside a flat region, 11/16 beside a straight instance edge, lower where the filter can pool
+// little. Read by the path tracer to choose the pixels that take edgeSamples.
+std::vector<float> poolingShare(const PixelFeatures& features, const std::vector<int32_t>& instance, const DenoiseSettings& s);
 
 // `instance`: visible instance id per pixel (-1 = none), same size, or empty (no id guide).
 ImageF denoiseImage(const ImageF& color, const PixelFeatures& features, const std::vector<int32_t>& instance, const DenoiseSettings& s);

@@ -462,6 +462,22 @@ std::vector<uint8_t> instanceEdges(const std::vector<int32_t>& ids, int w, int h
   return edge;
 }
 
+// The pixels of the last round: the instance edges, and the pixels whose guide weights pool less
+// than DenoiseSettings::poolShare of a flat region's (rims, creases, depth steps, thin and
+// strongly curved features), judged on the own-layer features of the main rounds.
+std::vector<uint8_t> filterHardPixels(const FeatureSums& sums, const std::vector<int>& taken, const DenoiseSettings& d, int w, int h) {
+  const std::vector<int32_t> noIds;
+  const std::vector<int32_t>& ids = sums.layerIds ? *sums.layerIds : noIds;
+  std::vector<uint8_t> hard = instanceEdges(ids, w, h);
+  hard.resize(size_t(w) * h, 0);
+  if (d.poolShare <= 0) return hard;
+  PixelFeatures mainRounds;
+  sums.write(mainRounds, w, h, taken, 1.0);
+  const std::vector<float> share = poolingShare(mainRounds, ids, d);
+  for (size_t p = 0; p < hard.size(); ++p) hard[p] = hard[p] || share[p] < d.poolShare;
+  return hard;
+}
+
 }  // namespace
 
 ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const TextureCache& tex, const PathTracerSettings& st,
@@ -480,10 +496,9 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
   std::vector<int> roundEnds = st.noiseThreshold > 0 ? adaptiveCheckpoints(st.spp, st.adaptiveMinSamples) : std::vector<int>{};
   roundEnds.push_back(st.spp);
   const size_t mainRounds = roundEnds.size();
-  // Then a last round for the instance edges' extra samples (DenoiseSettings::edgeSamples).
-  std::vector<uint8_t> edges;
-  if (features && st.denoise.enabled && st.denoise.edgeSamples > 1) edges = instanceEdges(features->layerIds, ww, wh);
-  if (!edges.empty()) roundEnds.push_back(st.spp * st.denoise.edgeSamples);
+  // Then a last round for the extra samples of the pixels the denoiser pools little
+  // (DenoiseSettings::edgeSamples), chosen on the main rounds' features.
+  if (features && st.denoise.enabled && st.denoise.edgeSamples > 1) roundEnds.push_back(st.spp * st.denoise.edgeSamples);
   // Per pixel: the sum of its samples, of its even-numbered ones (adaptive sampling only) and
   // how many it took.
   const bool adaptive = mainRounds > 1;
@@ -576,7 +591,7 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
       }
     });
     if (round + 1 == mainRounds && round + 1 < roundEnds.size()) {
-      toSample = edges;
+      toSample = filterHardPixels(*featureSums, taken, st.denoise, ww, wh);
     } else if (round + 1 < roundEnds.size()) {
       std::vector<uint8_t> converged(pixelCount);
       tbb::parallel_for(size_t(0), pixelCount, [&](size_t p) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "assets/primitives.h"
 #include "render/denoiser.h"
 #include "render/ground_truth.h"
 #include "render/light_set.h"
@@ -163,6 +164,75 @@ TEST(Denoiser, InstanceEdgePixelsAloneTakeTheExtraSamples) {
   EXPECT_GE(edges, 2 * h);  // a seam two pixels wide down the image
   EXPECT_EQ(plainStats.samples, int64_t(st.spp) * w * h);
   EXPECT_EQ(edgeStats.samples, int64_t(st.spp) * (w * h + 7 * edges));
+}
+
+TEST(Denoiser, PoolingShareIsOneOnAFlatRegionAndLowOnAThinDiagonalRim) {
+  // 64x32 pixels facing the camera, with rims one pixel wide turned by 90 degrees: a vertical one
+  // (x = 40) and a diagonal one (x - y = 2), and an instance edge between x = 51 and 52.
+  const int w = 64, h = 32;
+  PixelFeatures f;
+  f.albedo = ImageF(w, h, 3, 0.5f), f.normal = ImageF(w, h, 3, 0.0f), f.depth = ImageF(w, h, 1, 300.0f);
+  std::vector<int32_t> ids(size_t(w) * h, 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      f.normal.at(x, y, x == 40 || x - y == 2 ? 0 : 2) = 1.0f;
+      if (x >= 52) ids[size_t(y) * w + x] = 1;
+    }
+  const std::vector<float> share = poolingShare(f, ids, on());
+  auto at = [&](int x, int y) { return share[size_t(y) * w + x]; };
+  const double k0 = 3.0 / 8, k1 = 1.0 / 4, k2 = 1.0 / 16;  // the B3 kernel's taps
+  EXPECT_NEAR(at(28, 8), 1.0, 1e-5) << "flat";
+  EXPECT_NEAR(at(40, 16), k0, 1e-5) << "a straight rim pools along its length only";
+  EXPECT_NEAR(at(18, 16), k0 * k0 + 2 * k1 * k1 + 2 * k2 * k2, 1e-5) << "a diagonal one, along the kernel's thin diagonal";
+  EXPECT_LT(at(18, 16), DenoiseSettings{}.poolShare);
+  EXPECT_GT(at(40, 16), DenoiseSettings{}.poolShare);
+  EXPECT_NEAR(at(52, 16), k0 + k1 + k2, 1e-5) << "beside a straight instance edge: one side of the kernel";
+  EXPECT_NEAR(at(51, 16), k0 + k1 + k2, 1e-5);
+  EXPECT_NEAR(at(63, 31), (k0 + k1 + k2) * (k0 + k1 + k2), 1e-5) << "an image corner: a quarter of the kernel";
+  EXPECT_GT(at(63, 31), DenoiseSettings{}.poolShare) << "the image corner alone does not make a pixel hard";
+}
+
+TEST(Denoiser, CreasePixelsTakeTheExtraSamplesToo) {
+  // A box on the floor, seen from above and in front: besides the instance edges, the pixels
+  // along the box's own creases (one id, the normal turns) take edgeSamples x spp samples.
+  Scene s = litFloor();
+  s.addInstance("box", addModel(s, makeBox(Vec3d(30, 30, 20), Vec3d(0, 0, 10))), pose({0, 0, 0}, 30), 0);
+  const Traced t(s);
+  const auto& [dev, es, lights, tex, gt] = t;
+  PathTracerSettings st;
+  st.spp = 4;
+  st.seed = 1;
+  st.denoise.enabled = true;
+  st.denoise.edgeSamples = 1;
+  PixelFeatures plainF, extraF;
+  plainF.layerIds = extraF.layerIds = gt.instance;
+  const ImageF plain = renderPathTraced(es, lights, tex, st, nullptr, &plainF);
+  st.denoise.edgeSamples = 8;
+  const ImageF extra = renderPathTraced(es, lights, tex, st, nullptr, &extraF);
+  const int w = gt.width, h = gt.height;
+  int creasePixels = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      bool same = true;
+      for (int c = 0; c < 3; ++c) same = same && plain.at(x, y, c) == extra.at(x, y, c);
+      if (same) continue;
+      // Resampled and not at an instance edge: a normal in its 5x5 neighbourhood (same id)
+      // turns by more than 25 degrees.
+      bool idEdge = false, turn = false;
+      const int32_t id = gt.instance[gt.index(x, y)];
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
+          const int qx = x + dx, qy = y + dy;
+          if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+          const int32_t q = gt.instance[gt.index(qx, qy)];
+          if (q != id && std::abs(dx) <= 1 && std::abs(dy) <= 1) idEdge = true;
+          if (q == id && gt.normal[gt.index(x, y)].dot(gt.normal[gt.index(qx, qy)]) < 0.9f) turn = true;
+        }
+      if (idEdge) continue;
+      EXPECT_TRUE(turn) << "resampled without an edge or a crease near: " << x << "," << y;
+      ++creasePixels;
+    }
+  EXPECT_GE(creasePixels, 10) << "the box's creases are diagonal, 20-30 px long";
 }
 
 TEST(Denoiser, SameResultOnOneAndTwoThreads) {

@@ -84,4 +84,8 @@ check bad_denoise_key "$cam
 objects:
 $box
 render: {denoise: {sigma: 2}}" "unknown key 'sigma'"
+check bad_denoise_pool_share "$cam
+objects:
+$box
+render: {denoise: {pool_share: 1.5}}" "render.denoise.pool_share"
 echo "bad input (path tracer): ok"

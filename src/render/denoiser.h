@@ -31,7 +31,8 @@ struct DenoiseSettings {
   //    PixelFeatures::layerIds): the part of their footprint on the neighbouring instance is
   //    estimated from their own samples alone;
   //  - pixels whose poolingShare, on the features of the first spp samples, is below poolShare
-  //    (rims, creases, depth steps, thin or strongly curved features). 0: instance edges only.
+  //    (thin rims and small faces, above all diagonal ones; hole walls; pixels whose samples
+  //    straddle a crease). 0: instance edges only.
   int edgeSamples = 8;
   double poolShare = 0.3;
 };

@@ -463,8 +463,8 @@ std::vector<uint8_t> instanceEdges(const std::vector<int32_t>& ids, int w, int h
 }
 
 // The pixels of the last round: the instance edges, and the pixels whose guide weights pool less
-// than DenoiseSettings::poolShare of a flat region's (rims, creases, depth steps, thin and
-// strongly curved features), judged on the own-layer features of the main rounds.
+// than DenoiseSettings::poolShare of a flat region's (thin rims, small faces, hole walls, pixels
+// straddling a crease), judged on the own-layer features of the main rounds.
 std::vector<uint8_t> filterHardPixels(const FeatureSums& sums, const std::vector<int>& taken, const DenoiseSettings& d, int w, int h) {
   const std::vector<int32_t> noIds;
   const std::vector<int32_t>& ids = sums.layerIds ? *sums.layerIds : noIds;

@@ -9,6 +9,7 @@
 #include "render/ground_truth.h"
 #include "render/light_set.h"
 #include "render/path_tracer.h"
+#include "render/render_rgb.h"
 #include "test_scenes.h"
 
 namespace binsynth {
@@ -241,6 +242,24 @@ TEST(Denoiser, SameResultOnOneAndTwoThreads) {
   tbb::task_arena(1).execute([&] { a = denoiseImage(n.color, n.features, n.ids, on()); });
   tbb::task_arena(2).execute([&] { b = denoiseImage(n.color, n.features, n.ids, on()); });
   EXPECT_EQ(a.pixels, b.pixels);
+}
+
+TEST(Denoiser, TheWholeDenoisedRenderIsTheSameOnOneAndTwoThreads) {
+  // The tracer's main rounds, the pooling share that picks the last round's pixels, that round
+  // and the filter, as `generate` runs them: the same bytes on any thread count.
+  Scene s = litFloor();
+  s.addInstance("box", addModel(s, makeBox(Vec3d(30, 30, 20), Vec3d(0, 0, 10))), pose({0, 0, 0}, 30), 0);
+  const Traced t(s);
+  PathTracerSettings st;
+  st.spp = 4;
+  st.seed = 3;
+  st.denoise = on();
+  ImageF a, b;
+  tbb::task_arena(1).execute([&] { a = renderRgb(t.es, t.lights, t.tex, st, t.gt); });
+  tbb::task_arena(2).execute([&] { b = renderRgb(t.es, t.lights, t.tex, st, t.gt); });
+  EXPECT_EQ(a.pixels, b.pixels);
+  st.denoise.enabled = false;
+  EXPECT_NE(renderRgb(t.es, t.lights, t.tex, st, t.gt).pixels, a.pixels) << "the denoiser ran";
 }
 
 TEST(Denoiser, FeaturesAreTheFirstHitsMeans) {

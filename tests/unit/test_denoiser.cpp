@@ -78,6 +78,36 @@ DenoiseSettings on() {
   return d;
 }
 
+// litFloor with a box turned by 30 degrees standing on it: diagonal creases of one instance.
+Scene turnedBoxOnTheFloor() {
+  Scene s = litFloor();
+  s.addInstance("box", addModel(s, makeBox(Vec3d(30, 30, 20), Vec3d(0, 0, 10))), pose({0, 0, 0}, 30), 0);
+  return s;
+}
+
+// The same 4-spp render with the denoiser's ids, without (edgeSamples 1) and with (8) the last
+// round's extra samples.
+struct WithoutAndWithExtra {
+  int spp = 4;
+  ImageF plain, extra;
+  PathTracerStats plainStats, extraStats;
+};
+
+WithoutAndWithExtra renderWithoutAndWithExtraSamples(const Traced& t) {
+  WithoutAndWithExtra r;
+  PathTracerSettings st;
+  st.spp = r.spp;
+  st.seed = 1;
+  st.denoise.enabled = true;
+  st.denoise.edgeSamples = 1;
+  PixelFeatures plainF, extraF;
+  plainF.layerIds = extraF.layerIds = t.gt.instance;
+  r.plain = renderPathTraced(t.es, t.lights, t.tex, st, &r.plainStats, &plainF);
+  st.denoise.edgeSamples = 8;
+  r.extra = renderPathTraced(t.es, t.lights, t.tex, st, &r.extraStats, &extraF);
+  return r;
+}
+
 }  // namespace
 
 TEST(Denoiser, AFlatLitPlaneBecomesNoiseFree) {
@@ -137,18 +167,8 @@ TEST(Denoiser, InstanceEdgePixelsAloneTakeTheExtraSamples) {
   s.addInstance("left", strip, pose({-250 + 3.3, 0, 0}), 0);
   s.addInstance("right", strip, pose({250 + 3.3, 0, 0}), 0);
   const Traced t(s);
-  const auto& [dev, es, lights, tex, gt] = t;
-  PathTracerSettings st;
-  st.spp = 4;
-  st.seed = 1;
-  st.denoise.enabled = true;
-  st.denoise.edgeSamples = 1;
-  PixelFeatures plainF, edgeF;
-  plainF.layerIds = edgeF.layerIds = gt.instance;
-  PathTracerStats plainStats, edgeStats;
-  const ImageF plain = renderPathTraced(es, lights, tex, st, &plainStats, &plainF);
-  st.denoise.edgeSamples = 8;
-  const ImageF edged = renderPathTraced(es, lights, tex, st, &edgeStats, &edgeF);
+  const GroundTruth& gt = t.gt;
+  const WithoutAndWithExtra r = renderWithoutAndWithExtraSamples(t);
   const int w = gt.width, h = gt.height;
   int edges = 0;
   for (int y = 0; y < h; ++y)
@@ -159,12 +179,12 @@ TEST(Denoiser, InstanceEdgePixelsAloneTakeTheExtraSamples) {
           if (x + dx >= 0 && y + dy >= 0 && x + dx < w && y + dy < h && gt.instance[gt.index(x + dx, y + dy)] != gt.instance[gt.index(x, y)]) edge = true;
       edges += edge;
       bool same = true;
-      for (int c = 0; c < 3; ++c) same = same && plain.at(x, y, c) == edged.at(x, y, c);
+      for (int c = 0; c < 3; ++c) same = same && r.plain.at(x, y, c) == r.extra.at(x, y, c);
       EXPECT_EQ(same, !edge) << x << "," << y;
     }
   EXPECT_GE(edges, 2 * h);  // a seam two pixels wide down the image
-  EXPECT_EQ(plainStats.samples, int64_t(st.spp) * w * h);
-  EXPECT_EQ(edgeStats.samples, int64_t(st.spp) * (w * h + 7 * edges));
+  EXPECT_EQ(r.plainStats.samples, int64_t(r.spp) * w * h);
+  EXPECT_EQ(r.extraStats.samples, int64_t(r.spp) * (w * h + 7 * edges));
 }
 
 TEST(Denoiser, PoolingShareIsOneOnAFlatRegionAndLowOnAThinDiagonalRim) {
@@ -196,26 +216,16 @@ TEST(Denoiser, PoolingShareIsOneOnAFlatRegionAndLowOnAThinDiagonalRim) {
 TEST(Denoiser, CreasePixelsTakeTheExtraSamplesToo) {
   // A box on the floor, seen from above and in front: besides the instance edges, the pixels
   // along the box's own creases (one id, the normal turns) take edgeSamples x spp samples.
-  Scene s = litFloor();
-  s.addInstance("box", addModel(s, makeBox(Vec3d(30, 30, 20), Vec3d(0, 0, 10))), pose({0, 0, 0}, 30), 0);
+  const Scene s = turnedBoxOnTheFloor();  // Traced's EmbreeScene refers to it
   const Traced t(s);
-  const auto& [dev, es, lights, tex, gt] = t;
-  PathTracerSettings st;
-  st.spp = 4;
-  st.seed = 1;
-  st.denoise.enabled = true;
-  st.denoise.edgeSamples = 1;
-  PixelFeatures plainF, extraF;
-  plainF.layerIds = extraF.layerIds = gt.instance;
-  const ImageF plain = renderPathTraced(es, lights, tex, st, nullptr, &plainF);
-  st.denoise.edgeSamples = 8;
-  const ImageF extra = renderPathTraced(es, lights, tex, st, nullptr, &extraF);
+  const GroundTruth& gt = t.gt;
+  const WithoutAndWithExtra r = renderWithoutAndWithExtraSamples(t);
   const int w = gt.width, h = gt.height;
   int creasePixels = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       bool same = true;
-      for (int c = 0; c < 3; ++c) same = same && plain.at(x, y, c) == extra.at(x, y, c);
+      for (int c = 0; c < 3; ++c) same = same && r.plain.at(x, y, c) == r.extra.at(x, y, c);
       if (same) continue;
       // Resampled and not at an instance edge: a normal in its 5x5 neighbourhood (same id)
       // turns by more than 25 degrees.
@@ -247,8 +257,7 @@ TEST(Denoiser, SameResultOnOneAndTwoThreads) {
 TEST(Denoiser, TheWholeDenoisedRenderIsTheSameOnOneAndTwoThreads) {
   // The tracer's main rounds, the pooling share that picks the last round's pixels, that round
   // and the filter, as `generate` runs them: the same bytes on any thread count.
-  Scene s = litFloor();
-  s.addInstance("box", addModel(s, makeBox(Vec3d(30, 30, 20), Vec3d(0, 0, 10))), pose({0, 0, 0}, 30), 0);
+  const Scene s = turnedBoxOnTheFloor();  // Traced's EmbreeScene refers to it
   const Traced t(s);
   PathTracerSettings st;
   st.spp = 4;

@@ -6,8 +6,8 @@
 // seconds and PSNR against each renderer's own reference at 16/32/64/128 spp, and the
 // equal-noise time ratio: the time each renderer needs for the PSNR Cycles has at 50 spp.
 // Usage: bench_vs_cycles PART.ply OUT_DIR [--blender PATH] [--script cycles_render.py]
-//        [--ref-spp 2048] [--scenes const_env,hdr_multi,metal] [--denoise | --denoise-only [--spp 16,32] | --tune]
-//        [--edge-samples N]
+//        [--ref-spp 2048] [--scenes const_env,hdr_multi,metal] [--denoise | --denoise-only [--spp 16,32] | --tune [--spp a,b]]
+//        [--edge-samples N] [--reuse-ref]
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
@@ -47,7 +47,7 @@ namespace {
 
 const std::vector<int> kSweep{16, 32, 64, 128};
 // Denoised binsynth reaches Cycles' 50-spp PSNR below 16 spp: its own, lower sweep.
-const std::vector<int> kDenoisedSweep{2, 4, 8, 16, 32};
+const std::vector<int> kDenoisedSweep{1, 2, 3, 4, 8, 16, 32};
 
 struct Options {
   std::string part, out, blender = "blender", script;
@@ -55,7 +55,9 @@ struct Options {
   std::vector<std::string> scenes{"const_env", "hdr_multi", "metal"};
   bool denoise = false;
   bool denoiseOnly = false;  // binsynth alone: raw and denoised against its reference (no Blender)
-  bool tune = false;         // denoiser parameter grid on 16 spp (binsynth alone)
+  bool tune = false;                   // denoiser parameter grid (binsynth alone) at each of tuneSpp (--spp a,b)
+  std::vector<int> tuneSpp{16};
+  bool reuseRef = false;               // --denoise-only, --tune: read OUT_DIR's reference of an earlier run
   int edgeSamples = DenoiseSettings{}.edgeSamples;  // denoised runs: samples per spp at instance edges
   std::vector<int> onlySweep = kSweep;  // --denoise-only: the sample counts (--spp a,b,...)
 };
@@ -339,30 +341,38 @@ void writeSideBySide(const fs::path& file, const ImageF& left, const ImageF& rig
 
 // Raw and denoised binsynth against binsynth's reference, without Blender (to tune the denoiser).
 void denoiseOnly(const Options& o, const BenchScene& b, const fs::path& dir) {
-  const Run ref = renderBinsynth(b, o.refSpp, 12345, true, false);
-  writeExr(dir / "binsynth_ref.exr", ref.image);
+  // --reuse-ref: the reference of an earlier run into the same OUT_DIR (same part, same scene).
+  const fs::path refFile = dir / ("binsynth_ref_" + std::to_string(o.refSpp) + ".exr");
+  Run ref;
+  if (o.reuseRef && fs::exists(refFile)) {
+    ref.image = readImageFloat(refFile);
+  } else {
+    ref = renderBinsynth(b, o.refSpp, 12345, true, false);
+    writeExr(refFile, ref.image);
+  }
   if (o.tune) {
     EmbreeDevice device;
     const EmbreeScene es(device, b.scene, BvhPrecision::Fast);
     const GroundTruth gt = renderGroundTruth(EmbreeScene(device, b.scene), GroundTruthOptions{false});
     const LightSet lights(b.scene.lights);
     const TextureCache tex(b.scene);
-    PathTracerSettings st = b.settings;
-    st.spp = 16, st.seed = 1;
-    st.denoise.enabled = true;  // the tracer's extra samples at instance edges (--edge-samples)
-    PixelFeatures f;
-    if (!std::getenv("BENCH_NO_LAYERS")) f.layerIds = gt.instance;
-    const ImageF noisy = renderPathTraced(es, lights, tex, st, nullptr, &f);
-    std::printf("raw 16 spp: %.2f dB\n", windowPsnr(noisy, ref.image, b.window));
-    for (int passes : {3, 4, 5})
-      for (double color : {1.5, 2.5, 4.0, 6.0})
-        for (double normal : {64.0, 256.0})
-          for (double albedo : {0.03, 0.1}) {
+    for (int spp : o.tuneSpp) {
+      PathTracerSettings st = b.settings;
+      st.spp = spp, st.seed = 1;
+      st.denoise.enabled = true;  // the tracer's extra samples (--edge-samples), chosen with the default settings
+      PixelFeatures f;
+      if (!std::getenv("BENCH_NO_LAYERS")) f.layerIds = gt.instance;
+      const ImageF noisy = renderPathTraced(es, lights, tex, st, nullptr, &f);
+      std::printf("%d spp, before the filter: %.2f dB\n", spp, windowPsnr(noisy, ref.image, b.window));
+      for (double samples : {0.0, 8.0, 16.0, 32.0})
+        for (double color : {1.0, 1.3, 1.6, 2.5})
+          for (int passes : {3, 4}) {
             DenoiseSettings d = st.denoise;
-            d.enabled = true, d.passes = passes, d.colorSigma = color, d.normalPower = normal, d.albedoSigma = albedo;
-            std::printf("passes %d color %.1f normal %.0f albedo %.2f: %.2f dB\n", passes, color, normal, albedo,
+            d.passes = passes, d.colorSigma = color, d.colorSigmaSamples = samples;
+            std::printf("%d spp color_sigma_samples %.0f color_sigma %.1f passes %d: %.2f dB\n", spp, samples, color, passes,
                         windowPsnr(denoiseImage(noisy, f, gt.instance, d), ref.image, b.window));
           }
+    }
     return;
   }
   std::printf("\n== %s (binsynth only): %s; reference %d spp on the window\n%6s %12s %12s %12s %12s %12s %12s\n", b.name.c_str(), b.description.c_str(),
@@ -487,7 +497,7 @@ void benchScene(const Options& o, const BenchScene& b) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s PART.ply OUT_DIR [--blender PATH] [--script cycles_render.py] [--ref-spp N] [--scenes a,b] [--denoise | --denoise-only [--spp a,b] | --tune] [--edge-samples N]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s PART.ply OUT_DIR [--blender PATH] [--script cycles_render.py] [--ref-spp N] [--scenes a,b] [--denoise | --denoise-only [--spp a,b] | --tune [--spp a,b]] [--edge-samples N] [--reuse-ref]\n", argv[0]);
     return 2;
   }
   Options o;
@@ -501,11 +511,13 @@ int main(int argc, char** argv) {
     else if (a == "--denoise") o.denoise = true;
     else if (a == "--denoise-only") o.denoise = o.denoiseOnly = true;
     else if (a == "--tune") o.denoise = o.denoiseOnly = o.tune = true;
+    else if (a == "--reuse-ref") o.reuseRef = true;
     else if (a == "--edge-samples" && i + 1 < argc) o.edgeSamples = std::max(1, std::atoi(argv[++i]));
     else if (a == "--spp" && i + 1 < argc) {
       o.onlySweep.clear();
       std::stringstream ss(argv[++i]);
       for (std::string s; std::getline(ss, s, ',');) o.onlySweep.push_back(std::max(1, std::atoi(s.c_str())));
+      if (!o.onlySweep.empty()) o.tuneSpp = o.onlySweep;
     } else if (a == "--scenes" && i + 1 < argc) {
       o.scenes.clear();
       std::stringstream ss(argv[++i]);

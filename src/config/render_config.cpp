@@ -4,14 +4,14 @@ namespace binsynth {
 
 static int boundedInt(const YamlNode& n, int lo, int hi) { return static_cast<int>(n.asIntIn(lo, hi)); }
 
-// denoise: true | false | {passes, color_sigma, normal_power, depth_sigma, albedo_sigma, edge_samples, pool_share}
+// denoise: true | false | {passes, color_sigma, color_sigma_samples, normal_power, depth_sigma, albedo_sigma, edge_samples, pool_share}
 static DenoiseSettings parseDenoise(const YamlNode& node) {
   DenoiseSettings d;
   if (!node.isMap()) {
     d.enabled = node.asBool();
     return d;
   }
-  node.allowOnly({"passes", "color_sigma", "normal_power", "depth_sigma", "albedo_sigma", "edge_samples", "pool_share"}, " for render.denoise");
+  node.allowOnly({"passes", "color_sigma", "color_sigma_samples", "normal_power", "depth_sigma", "albedo_sigma", "edge_samples", "pool_share"}, " for render.denoise");
   d.enabled = true;
   if (auto v = node.optional("passes")) d.passes = boundedInt(*v, 1, 10);
   if (auto v = node.optional("edge_samples")) d.edgeSamples = boundedInt(*v, 1, 64);
@@ -21,6 +21,10 @@ static DenoiseSettings parseDenoise(const YamlNode& node) {
     return x;
   };
   if (auto v = node.optional("color_sigma")) d.colorSigma = positive(*v, 1000);
+  if (auto v = node.optional("color_sigma_samples")) {
+    d.colorSigmaSamples = v->asDouble();
+    if (!(d.colorSigmaSamples >= 0 && d.colorSigmaSamples <= 1e6)) v->fail("must be in [0, 1000000]");
+  }
   if (auto v = node.optional("normal_power")) d.normalPower = positive(*v, 1024);
   if (auto v = node.optional("depth_sigma")) d.depthSigma = positive(*v, 1000);
   if (auto v = node.optional("albedo_sigma")) d.albedoSigma = positive(*v, 100);
@@ -74,7 +78,8 @@ nlohmann::json renderRecord(const PathTracerSettings& s) {
   nlohmann::json d = {{"enabled", s.denoise.enabled}};
   if (s.denoise.enabled)
     d.update({{"method", "a-trous, albedo-demodulated, guided by normal, depth, albedo, instance id and sample variance"},
-              {"passes", s.denoise.passes}, {"color_sigma", s.denoise.colorSigma}, {"normal_power", s.denoise.normalPower},
+              {"passes", s.denoise.passes}, {"color_sigma", s.denoise.colorSigma},
+              {"color_sigma_samples", s.denoise.colorSigmaSamples}, {"normal_power", s.denoise.normalPower},
               {"depth_sigma", s.denoise.depthSigma}, {"albedo_sigma", s.denoise.albedoSigma}, {"edge_samples", s.denoise.edgeSamples},
               {"pool_share", s.denoise.poolShare}});
   nlohmann::json r = {{"spp", s.spp}, {"max_bounces", s.maxBounces}, {"diffuse_bounces", s.maxDiffuseBounces}, {"glossy_bounces", s.maxGlossyBounces},

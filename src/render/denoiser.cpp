@@ -17,6 +17,7 @@ constexpr int32_t kNoLayer = -2147483647 - 1;
 struct Planes {
   int w = 0, h = 0;
   std::vector<float> r, g, b, var;  // demodulated colour and its luminance variance
+  std::vector<float> sigmaScale;    // per pixel: 1 + colorSigmaSamples / own samples
 };
 
 float lum(float r, float g, float b) { return 0.2126f * r + 0.7152f * g + 0.0722f * b; }
@@ -102,7 +103,7 @@ Planes atrousPass(const Planes& in, const std::vector<Guide>& guide, int step, c
             v += kw * in.var[size_t(yy) * w + xx], vw += kw;
           }
         const float lp = lum(in.r[p], in.g[p], in.b[p]);
-        const float colorScale = invColor / (std::sqrt(std::max(0.0f, v / vw)) + 1e-4f);
+        const float colorScale = invColor / (in.sigmaScale[p] * (std::sqrt(std::max(0.0f, v / vw)) + 1e-4f));
         float sw = 0, sr = 0, sg = 0, sb = 0, sv = 0;
         for (int j = -2; j <= 2; ++j) {
           const int yy = y + j * step;
@@ -121,6 +122,35 @@ Planes atrousPass(const Planes& in, const std::vector<Guide>& guide, int step, c
       }
   });
   return out;
+}
+
+// A pixel with a single own-layer sample has no sample variance of its own (the tracer writes
+// 0): the spread of its neighbours' luminance over the 5x5 step-1 kernel, under the guide
+// weights, stands in for it.
+void singleSampleVariance(Planes& pl, const std::vector<Guide>& guide, const ImageF& ownSamples, const DenoiseSettings& s) {
+  const int w = pl.w, h = pl.h;
+  const GuideWeight guideWeight(s);
+  std::vector<float> var = pl.var;
+  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+    for (int y = rows.begin(); y != rows.end(); ++y)
+      for (int x = 0; x < w; ++x) {
+        const size_t p = size_t(y) * w + x;
+        if (ownSamples.pixels[p] != 1.0f) continue;
+        const Guide& gp = guide[p];
+        float sw = 0, sl = 0, sl2 = 0;
+        for (int j = -2; j <= 2; ++j)
+          for (int i = -2; i <= 2; ++i) {
+            const int xx = x + i, yy = y + j;
+            if (xx < 0 || yy < 0 || xx >= w || yy >= h) continue;
+            const size_t q = size_t(yy) * w + xx;
+            const float wq = kB3[i + 2] * kB3[j + 2] * guideWeight(gp, guide[q], i, j, 1);
+            const float l = lum(pl.r[q], pl.g[q], pl.b[q]);
+            sw += wq, sl += wq * l, sl2 += wq * l * l;
+          }
+        if (sw > 0) var[p] = std::max(0.0f, sl2 / sw - (sl / sw) * (sl / sw));
+      }
+  });
+  pl.var = std::move(var);
 }
 
 }  // namespace
@@ -156,7 +186,8 @@ ImageF denoiseImage(const ImageF& color, const PixelFeatures& f, const std::vect
   Planes pl;
   pl.w = w, pl.h = h;
   const size_t n = size_t(w) * h;
-  pl.r.resize(n), pl.g.resize(n), pl.b.resize(n), pl.var.resize(n);
+  pl.r.resize(n), pl.g.resize(n), pl.b.resize(n), pl.var.resize(n), pl.sigmaScale.assign(n, 1.0f);
+  const bool counted = f.ownSamples.width == w && f.ownSamples.height == h;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const size_t p = size_t(y) * w + x;
@@ -167,11 +198,13 @@ ImageF denoiseImage(const ImageF& color, const PixelFeatures& f, const std::vect
       pl.r[p] = ownLayer(0) / ar, pl.g[p] = ownLayer(1) / ag, pl.b[p] = ownLayer(2) / ab;
       const float la = lum(ar, ag, ab);
       pl.var[p] = f.variance.at(x, y) / (la * la);
+      if (counted) pl.sigmaScale[p] = float(1 + s.colorSigmaSamples / std::max(1.0f, f.ownSamples.at(x, y)));
     }
   std::vector<Guide> guide = makeGuides(f, instance);
   if (layered)  // a pixel without own-layer samples has no own colour: no other pixel uses it
     for (size_t p = 0; p < n; ++p)
       if (f.ownShare.pixels[p] <= 0) guide[p].id = kNoLayer;
+  if (counted) singleSampleVariance(pl, guide, f.ownSamples, s);
   for (int i = 0; i < s.passes; ++i) pl = atrousPass(pl, guide, 1 << i, s);
   ImageF out = color;
   for (int y = 0; y < h; ++y)

@@ -8,7 +8,8 @@
 //     masks are;
 //   - normals: (n_p . n_q)^normalPower; depth: exp(-|z_p - z_q| / (depthSigma |grad z| |p - q|));
 //   - albedo: exp(-|a_p - a_q|^2 / albedoSigma^2);
-//   - colour: exp(-|l_p - l_q| / (colorSigma sqrt(var l_p))), var from the samples themselves.
+//   - colour: exp(-|l_p - l_q| / (sigma_p sqrt(var l_p))), var from the samples themselves and
+//     sigma_p wider where var rests on few samples (DenoiseSettings::colorSigmaSamples).
 // Pixels are independent within a pass: the result is the same on any thread count.
 #include <cstdint>
 #include <vector>
@@ -22,7 +23,15 @@ struct DenoiseSettings {
   bool enabled = false;
   // Chosen on the bench_vs_cycles pile (scripts/bench_vs_cycles --tune, docs/rendering.md).
   int passes = 3;            // steps 1, 2, 4, ... px: a footprint of 2 (2^passes - 1) px
-  double colorSigma = 2.5;
+  // The colour weight's sigma of a pixel whose variance comes from n own-layer samples
+  // (PixelFeatures::ownSamples) is colorSigma (1 + colorSigmaSamples / n): twice colorSigma at
+  // n = colorSigmaSamples. A path tracer's luminance samples are skewed (mostly dim, a few
+  // bright), so the sample variance of a few of them is below the true variance in most pixels
+  // and a fixed sigma would keep those pixels from pooling: the blotches of low sample counts.
+  // Pixels with many samples (the extra round's) get a tighter weight. Without ownSamples the
+  // sigma is colorSigma.
+  double colorSigma = 1.3;
+  double colorSigmaSamples = 16;
   double normalPower = 256.0;
   double depthSigma = 1.0;
   double albedoSigma = 0.1;

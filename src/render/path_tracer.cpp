@@ -424,7 +424,7 @@ struct FeatureSums {
   }
   void write(PixelFeatures& f, int w, int h, const std::vector<int>& taken, double exposureScale) const {
     f.albedo = ImageF(w, h, 3), f.normal = ImageF(w, h, 3), f.depth = ImageF(w, h, 1), f.variance = ImageF(w, h, 1);
-    f.other = ImageF(w, h, 3), f.ownShare = ImageF(w, h, 1);
+    f.other = ImageF(w, h, 3), f.ownShare = ImageF(w, h, 1), f.ownSamples = ImageF(w, h, 1);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         const size_t p = size_t(y) * w + x;
@@ -436,6 +436,7 @@ struct FeatureSums {
         }
         f.depth.at(x, y) = float(distance[p] / n);
         f.ownShare.at(x, y) = float(own[p] / all);
+        f.ownSamples.at(x, y) = float(own[p]);
         const double mean = lum[p] / n;
         const double var = own[p] > 1 ? std::max(0.0, lum2[p] / n - mean * mean) / (n - 1) : 0.0;
         f.variance.at(x, y) = float(var * exposureScale * exposureScale);

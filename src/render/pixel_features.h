@@ -22,6 +22,7 @@ struct PixelFeatures {
   ImageF variance;  // 1 channel: variance of the own layer's mean luminance (with exposure)
   ImageF other;     // 3 channels: sum of the other samples' colour / all samples (with exposure)
   ImageF ownShare;  // 1 channel: own-layer samples / all samples (1 without layerIds)
+  ImageF ownSamples;  // 1 channel: the number of own-layer samples (the variance's sample count)
 };
 
 }  // namespace binsynth

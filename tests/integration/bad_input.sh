@@ -88,4 +88,8 @@ check bad_denoise_pool_share "$cam
 objects:
 $box
 render: {denoise: {pool_share: 1.5}}" "render.denoise.pool_share"
+check bad_denoise_color_sigma_samples "$cam
+objects:
+$box
+render: {denoise: {color_sigma_samples: -1}}" "render.denoise.color_sigma_samples"
 echo "bad input (path tracer): ok"

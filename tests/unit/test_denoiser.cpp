@@ -33,15 +33,15 @@ struct Traced {
   explicit Traced(const Scene& s) : es(dev, s), lights(s.lights), tex(s) { tracePrimary(es, gt); }
 };
 
-// 16 spp with features, a 2048-spp reference of another seed, and the ground truth's ids;
+// `spp` (16) with features, a 2048-spp reference of another seed, and the ground truth's ids;
 // `layered`: the tracer splits each pixel's samples by those ids.
-Noisy renderNoisy(const Scene& s, bool layered = false) {
+Noisy renderNoisy(const Scene& s, bool layered = false, int spp = 16) {
   const Traced t(s);
   const auto& [dev, es, lights, tex, gt] = t;
   Noisy n;
   n.ids = gt.instance;
   PathTracerSettings st;
-  st.spp = 16;
+  st.spp = spp;
   st.seed = 1;
   if (layered) n.features.layerIds = n.ids;
   n.color = renderPathTraced(es, lights, tex, st, nullptr, &n.features);
@@ -271,6 +271,17 @@ TEST(Denoiser, TheWholeDenoisedRenderIsTheSameOnOneAndTwoThreads) {
   EXPECT_NE(renderRgb(t.es, t.lights, t.tex, st, t.gt).pixels, a.pixels) << "the denoiser ran";
 }
 
+TEST(Denoiser, OneSamplePerPixelIsFilteredToo) {
+  // One sample has no sample variance (the tracer writes 0, which alone would stop all pooling):
+  // the neighbours' spread stands in for it.
+  const Noisy n = renderNoisy(litFloor(), false, 1);
+  ASSERT_EQ(n.features.ownSamples.at(10, 10), 1.0f);
+  ASSERT_EQ(n.features.variance.at(10, 10), 0.0f);
+  const ImageF out = denoiseImage(n.color, n.features, n.ids, on());
+  const double before = mse(n.color, n.reference), after = mse(out, n.reference);
+  EXPECT_LT(after, before / 8) << "raw " << before << ", denoised " << after;
+}
+
 TEST(Denoiser, FeaturesAreTheFirstHitsMeans) {
   const Noisy n = renderNoisy(litFloor());
   // The floor fills the image: albedo = its base colour, normal = +z, depth = the ray length.
@@ -280,7 +291,31 @@ TEST(Denoiser, FeaturesAreTheFirstHitsMeans) {
       EXPECT_NEAR(n.features.normal.at(x, y, 2), 1.0, 1e-5);
       EXPECT_GT(n.features.depth.at(x, y), 150);
       EXPECT_GT(n.features.variance.at(x, y), 0);
+      EXPECT_EQ(n.features.ownSamples.at(x, y), 16.0f);
     }
+}
+
+TEST(Denoiser, TheColourWeightWidensWhereTheVarianceRestsOnFewSamples) {
+  // 4 spp on the lit floor: most pixels' sample variance is below the true one (a path tracer's
+  // luminance samples are skewed), and a fixed colour sigma leaves them unpooled.
+  const Noisy n = renderNoisy(litFloor(), false, 4);
+  ASSERT_EQ(n.features.ownSamples.at(10, 10), 4.0f);
+  const DenoiseSettings d = on();
+  ASSERT_GT(d.colorSigmaSamples, 0);
+  DenoiseSettings fixed = d, wide = d;
+  fixed.colorSigmaSamples = 0;
+  wide.colorSigmaSamples = 0, wide.colorSigma = d.colorSigma * (1 + d.colorSigmaSamples / 4);
+  const ImageF out = denoiseImage(n.color, n.features, n.ids, d);
+  // The sigma of a 4-sample pixel is colorSigma (1 + colorSigmaSamples / 4).
+  const ImageF outWide = denoiseImage(n.color, n.features, n.ids, wide);
+  for (size_t i = 0; i < out.pixels.size(); ++i) ASSERT_NEAR(out.pixels[i], outWide.pixels[i], 1e-5f * (1 + std::abs(out.pixels[i]))) << i;
+  // Without the sample counts, the sigma is colorSigma.
+  PixelFeatures uncounted = n.features;
+  uncounted.ownSamples = ImageF();
+  const ImageF outFixed = denoiseImage(n.color, n.features, n.ids, fixed);
+  EXPECT_EQ(denoiseImage(n.color, uncounted, n.ids, d).pixels, outFixed.pixels);
+  const double widened = mse(out, n.reference), narrow = mse(outFixed, n.reference), before = mse(n.color, n.reference);
+  EXPECT_LT(widened, narrow / 2) << "raw " << before << ", fixed sigma " << narrow << ", widened " << widened;
 }
 
 }  // namespace binsynth

@@ -14,6 +14,7 @@
 
 #include "config/dataset_config.h"
 #include "config/material_library.h"
+#include "core/heap_reuse.h"
 #include "jobs/generate_job.h"
 #include "render/embree_scene.h"
 #include "render/ground_truth.h"
@@ -47,6 +48,7 @@ Timed render(const EmbreeScene& es, const LightSet& lights, const TextureCache& 
 }  // namespace
 
 int main(int argc, char** argv) {
+  binsynth::keepFreedHeapForReuse();  // the renderer's memory as `binsynth` runs it
   if (argc < 2) {
     std::fprintf(stderr, "usage: %s CONFIG.yaml [--scene K] [--view V] [--ref-spp N] [--cache DIR]\n", argv[0]);
     return 2;

@@ -26,16 +26,17 @@
 #include <vector>
 
 #include "assets/model_loader.h"
+#include "core/heap_reuse.h"
 #include "image/image_io.h"
 #include "jobs/pile_scene.h"
 #include "physics/bin_drop.h"
 #include "physics/collision_geometry.h"
 #include "physics/part_surface.h"
+#include "render/denoiser.h"
 #include "render/embree_scene.h"
 #include "render/ground_truth.h"
 #include "render/light_set.h"
 #include "render/path_tracer.h"
-#include "render/denoiser.h"
 #include "render/texture.h"
 #include "window_psnr.h"
 
@@ -496,6 +497,7 @@ void benchScene(const Options& o, const BenchScene& b) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  binsynth::keepFreedHeapForReuse();  // the renderer's memory as `binsynth` runs it
   if (argc < 3) {
     std::fprintf(stderr, "usage: %s PART.ply OUT_DIR [--blender PATH] [--script cycles_render.py] [--ref-spp N] [--scenes a,b] [--denoise | --denoise-only [--spp a,b] | --tune [--spp a,b]] [--edge-samples N] [--reuse-ref]\n", argv[0]);
     return 2;

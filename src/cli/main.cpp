@@ -10,9 +10,11 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/heap_reuse.h"
 
 int main(int argc, char** argv) {
   using namespace binsynth;
+  keepFreedHeapForReuse();
   CLI::App app{"binsynth: synthetic bin-picking datasets for 6D object pose estimation"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("binsynth ") + BINSYNTH_VERSION);

@@ -71,16 +71,26 @@ struct GuideWeight {
   explicit GuideWeight(const DenoiseSettings& s)
       : invDepth(1.0f / float(s.depthSigma)), invAlbedo2(1.0f / float(s.albedoSigma * s.albedoSigma)),
         normalSquarings(std::max(0, int(std::lround(std::log2(std::max(1.0, s.normalPower)))))) {}
-  float operator()(const Guide& gp, const Guide& gq, int i, int j, int step) const {
-    if (gq.id != gp.id) return 0.0f;
-    float nw = std::max(0.0f, gp.nx * gq.nx + gp.ny * gq.ny + gp.nz * gq.nz);
+  // The weight as nw exp(-e), false where it is 0 (another id, normals turned away): the filter
+  // adds the colour's exponent to e and takes one exp.
+  bool factors(const Guide& gp, const Guide& gq, int i, int j, int step, float& nw, float& e) const {
+    if (gq.id != gp.id) return false;
+    nw = std::max(0.0f, gp.nx * gq.nx + gp.ny * gq.ny + gp.nz * gq.nz);
     if (gp.z <= 0 || gq.z <= 0) nw = gp.z <= 0 && gq.z <= 0 ? 1.0f : 0.0f;  // escaped rays only with each other
     for (int n = 0; n < normalSquarings; ++n) nw *= nw;
-    if (nw < 1e-6f) return 0.0f;
+    if (nw < 1e-6f) return false;
     const float dzExpected = (gp.dzdx * std::abs(i) + gp.dzdy * std::abs(j)) * float(step) + 1e-3f * gp.z;
     const float da = (gp.ar - gq.ar) * (gp.ar - gq.ar) + (gp.ag - gq.ag) * (gp.ag - gq.ag) + (gp.ab - gq.ab) * (gp.ab - gq.ab);
-    return nw * std::exp(-(std::abs(gp.z - gq.z) * invDepth / dzExpected + da * invAlbedo2));
+    const float dz = std::abs(gp.z - gq.z);  // 0 between two escaped rays, whose dzExpected is 0 too
+    e = (dz > 0 ? dz * invDepth / dzExpected : 0.0f) + da * invAlbedo2;
+    return true;
   }
+  float operator()(const Guide& gp, const Guide& gq, int i, int j, int step) const {
+    float nw, e;
+    return factors(gp, gq, i, j, step, nw, e) ? weight(nw, e) : 0.0f;
+  }
+  // nw exp(-e); 0 beyond e = 40 (below 5e-18 of nw), without calling exp.
+  static float weight(float nw, float e) { return e < 40.0f ? nw * std::exp(-e) : 0.0f; }
 };
 
 // One a-trous pass with a 5x5 B3-spline kernel at `step` px.
@@ -112,9 +122,11 @@ Planes atrousPass(const Planes& in, const std::vector<Guide>& guide, int step, c
             const int xx = x + i * step;
             if (xx < 0 || xx >= w) continue;
             const size_t q = size_t(yy) * w + xx;
-            const float gw = guideWeight(gp, guide[q], i, j, step);
-            if (gw == 0.0f) continue;
-            const float wq = kB3[i + 2] * kB3[j + 2] * gw * std::exp(-std::abs(lp - lum(in.r[q], in.g[q], in.b[q])) * colorScale);
+            float nw, e;
+            if (!guideWeight.factors(gp, guide[q], i, j, step, nw, e)) continue;
+            e += std::abs(lp - lum(in.r[q], in.g[q], in.b[q])) * colorScale;
+            const float wq = kB3[i + 2] * kB3[j + 2] * GuideWeight::weight(nw, e);
+            if (wq == 0.0f) continue;
             sw += wq, sr += wq * in.r[q], sg += wq * in.g[q], sb += wq * in.b[q], sv += wq * wq * in.var[q];
           }
         }

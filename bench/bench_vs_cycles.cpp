@@ -7,7 +7,7 @@
 // equal-noise time ratio: the time each renderer needs for the PSNR Cycles has at 50 spp.
 // Usage: bench_vs_cycles PART.ply OUT_DIR [--blender PATH] [--script cycles_render.py]
 //        [--ref-spp 2048] [--scenes const_env,hdr_multi,metal] [--denoise | --denoise-only [--spp 16,32] | --tune [--spp a,b]]
-//        [--edge-samples N] [--reuse-ref]
+//        [--edge-samples N] [--reuse-ref] [--seed N]
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
@@ -59,6 +59,7 @@ struct Options {
   bool tune = false;                   // denoiser parameter grid (binsynth alone) at each of tuneSpp (--spp a,b)
   std::vector<int> tuneSpp{16};
   bool reuseRef = false;               // --denoise-only, --tune: read OUT_DIR's reference of an earlier run
+  uint64_t seed = 1;                   // --denoise-only: the seed of the raw and denoised renders (--seed N)
   int edgeSamples = DenoiseSettings{}.edgeSamples;  // denoised runs: samples per spp at instance edges
   std::vector<int> onlySweep = kSweep;  // --denoise-only: the sample counts (--spp a,b,...)
 };
@@ -379,7 +380,7 @@ void denoiseOnly(const Options& o, const BenchScene& b, const fs::path& dir) {
   std::printf("\n== %s (binsynth only): %s; reference %d spp on the window\n%6s %12s %12s %12s %12s %12s %12s\n", b.name.c_str(), b.description.c_str(),
               o.refSpp, "spp", "raw_s", "raw_dB", "mean_spp", "denoised_s", "denoised_dB", "denoiser_s");
   for (int spp : o.onlySweep) {
-    const Run raw = renderBinsynth(b, spp, 1, false, false), den = renderBinsynth(b, spp, 1, false, true);
+    const Run raw = renderBinsynth(b, spp, o.seed, false, false), den = renderBinsynth(b, spp, o.seed, false, true);
     std::printf("%6d %12.2f %12.2f %12.1f %12.2f %12.2f %12.3f\n", spp, raw.seconds, windowPsnr(raw.image, ref.image, b.window), den.meanSpp,
                 den.seconds, windowPsnr(den.image, ref.image, b.window), den.denoiseSeconds);
     writeExr(dir / ("binsynth_" + std::to_string(spp) + ".exr"), raw.image);
@@ -499,7 +500,7 @@ void benchScene(const Options& o, const BenchScene& b) {
 int main(int argc, char** argv) {
   binsynth::keepFreedHeapForReuse();  // the renderer's memory as `binsynth` runs it
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s PART.ply OUT_DIR [--blender PATH] [--script cycles_render.py] [--ref-spp N] [--scenes a,b] [--denoise | --denoise-only [--spp a,b] | --tune [--spp a,b]] [--edge-samples N] [--reuse-ref]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s PART.ply OUT_DIR [--blender PATH] [--script cycles_render.py] [--ref-spp N] [--scenes a,b] [--denoise | --denoise-only [--spp a,b] | --tune [--spp a,b]] [--edge-samples N] [--reuse-ref] [--seed N]\n", argv[0]);
     return 2;
   }
   Options o;
@@ -514,6 +515,7 @@ int main(int argc, char** argv) {
     else if (a == "--denoise-only") o.denoise = o.denoiseOnly = true;
     else if (a == "--tune") o.denoise = o.denoiseOnly = o.tune = true;
     else if (a == "--reuse-ref") o.reuseRef = true;
+    else if (a == "--seed" && i + 1 < argc) o.seed = std::strtoull(argv[++i], nullptr, 10);
     else if (a == "--edge-samples" && i + 1 < argc) o.edgeSamples = std::max(1, std::atoi(argv[++i]));
     else if (a == "--spp" && i + 1 < argc) {
       o.onlySweep.clear();

@@ -17,7 +17,6 @@ constexpr int32_t kNoLayer = -2147483647 - 1;
 struct Planes {
   int w = 0, h = 0;
   std::vector<float> r, g, b, var;  // demodulated colour and its luminance variance
-  std::vector<float> sigmaScale;    // per pixel: 1 + colorSigmaSamples / own samples
 };
 
 float lum(float r, float g, float b) { return 0.2126f * r + 0.7152f * g + 0.0722f * b; }
@@ -93,8 +92,9 @@ struct GuideWeight {
   static float weight(float nw, float e) { return e < 40.0f ? nw * std::exp(-e) : 0.0f; }
 };
 
-// One a-trous pass with a 5x5 B3-spline kernel at `step` px.
-Planes atrousPass(const Planes& in, const std::vector<Guide>& guide, int step, const DenoiseSettings& s) {
+// One a-trous pass with a 5x5 B3-spline kernel at `step` px; sigmaScale: per pixel, 1 +
+// colorSigmaSamples / own samples (the same in every pass).
+Planes atrousPass(const Planes& in, const std::vector<Guide>& guide, const std::vector<float>& sigmaScale, int step, const DenoiseSettings& s) {
   const int w = in.w, h = in.h;
   Planes out = in;
   const float invColor = 1.0f / float(s.colorSigma);
@@ -113,7 +113,7 @@ Planes atrousPass(const Planes& in, const std::vector<Guide>& guide, int step, c
             v += kw * in.var[size_t(yy) * w + xx], vw += kw;
           }
         const float lp = lum(in.r[p], in.g[p], in.b[p]);
-        const float colorScale = invColor / (in.sigmaScale[p] * (std::sqrt(std::max(0.0f, v / vw)) + 1e-4f));
+        const float colorScale = invColor / (sigmaScale[p] * (std::sqrt(std::max(0.0f, v / vw)) + 1e-4f));
         float sw = 0, sr = 0, sg = 0, sb = 0, sv = 0;
         for (int j = -2; j <= 2; ++j) {
           const int yy = y + j * step;
@@ -198,7 +198,8 @@ ImageF denoiseImage(const ImageF& color, const PixelFeatures& f, const std::vect
   Planes pl;
   pl.w = w, pl.h = h;
   const size_t n = size_t(w) * h;
-  pl.r.resize(n), pl.g.resize(n), pl.b.resize(n), pl.var.resize(n), pl.sigmaScale.assign(n, 1.0f);
+  pl.r.resize(n), pl.g.resize(n), pl.b.resize(n), pl.var.resize(n);
+  std::vector<float> sigmaScale(n, 1.0f);
   const bool counted = f.ownSamples.width == w && f.ownSamples.height == h;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
@@ -210,14 +211,14 @@ ImageF denoiseImage(const ImageF& color, const PixelFeatures& f, const std::vect
       pl.r[p] = ownLayer(0) / ar, pl.g[p] = ownLayer(1) / ag, pl.b[p] = ownLayer(2) / ab;
       const float la = lum(ar, ag, ab);
       pl.var[p] = f.variance.at(x, y) / (la * la);
-      if (counted) pl.sigmaScale[p] = float(1 + s.colorSigmaSamples / std::max(1.0f, f.ownSamples.at(x, y)));
+      if (counted) sigmaScale[p] = float(1 + s.colorSigmaSamples / std::max(1.0f, f.ownSamples.at(x, y)));
     }
   std::vector<Guide> guide = makeGuides(f, instance);
   if (layered)  // a pixel without own-layer samples has no own colour: no other pixel uses it
     for (size_t p = 0; p < n; ++p)
       if (f.ownShare.pixels[p] <= 0) guide[p].id = kNoLayer;
   if (counted) singleSampleVariance(pl, guide, f.ownSamples, s);
-  for (int i = 0; i < s.passes; ++i) pl = atrousPass(pl, guide, 1 << i, s);
+  for (int i = 0; i < s.passes; ++i) pl = atrousPass(pl, guide, sigmaScale, 1 << i, s);
   ImageF out = color;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {

@@ -68,23 +68,6 @@ const PrincipledBsdf::OutgoingTerms& PrincipledBsdf::outgoing(const Vec3d& wo) c
 
 double PrincipledBsdf::specularProbability(const Vec3d& wo) const { return outgoing(wo).glossyProb; }
 
-BsdfValue PrincipledBsdf::evalLobes(const Vec3d& wo, const Vec3d& wi, Lobes lobes) const {
-  BsdfValue f;
-  if (wo.z() <= 0 || wi.z() <= 0) return f;
-  if (lobes.glossy) {
-    const Vec3d h = unit(wo + wi);
-    const double G = 1.0 / (1.0 + outgoing(wo).lambda + lambda(wi, alpha_));  // height-correlated
-    f.glossy = fresnel(wi.dot(h)) * (ggxD(h) * G / (4 * wo.z() * wi.z()));
-  }
-  if (lobes.diffuse) {
-    // The diffuse base receives what the specular layer does not reflect on the way in and out
-    // (a cheap, reciprocal energy split).
-    const double kd = (1 - luminance(fresnel(wi.z()))) * (1 - outgoing(wo).fresnelLum);
-    f.diffuse = diffuse_ * (kd / kPi);
-  }
-  return f;
-}
-
 Vec3d PrincipledBsdf::sampleVisibleNormal(const Vec3d& wo, const Vec2d& u) const {
   // Stretch, sample the projected hemisphere, unstretch (Heitz 2018, "Sampling the GGX
   // distribution of visible normals").
@@ -125,6 +108,30 @@ double PrincipledBsdf::pdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes) const 
   return p;
 }
 
+BsdfEval PrincipledBsdf::evalWithPdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes, Lobes pdfLobes) const {
+  BsdfEval e;
+  if (wo.z() <= 0 || wi.z() <= 0) return e;
+  const double pg = pdfLobes.any() ? glossyPick(specularProbability(wo), pdfLobes) : 0.0;
+  Vec3d h = Vec3d::Zero();
+  double D = 0;
+  if (lobes.glossy || pg > 0) h = unit(wo + wi), D = ggxD(h);
+  if (lobes.glossy) {
+    const double G = 1.0 / (1.0 + outgoing(wo).lambda + lambda(wi, alpha_));  // height-correlated
+    e.f.glossy = fresnel(wi.dot(h)) * (D * G / (4 * wo.z() * wi.z()));
+  }
+  if (lobes.diffuse) {
+    // The diffuse base receives what the specular layer does not reflect on the way in and out
+    // (a cheap, reciprocal energy split).
+    const double kd = (1 - luminance(fresnel(wi.z()))) * (1 - outgoing(wo).fresnelLum);
+    e.f.diffuse = diffuse_ * (kd / kPi);
+  }
+  if (!pdfLobes.any()) return e;
+  // As pdf() computes it (visibleNormalPdf with this h and D).
+  if (pg > 0) e.pdf += pg * (smithG1(wo) * std::max(0.0, wo.dot(h)) * D / wo.z()) / (4 * wo.dot(h));
+  if (pg < 1) e.pdf += (1 - pg) * wi.z() / kPi;
+  return e;
+}
+
 BsdfSample PrincipledBsdf::sample(const Vec3d& wo, const Vec2d& u, Lobes lobes) const {
   BsdfSample s;
   if (wo.z() <= 0 || !lobes.any()) return s;
@@ -138,8 +145,9 @@ BsdfSample PrincipledBsdf::sample(const Vec3d& wo, const Vec2d& u, Lobes lobes) 
     s.lobe = Lobe::Diffuse;
   }
   if (s.wi.z() <= 0) return BsdfSample{};
-  s.pdf = pdf(wo, s.wi, lobes);
-  s.f = eval(wo, s.wi, lobes);
+  const BsdfEval e = evalWithPdf(wo, s.wi, lobes, lobes);
+  s.pdf = e.pdf;
+  s.f = e.f.sum();
   if (!(s.pdf > 0)) return BsdfSample{};
   return s;
 }

@@ -33,13 +33,21 @@ struct BsdfValue {
   }
 };
 
+// The BSDF value and, for another lobe mask, the sampling density of the same direction: one
+// half vector and one GGX term for both (next-event estimation needs both, as does sampling).
+struct BsdfEval {
+  BsdfValue f;
+  double pdf = 0;
+};
+
 class PrincipledBsdf {
  public:
   PrincipledBsdf(const Vec3d& baseColor, double roughness, double metallic, double ior, double specular);
 
   using Lobes = BsdfLobes;
   Vec3d eval(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const { return evalLobes(wo, wi, lobes).sum(); }
-  BsdfValue evalLobes(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const;
+  BsdfValue evalLobes(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const { return evalWithPdf(wo, wi, lobes, Lobes{false, false}).f; }
+  BsdfEval evalWithPdf(const Vec3d& wo, const Vec3d& wi, Lobes evalLobes, Lobes pdfLobes) const;
   double pdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const;
   // u.x picks the lobe and, rescaled within the choice (remapWithin), u is the direction.
   BsdfSample sample(const Vec3d& wo, const Vec2d& u, Lobes lobes = {}) const;

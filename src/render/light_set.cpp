@@ -33,7 +33,10 @@ bool raySphere(const Vec3d& o, const Vec3d& d, const Vec3d& c, double r, double&
 
 LightSet::LightSet(const std::vector<Light>& lights, const Vec3d& sceneCenter, LightSelection selection) : lights_(lights) {
   for (size_t i = 0; i < lights_.size(); ++i) {
-    emission_.push_back(lights_[i].color.cast<double>() * lights_[i].intensity);
+    const Light& l = lights_[i];
+    emission_.push_back(l.color.cast<double>() * l.intensity);
+    const Vec3d ex = l.size.x() * l.uAxis, ey = l.size.y() * l.vAxis;
+    rects_.push_back(l.type == LightType::Rect ? RectFrame(l.position - 0.5 * ex - 0.5 * ey, ex, ey) : RectFrame());
     if (lights_[i].type == LightType::Environment) {
       envIndex_ = static_cast<int>(i);  // the last one counts; the config allows one
       envMap_.reset();
@@ -78,14 +81,6 @@ LightSet::LightSet(const std::vector<Light>& lights, const Vec3d& sceneCenter, L
   }
 }
 
-namespace {
-// The rect light seen from x: its corner and edges for spherical-rectangle sampling.
-SphericalRect sphericalRectOf(const Light& l, const Vec3d& x) {
-  const Vec3d ex = l.size.x() * l.uAxis, ey = l.size.y() * l.vAxis;
-  return SphericalRect(x, l.position - 0.5 * ex - 0.5 * ey, ex, ey);
-}
-}  // namespace
-
 LightSample LightSet::sample(const Vec3d& x, const Vec2d& uPickAndPlace) const {
   LightSample s;
   const int count = static_cast<int>(lights_.size());
@@ -97,6 +92,7 @@ LightSample LightSet::sample(const Vec3d& x, const Vec2d& uPickAndPlace) const {
   if (pick <= 0) return s;
   const Vec2d u(remapWithin(uPick, pickCdf_[i], pick), uPickAndPlace.y());
   const Light& l = lights_[i];
+  s.light = i;
   switch (l.type) {
     case LightType::Point:
     case LightType::Spot: {
@@ -113,7 +109,7 @@ LightSample LightSet::sample(const Vec3d& x, const Vec2d& uPickAndPlace) const {
     }
     case LightType::Rect: {
       if ((x - l.position).dot(l.direction) <= 0) return LightSample{};  // behind the emitting side
-      const SphericalRect sr = sphericalRectOf(l, x);
+      const SphericalRect sr(x, rects_[i]);
       const Vec3d p = sr.solidAngle() > 0 ? sr.sample(u)
                                           : Vec3d(l.position + (u.x() - 0.5) * l.size.x() * l.uAxis + (u.y() - 0.5) * l.size.y() * l.vAxis);
       const Vec3d toL = p - x;
@@ -152,9 +148,10 @@ LightSample LightSet::sample(const Vec3d& x, const Vec2d& uPickAndPlace) const {
   return s;
 }
 
-bool LightSet::intersect(const Vec3d& o, const Vec3d& d, double tmax, LightHit& hit) const {
+bool LightSet::intersect(const Vec3d& o, const Vec3d& d, double tmax, LightHit& hit, int skip) const {
   bool found = false;
   for (size_t i = 0; i < lights_.size(); ++i) {
+    if (static_cast<int>(i) == skip) continue;
     const Light& l = lights_[i];
     double t = kInf;
     if (l.type == LightType::Rect) {
@@ -185,7 +182,7 @@ double LightSet::pdf(int index, const Vec3d& x, const Vec3d& d, double t) const 
   if (l.type == LightType::Rect) {
     const double cosL = -d.dot(l.direction);
     if (cosL <= 0) return 0;
-    const SphericalRect sr = sphericalRectOf(l, x);
+    const SphericalRect sr(x, rects_[index]);
     return sr.solidAngle() > 0 ? pick / sr.solidAngle() : pick * t * t / (l.size.x() * l.size.y() * cosL);
   }
   if (l.type == LightType::Sphere) {

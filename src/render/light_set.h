@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "render/env_map.h"
+#include "render/spherical_rect.h"
 #include "scene/light.h"
 
 namespace binsynth {
@@ -17,6 +18,7 @@ struct LightSample {
   Vec3d Li = Vec3d::Zero();  // incident radiance (area, env) or intensity / r^2 (delta lights)
   double pdf = 0;            // solid angle density including the light choice; 1/N for delta lights
   bool delta = false;
+  int light = -1;            // index of the sampled light
 };
 
 struct LightHit {
@@ -48,8 +50,10 @@ class LightSet {
   size_t size() const { return lights_.size(); }
   // u.x picks the light and, rescaled within the choice (remapWithin), u places the sample on it.
   LightSample sample(const Vec3d& x, const Vec2d& uPickAndPlace) const;
-  // Nearest emitter (rect, sphere) hit by the unit ray (o, d) before tmax.
-  bool intersect(const Vec3d& o, const Vec3d& d, double tmax, LightHit& hit) const;
+  // Nearest emitter (rect, sphere) hit by the unit ray (o, d) before tmax, not counting light
+  // `skip` (a ray towards a sample of a light cannot meet that light before the sample: a rect
+  // is flat, and a sphere's sample is the first point the ray meets).
+  bool intersect(const Vec3d& o, const Vec3d& d, double tmax, LightHit& hit, int skip = -1) const;
   // Density (solid angle, with the light choice) with which sample() would pick direction d
   // towards light `index` from x, given the hit distance t.
   double pdf(int index, const Vec3d& x, const Vec3d& d, double t) const;
@@ -63,6 +67,7 @@ class LightSet {
  private:
   std::vector<Light> lights_;
   std::vector<Vec3d> emission_;  // colour x intensity
+  std::vector<RectFrame> rects_;  // per light; the rect lights' corner and edges
   std::vector<double> pick_, pickCdf_;  // light choice probabilities (0 for a constant sky) and their running sum
   int envIndex_ = -1;
   std::unique_ptr<EnvironmentMap> envMap_;

@@ -273,7 +273,10 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
     if (ls.pdf > 0 && ls.Li.maxCoeff() > 0 && ls.wi.dot(s.ng) > 0) {
       const Vec3d wi = frame.toLocal(ls.wi);
       const double cosI = std::abs(wi.z());
-      const BsdfValue fLobes = bsdf.evalLobes(wo, wi);
+      // The MIS weight needs the continuing lobes' density of wi (not for delta lights).
+      const bool mis = !ls.delta && cont.any();
+      const BsdfEval e = bsdf.evalWithPdf(wo, wi, PrincipledBsdf::Lobes{}, mis ? cont : PrincipledBsdf::Lobes{false, false});
+      const BsdfValue& fLobes = e.f;
       const Vec3d fAll = fLobes.sum();
       if (fAll.maxCoeff() > 0) {
         const Vec3d so = offsetOrigin(s.p, s.ng, ls.wi);
@@ -281,11 +284,11 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
         // (which stop at the first emitter): otherwise light behind a lamp, e.g. the sky
         // behind a rect light, would be counted by NEE alone, a bias.
         LightHit blocker;
-        if (!lights.intersect(so, ls.wi, shortOfLight(ls.dist), blocker)) {
+        if (!lights.intersect(so, ls.wi, shortOfLight(ls.dist), blocker, ls.light)) {
           Vec3d f = fAll;
-          if (!ls.delta && cont.any()) {
+          if (mis) {
             const Vec3d fCont = fLobes.of(cont);
-            f = (fAll - fCont) + fCont * powerHeuristic(ls.pdf, bsdf.pdf(wo, wi, cont));
+            f = (fAll - fCont) + fCont * powerHeuristic(ls.pdf, e.pdf);
           }
           shadow.cast = true;
           shadow.o = so;

@@ -11,6 +11,7 @@
 #include "render/path_tracer.h"
 #include "render/sampler.h"
 #include "render/sampling.h"
+#include "render/spherical_rect.h"
 #include "test_scenes.h"
 
 namespace binsynth {
@@ -174,7 +175,52 @@ TEST(PathTracer, EvalMatchesPdfTimesWeightForSampledDirections) {
     EXPECT_LT((bs.f - bsdf.eval(wo, bs.wi)).norm(), 1e-12);
     // Reciprocity.
     EXPECT_LT((bsdf.eval(wo, bs.wi) - bsdf.eval(bs.wi, wo)).norm(), 1e-9 * (1 + bsdf.eval(wo, bs.wi).norm()));
+    // evalWithPdf shares the half vector between value and density: both as computed alone.
+    using L = PrincipledBsdf::Lobes;
+    for (const L fl : {L{true, true}, L{true, false}, L{false, true}})
+      for (const L pl : {L{true, true}, L{true, false}, L{false, true}, L{false, false}}) {
+        const BsdfEval e = bsdf.evalWithPdf(wo, bs.wi, fl, pl);
+        EXPECT_EQ(e.pdf, bsdf.pdf(wo, bs.wi, pl));
+        EXPECT_EQ(e.f.sum(), bsdf.evalLobes(wo, bs.wi, fl).sum());
+      }
   }
+}
+
+// The closed-form construction against numbers it does not use: the area integral of
+// cos / r^2 over the rectangle (a 600 x 600 midpoint rule), from above the centre, off to a
+// side, beyond a corner and nearly in the plane; and the samples' share that falls on the left
+// half against that half's own solid angle (uniform in solid angle means proportional to it).
+TEST(PathTracer, SphericalRectSolidAngleAndSamplesMatchTheAreaIntegral) {
+  const Vec3d corner(-30, -20, 0), ex(60, 0, 0), ey(0, 40, 0);
+  const Vec3d from[] = {{0, 0, 50}, {45, 10, 20}, {-80, -70, 15}, {10, 5, -300}, {200, 0, 2}};
+  for (const Vec3d& o : from) {
+    double integral = 0;
+    constexpr int kN = 600;
+    for (int i = 0; i < kN; ++i)
+      for (int j = 0; j < kN; ++j) {
+        const Vec3d p = corner + (i + 0.5) / kN * ex + (j + 0.5) / kN * ey;
+        const Vec3d d = p - o;
+        integral += std::abs(d.z()) / std::pow(d.norm(), 3) * (60.0 * 40.0 / (kN * kN));
+      }
+    const SphericalRect sr(o, corner, ex, ey);
+    EXPECT_NEAR(sr.solidAngle(), integral, 1e-5 * integral) << o.transpose();
+    // The same rectangle given from its opposite corner with swapped edges.
+    EXPECT_NEAR(SphericalRect(o, corner + ex + ey, -ey, -ex).solidAngle(), sr.solidAngle(), 1e-12) << o.transpose();
+    const double leftHalf = SphericalRect(o, corner, 0.5 * ex, ey).solidAngle();
+    int left = 0, onRect = 0;
+    constexpr int kU = 200;
+    for (int i = 0; i < kU; ++i)
+      for (int j = 0; j < kU; ++j) {
+        const Vec3d p = sr.sample(Vec2d((i + 0.5) / kU, (j + 0.5) / kU));
+        const Vec3d q = p - corner;
+        onRect += std::abs(q.z()) < 1e-9 && q.x() > -1e-9 && q.x() < 60 + 1e-9 && q.y() > -1e-9 && q.y() < 40 + 1e-9;
+        left += q.x() < 30;
+      }
+    EXPECT_EQ(onRect, kU * kU) << o.transpose();
+    EXPECT_NEAR(double(left) / (kU * kU), leftHalf / sr.solidAngle(), 2.0 / kU) << o.transpose();
+  }
+  // Seen from its own plane it subtends nothing.
+  EXPECT_EQ(SphericalRect(Vec3d(100, 0, 0), corner, ex, ey).solidAngle(), 0.0);
 }
 
 TEST(PathTracer, LambertPlaneUnderPointLightMatchesClosedForm) {

@@ -4,6 +4,11 @@ file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS
   physics/*.cpp sensor/*.cpp dataset/*.cpp codebook/*.cpp jobs/*.cpp)
 
 add_library(binsynth_core STATIC ${CORE_SOURCES})
+# The denoiser's row loops are written branch-free for the vectoriser; with the default
+# -ftrapping-math GCC keeps some of their selects as branches (a select may skip an operation
+# that could raise a floating-point exception). Nothing reads those exceptions, and the flag
+# changes no value (no reassociation, no reciprocal, signed zeros and NaNs kept).
+set_source_files_properties(render/denoiser.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_include_directories(binsynth_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Bullet's own headers warn under -Wextra: include them as system headers.
 target_include_directories(binsynth_core SYSTEM PUBLIC ${BULLET_INCLUDE_DIR} ${MINIZIP_INCLUDE_DIR})

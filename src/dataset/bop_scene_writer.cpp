@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include "core/atomic_file.h"
 #include "dataset/camera_json.h"
@@ -53,10 +54,16 @@ void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt
   const PinholeIntrinsics& K = scene.camera.intrinsics;
   const std::string im = fmt::format("{:06d}", imId);
   const std::string ext = opts_.rgbFormat == "jpg" ? "jpg" : "png";
-  if (ext == "jpg") writeJpeg(dir_ / "rgb" / (im + ".jpg"), srgb, opts_.jpegQuality);
-  else writePng(dir_ / "rgb" / (im + ".png"), srgb);
-  writePng16(dir_ / "depth" / (im + ".png"), depthMm ? encodeDepth16(*depthMm, opts_.depthScale) : encodeDepth16(gt, opts_.depthScale));
-  if (opts_.cleanDepthFolder) writePng16(dir_ / "depth_gt" / (im + ".png"), encodeDepth16(gt, opts_.depthScale));
+  // The image files are compressed side by side (each is one thread's zlib stream).
+  tbb::parallel_invoke(
+      [&] {
+        if (ext == "jpg") writeJpeg(dir_ / "rgb" / (im + ".jpg"), srgb, opts_.jpegQuality);
+        else writePng(dir_ / "rgb" / (im + ".png"), srgb);
+      },
+      [&] { writePng16(dir_ / "depth" / (im + ".png"), depthMm ? encodeDepth16(*depthMm, opts_.depthScale) : encodeDepth16(gt, opts_.depthScale)); },
+      [&] {
+        if (opts_.cleanDepthFolder) writePng16(dir_ / "depth_gt" / (im + ".png"), encodeDepth16(gt, opts_.depthScale));
+      });
 
   const Rigid3d camFromWorld = scene.camera.camFromWorld();
   json& cam = camera_[std::to_string(imId)];

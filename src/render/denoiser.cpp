@@ -36,7 +36,7 @@ Guides makeGuides(const PixelFeatures& f, const std::vector<int32_t>& instance) 
   const size_t n = size_t(w) * h;
   for (auto* v : {&g.nx, &g.ny, &g.nz, &g.z, &g.ar, &g.ag, &g.ab, &g.dzdx, &g.dzdy}) v->resize(n);
   g.id.assign(n, 0);
-  for (int y = 0; y < h; ++y)
+  tbb::parallel_for(0, h, [&](int y) {
     for (int x = 0; x < w; ++x) {
       const size_t p = size_t(y) * w + x;
       float nx = f.normal.at(x, y, 0), ny = f.normal.at(x, y, 1), nz = f.normal.at(x, y, 2);
@@ -47,6 +47,7 @@ Guides makeGuides(const PixelFeatures& f, const std::vector<int32_t>& instance) 
       g.ar[p] = f.albedo.at(x, y, 0), g.ag[p] = f.albedo.at(x, y, 1), g.ab[p] = f.albedo.at(x, y, 2);
       if (!instance.empty()) g.id[p] = instance[p];
     }
+  });
   // Depth gradient per pixel (the smaller one-sided difference within the same instance), so
   // that a tilted plane's depth change along the filter footprint is not taken for an edge.
   auto slope = [&](int x, int y, int dx, int dy) {
@@ -60,11 +61,12 @@ Guides makeGuides(const PixelFeatures& f, const std::vector<int32_t>& instance) 
     }
     return best < 1e29f ? best : 0.0f;
   };
-  for (int y = 0; y < h; ++y)
+  tbb::parallel_for(0, h, [&](int y) {
     for (int x = 0; x < w; ++x) {
       const size_t p = size_t(y) * w + x;
       g.dzdx[p] = slope(x, y, 1, 0), g.dzdy[p] = slope(x, y, 0, 1);
     }
+  });
   return g;
 }
 
@@ -272,7 +274,7 @@ ImageF denoiseImage(const ImageF& color, const PixelFeatures& f, const std::vect
   pl.r.resize(n), pl.g.resize(n), pl.b.resize(n), pl.var.resize(n);
   std::vector<float> sigmaScale(n, 1.0f);
   const bool counted = f.ownSamples.width == w && f.ownSamples.height == h;
-  for (int y = 0; y < h; ++y)
+  tbb::parallel_for(0, h, [&](int y) {
     for (int x = 0; x < w; ++x) {
       const size_t p = size_t(y) * w + x;
       const float ar = std::max(kMinAlbedo, f.albedo.at(x, y, 0)), ag = std::max(kMinAlbedo, f.albedo.at(x, y, 1));
@@ -286,6 +288,7 @@ ImageF denoiseImage(const ImageF& color, const PixelFeatures& f, const std::vect
       pl.var[p] = finite(f.variance.at(x, y) / (la * la));
       if (counted) sigmaScale[p] = float(1 + s.colorSigmaSamples / std::max(1.0f, f.ownSamples.at(x, y)));
     }
+  });
   Guides guide = makeGuides(f, instance);
   if (layered)  // a pixel without own-layer samples has no own colour: no other pixel uses it
     for (size_t p = 0; p < n; ++p)
@@ -293,7 +296,7 @@ ImageF denoiseImage(const ImageF& color, const PixelFeatures& f, const std::vect
   if (counted) singleSampleVariance(pl, guide, f.ownSamples, s);
   for (int i = 0; i < s.passes; ++i) pl = atrousPass(pl, guide, sigmaScale, 1 << i, s);
   ImageF out = color;
-  for (int y = 0; y < h; ++y)
+  tbb::parallel_for(0, h, [&](int y) {
     for (int x = 0; x < w; ++x) {
       const size_t p = size_t(y) * w + x;
       const float own = layered ? f.ownShare.at(x, y) : 1.0f;
@@ -302,6 +305,7 @@ ImageF denoiseImage(const ImageF& color, const PixelFeatures& f, const std::vect
         out.at(x, y, c) = own * (c == 0 ? pl.r[p] : c == 1 ? pl.g[p] : pl.b[p]) * std::max(kMinAlbedo, f.albedo.at(x, y, c)) +
                           (layered ? f.other.at(x, y, c) : 0.0f);
     }
+  });
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <vector>
 
 #include "render/adaptive_sampling.h"
@@ -428,7 +429,7 @@ struct FeatureSums {
   void write(PixelFeatures& f, int w, int h, const std::vector<int>& taken, double exposureScale) const {
     f.albedo = ImageF(w, h, 3), f.normal = ImageF(w, h, 3), f.depth = ImageF(w, h, 1), f.variance = ImageF(w, h, 1);
     f.other = ImageF(w, h, 3), f.ownShare = ImageF(w, h, 1), f.ownSamples = ImageF(w, h, 1);
-    for (int y = 0; y < h; ++y)
+    tbb::parallel_for(0, h, [&](int y) {
       for (int x = 0; x < w; ++x) {
         const size_t p = size_t(y) * w + x;
         const double n = std::max(1, own[p]), all = std::max(1, taken[p]);
@@ -444,6 +445,7 @@ struct FeatureSums {
         const double var = own[p] > 1 ? std::max(0.0, lum2[p] / n - mean * mean) / (n - 1) : 0.0;
         f.variance.at(x, y) = float(var * exposureScale * exposureScale);
       }
+    });
   }
 };
 
@@ -451,7 +453,7 @@ struct FeatureSums {
 std::vector<uint8_t> instanceEdges(const std::vector<int32_t>& ids, int w, int h) {
   if (ids.size() != size_t(w) * h) return {};
   std::vector<uint8_t> edge(ids.size(), 0);
-  for (int y = 0; y < h; ++y)
+  tbb::parallel_for(0, h, [&](int y) {
     for (int x = 0; x < w; ++x) {
       const int32_t id = ids[size_t(y) * w + x];
       for (int dy = -1; dy <= 1 && !edge[size_t(y) * w + x]; ++dy)
@@ -463,6 +465,7 @@ std::vector<uint8_t> instanceEdges(const std::vector<int32_t>& ids, int w, int h
           }
         }
     }
+  });
   return edge;
 }
 
@@ -607,14 +610,14 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
   }
   ImageF img(ww, wh, 3, 0.0f);
   const double exposureScale = std::pow(2.0, st.exposure);
-  int64_t samplesTaken = 0;
-  for (int y = 0; y < wh; ++y)
+  const int64_t samplesTaken = std::accumulate(taken.begin(), taken.end(), int64_t(0));
+  tbb::parallel_for(0, wh, [&](int y) {
     for (int x = 0; x < ww; ++x) {
       const size_t p = size_t(y) * ww + x;
-      samplesTaken += taken[p];
       const double scale = exposureScale / std::max(1, taken[p]);
       for (int ch = 0; ch < 3; ++ch) img.at(x, y, ch) = static_cast<float>(sumAll[p][ch] * scale);
     }
+  });
   if (featureSums) featureSums->write(*features, ww, wh, taken, exposureScale);
   if (stats) {
     stats->rays = 0;

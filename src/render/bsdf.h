@@ -47,7 +47,7 @@ class PrincipledBsdf {
   using Lobes = BsdfLobes;
   Vec3d eval(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const { return evalLobes(wo, wi, lobes).sum(); }
   BsdfValue evalLobes(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const { return evalWithPdf(wo, wi, lobes, Lobes{false, false}).f; }
-  BsdfEval evalWithPdf(const Vec3d& wo, const Vec3d& wi, Lobes evalLobes, Lobes pdfLobes) const;
+  BsdfEval evalWithPdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes, Lobes pdfLobes) const;
   double pdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const;
   // u.x picks the lobe and, rescaled within the choice (remapWithin), u is the direction.
   BsdfSample sample(const Vec3d& wo, const Vec2d& u, Lobes lobes = {}) const;

@@ -485,46 +485,158 @@ std::vector<uint8_t> filterHardPixels(const FeatureSums& sums, const std::vector
   return hard;
 }
 
+// What all tiles of an image share while sampling: the settings, the window, and the per-pixel
+// sums (each pixel written by the one tile that holds it).
+struct ImageSums {
+  int W = 0;                   // full image width (pixel indices of the sampler)
+  int wx0 = 0, wy0 = 0, ww = 0, wh = 0;  // the rendered window
+  bool adaptive = false;
+  // Per pixel: the sum of its samples, of its even-numbered ones (adaptive sampling only), how
+  // many it took, and whether this round samples it.
+  std::vector<Vec3d> sumAll, sumEven;
+  std::vector<int> taken;
+  std::vector<uint8_t> toSample;
+  std::unique_ptr<FeatureSums> features;  // only when asked for
+};
+
+constexpr int kTile = 16;
+
+// Samples [roundBegin, roundEnd) of every pixel of one 16x16 tile that this round samples. Camera
+// rays of a 4x4 pixel block (one sample each) go to Embree as one coherent packet. Every
+// pixel's samples are summed in sample order.
+void traceTile(const TraceContext& c, const FilterSampler& filter, ImageSums& sums, int tile, int roundBegin, int roundEnd,
+               RTCIntersectContext& ctx, RTCIntersectContext& shadowCtx, int64_t& rays) {
+  const PathTracerSettings& st = c.st;
+  const Scene& scene = c.es.scene();
+  const PinholeIntrinsics& k = scene.camera.intrinsics;
+  const Mat3d rot = scene.camera.worldFromCam.linear();
+  const Vec3d org = scene.camera.worldFromCam.translation();
+  const int tilesX = (sums.ww + kTile - 1) / kTile;
+  const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
+  const int txEnd = std::min(tx0 + kTile, sums.ww), tyEnd = std::min(ty0 + kTile, sums.wh);
+  alignas(64) RTCRayHit16 packet;
+  Valid16 valid;
+  std::array<PathState, 16> paths;
+  std::array<Vec3d, 16> dirs, origins;
+  std::array<size_t, 16> index;
+  std::array<PixelSampler, 16> samplers;
+  for (int by = ty0; by < tyEnd; by += 4)
+    for (int bx = tx0; bx < txEnd; bx += 4) {
+      int lanes = 0;
+      for (int j = 0; j < 16; ++j) {
+        const int lx = bx + (j & 3), ly = by + (j >> 2);
+        const bool inside = lx < txEnd && ly < tyEnd;
+        index[j] = inside ? size_t(ly) * sums.ww + lx : 0;
+        valid.v[j] = inside && sums.toSample[index[j]] ? -1 : 0;
+        lanes += valid.v[j] != 0;
+      }
+      if (lanes == 0) continue;
+      // Lanes not sampled this round (outside the image, converged) keep a harmless ray.
+      for (int j = 0; j < 16; ++j)
+        if (!valid.v[j]) setPacketLane(packet, j, org, Vec3d::UnitZ());
+      for (int n = roundBegin; n < roundEnd; ++n) {
+        const int s = st.firstSample + n;
+        for (int j = 0; j < 16; ++j) {
+          if (!valid.v[j]) continue;
+          const int x = sums.wx0 + bx + (j & 3), y = sums.wy0 + by + (j >> 2);
+          const uint32_t pixel = static_cast<uint32_t>(y) * static_cast<uint32_t>(sums.W) + static_cast<uint32_t>(x);
+          samplers[j] = PixelSampler(st.seed, pixel, static_cast<uint32_t>(s));
+          const Vec2d uf = samplers[j].next2D();
+          const double px = x + filter.warp1(uf.x()), py = y + filter.warp1(uf.y());
+          const Vec3d pinhole = k.camRayThrough(px, py);
+          if (st.apertureMm > 0) {
+            // Thin lens: from a point of the lens disc towards where the pinhole ray meets the
+            // focus plane z = focus.
+            const Vec2d lens = concentricDisk(samplers[j].next2D()) * (0.5 * st.apertureMm);
+            const Vec3d lensCam(lens.x(), lens.y(), 0.0);
+            origins[j] = org + rot * lensCam;
+            dirs[j] = unit(rot * (pinhole * st.focusDistanceMm - lensCam));
+          } else {
+            origins[j] = org;
+            dirs[j] = unit(rot * pinhole);
+          }
+          setPacketLane(packet, j, origins[j], dirs[j]);
+        }
+        rtcIntersect16(valid.v, c.es.top(), &ctx, &packet);
+        for (int j = 0; j < 16; ++j)
+          if (valid.v[j]) paths[j] = PathState(origins[j], dirs[j]);
+        traceLanes(c, packet, valid, paths, samplers, shadowCtx, rays);
+        for (int j = 0; j < 16; ++j) {
+          if (!valid.v[j]) continue;
+          Vec3d L = paths[j].L;
+          if (!L.allFinite()) L = Vec3d::Zero();  // a NaN sample must not poison the pixel
+          const size_t p = index[j];
+          sums.sumAll[p] += L;
+          if (sums.adaptive && n % 2 == 0) sums.sumEven[p] += L;
+          ++sums.taken[p];
+          if (sums.features) sums.features->add(p, paths[j], L);
+        }
+      }
+    }
+}
+
+// The sample counts at which the rounds end: the adaptive checkpoints (none without adaptive
+// sampling), spp, then the extra round of the pixels the denoiser pools little
+// (DenoiseSettings::edgeSamples), chosen on the main rounds' features.
+std::vector<int> roundEndsOf(const PathTracerSettings& st, bool features, size_t& mainRounds) {
+  std::vector<int> ends = st.noiseThreshold > 0 ? adaptiveCheckpoints(st.spp, st.adaptiveMinSamples) : std::vector<int>{};
+  ends.push_back(st.spp);
+  mainRounds = ends.size();
+  if (features && st.denoise.enabled && st.denoise.edgeSamples > 1) ends.push_back(st.spp * st.denoise.edgeSamples);
+  return ends;
+}
+
+// The pixels the round after `round` samples.
+std::vector<uint8_t> nextToSample(const ImageSums& sums, const PathTracerSettings& st, size_t round, size_t mainRounds) {
+  if (round + 1 == mainRounds) return filterHardPixels(*sums.features, sums.taken, st.denoise, sums.ww, sums.wh);
+  const size_t pixelCount = sums.taken.size();
+  std::vector<uint8_t> converged(pixelCount);
+  tbb::parallel_for(size_t(0), pixelCount, [&](size_t p) {
+    converged[p] = !sums.toSample[p] || adaptiveError(sums.sumAll[p], sums.sumEven[p], sums.taken[p]) < st.noiseThreshold;
+  });
+  return pixelsToSample(converged, sums.ww, sums.wh);
+}
+
+// Each pixel's mean, times the exposure.
+ImageF meanImage(const ImageSums& sums, double exposureScale) {
+  ImageF img(sums.ww, sums.wh, 3, 0.0f);
+  tbb::parallel_for(0, sums.wh, [&](int y) {
+    for (int x = 0; x < sums.ww; ++x) {
+      const size_t p = size_t(y) * sums.ww + x;
+      const double scale = exposureScale / std::max(1, sums.taken[p]);
+      for (int ch = 0; ch < 3; ++ch) img.at(x, y, ch) = static_cast<float>(sums.sumAll[p][ch] * scale);
+    }
+  });
+  return img;
+}
+
 }  // namespace
 
 ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const TextureCache& tex, const PathTracerSettings& st,
                         PathTracerStats* stats, PixelFeatures* features) {
   const auto t0 = std::chrono::steady_clock::now();
-  const Scene& scene = es.scene();
-  const PinholeIntrinsics& k = scene.camera.intrinsics;
-  const int W = k.width;
-  const int wx0 = st.windowW > 0 ? st.windowX0 : 0, wy0 = st.windowW > 0 ? st.windowY0 : 0;
-  const int ww = st.windowW > 0 ? st.windowW : k.width, wh = st.windowW > 0 ? st.windowH : k.height;
+  const PinholeIntrinsics& k = es.scene().camera.intrinsics;
+  ImageSums sums;
+  sums.W = k.width;
+  sums.wx0 = st.windowW > 0 ? st.windowX0 : 0, sums.wy0 = st.windowW > 0 ? st.windowY0 : 0;
+  sums.ww = st.windowW > 0 ? st.windowW : k.width, sums.wh = st.windowW > 0 ? st.windowH : k.height;
   const FilterSampler filter(st.filter, st.filterWidth);
   const TraceContext c{es, lights, tex, st};
-  const Mat3d rot = scene.camera.worldFromCam.linear();
-  const Vec3d org = scene.camera.worldFromCam.translation();
-  // Sampling runs in rounds that end at the adaptive checkpoints (one round without them).
-  std::vector<int> roundEnds = st.noiseThreshold > 0 ? adaptiveCheckpoints(st.spp, st.adaptiveMinSamples) : std::vector<int>{};
-  roundEnds.push_back(st.spp);
-  const size_t mainRounds = roundEnds.size();
-  // Then a last round for the extra samples of the pixels the denoiser pools little
-  // (DenoiseSettings::edgeSamples), chosen on the main rounds' features.
-  if (features && st.denoise.enabled && st.denoise.edgeSamples > 1) roundEnds.push_back(st.spp * st.denoise.edgeSamples);
-  // Per pixel: the sum of its samples, of its even-numbered ones (adaptive sampling only) and
-  // how many it took.
-  const bool adaptive = mainRounds > 1;
-  const size_t pixelCount = size_t(ww) * wh;
-  std::vector<Vec3d> sumAll(pixelCount, Vec3d::Zero()), sumEven(adaptive ? pixelCount : 0, Vec3d::Zero());
-  std::vector<int> taken(pixelCount, 0);
-  // Feature sums, only when asked for.
-  std::unique_ptr<FeatureSums> featureSums;
-  if (features) featureSums = std::make_unique<FeatureSums>(pixelCount, &features->layerIds);
-  std::vector<uint8_t> toSample(pixelCount, 1);
-  constexpr int kTile = 16;
-  const int tilesX = (ww + kTile - 1) / kTile, tilesY = (wh + kTile - 1) / kTile;
+  size_t mainRounds = 0;
+  const std::vector<int> roundEnds = roundEndsOf(st, features != nullptr, mainRounds);
+  sums.adaptive = mainRounds > 1;
+  const size_t pixelCount = size_t(sums.ww) * sums.wh;
+  sums.sumAll.assign(pixelCount, Vec3d::Zero());
+  sums.sumEven.assign(sums.adaptive ? pixelCount : 0, Vec3d::Zero());
+  sums.taken.assign(pixelCount, 0);
+  sums.toSample.assign(pixelCount, 1);
+  if (features) sums.features = std::make_unique<FeatureSums>(pixelCount, &features->layerIds);
+  const int tiles = ((sums.ww + kTile - 1) / kTile) * ((sums.wh + kTile - 1) / kTile);
   tbb::enumerable_thread_specific<int64_t> rayCount(0);
   int roundBegin = 0;
   for (size_t round = 0; round < roundEnds.size(); ++round) {
-    const int roundEnd = roundEnds[round];
-    tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& r) {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tiles), [&](const tbb::blocked_range<int>& r) {
       setTracingFloatMode();
-      int64_t& rays = rayCount.local();
       RTCIntersectContext ctx;
       rtcInitIntersectContext(&ctx);
       ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -532,97 +644,18 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
       // hung on these scenes; without it they ran 2.9x faster than single rays.
       RTCIntersectContext shadowCtx;
       rtcInitIntersectContext(&shadowCtx);
-      alignas(64) RTCRayHit16 packet;
-      Valid16 valid;
-      std::array<PathState, 16> paths;
-      std::array<Vec3d, 16> dirs, origins;
-      std::array<size_t, 16> index;
-      std::array<PixelSampler, 16> samplers;
-      for (int tile = r.begin(); tile != r.end(); ++tile) {
-        const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
-        // Camera rays of a 4x4 pixel block (one sample each) go to Embree as one coherent
-        // packet. Every pixel's samples are summed in sample order.
-        for (int by = ty0; by < std::min(ty0 + kTile, wh); by += 4)
-          for (int bx = tx0; bx < std::min(tx0 + kTile, ww); bx += 4) {
-            int lanes = 0;
-            for (int j = 0; j < 16; ++j) {
-              const int lx = bx + (j & 3), ly = by + (j >> 2);
-              const bool inside = lx < std::min(tx0 + kTile, ww) && ly < std::min(ty0 + kTile, wh);
-              index[j] = inside ? size_t(ly) * ww + lx : 0;
-              valid.v[j] = inside && toSample[index[j]] ? -1 : 0;
-              lanes += valid.v[j] != 0;
-            }
-            if (lanes == 0) continue;
-            // Lanes not sampled this round (outside the image, converged) keep a harmless ray.
-            for (int j = 0; j < 16; ++j)
-              if (!valid.v[j]) setPacketLane(packet, j, org, Vec3d::UnitZ());
-            for (int n = roundBegin; n < roundEnd; ++n) {
-              const int s = st.firstSample + n;
-              for (int j = 0; j < 16; ++j) {
-                if (!valid.v[j]) continue;
-                const int x = wx0 + bx + (j & 3), y = wy0 + by + (j >> 2);
-                const uint32_t pixel = static_cast<uint32_t>(y) * static_cast<uint32_t>(W) + static_cast<uint32_t>(x);
-                samplers[j] = PixelSampler(st.seed, pixel, static_cast<uint32_t>(s));
-                const Vec2d uf = samplers[j].next2D();
-                const double px = x + filter.warp1(uf.x()), py = y + filter.warp1(uf.y());
-                const Vec3d pinhole = k.camRayThrough(px, py);
-                if (st.apertureMm > 0) {
-                  // Thin lens: from a point of the lens disc towards where the pinhole ray
-                  // meets the focus plane z = focus.
-                  const Vec2d lens = concentricDisk(samplers[j].next2D()) * (0.5 * st.apertureMm);
-                  const Vec3d lensCam(lens.x(), lens.y(), 0.0);
-                  origins[j] = org + rot * lensCam;
-                  dirs[j] = unit(rot * (pinhole * st.focusDistanceMm - lensCam));
-                } else {
-                  origins[j] = org;
-                  dirs[j] = unit(rot * pinhole);
-                }
-                setPacketLane(packet, j, origins[j], dirs[j]);
-              }
-              rtcIntersect16(valid.v, es.top(), &ctx, &packet);
-              for (int j = 0; j < 16; ++j)
-                if (valid.v[j]) paths[j] = PathState(origins[j], dirs[j]);
-              traceLanes(c, packet, valid, paths, samplers, shadowCtx, rays);
-              for (int j = 0; j < 16; ++j) {
-                if (!valid.v[j]) continue;
-                Vec3d L = paths[j].L;
-                if (!L.allFinite()) L = Vec3d::Zero();  // a NaN sample must not poison the pixel
-                const size_t p = index[j];
-                sumAll[p] += L;
-                if (adaptive && n % 2 == 0) sumEven[p] += L;
-                ++taken[p];
-                if (featureSums) featureSums->add(p, paths[j], L);
-              }
-            }
-          }
-      }
+      for (int tile = r.begin(); tile != r.end(); ++tile) traceTile(c, filter, sums, tile, roundBegin, roundEnds[round], ctx, shadowCtx, rayCount.local());
     });
-    if (round + 1 == mainRounds && round + 1 < roundEnds.size()) {
-      toSample = filterHardPixels(*featureSums, taken, st.denoise, ww, wh);
-    } else if (round + 1 < roundEnds.size()) {
-      std::vector<uint8_t> converged(pixelCount);
-      tbb::parallel_for(size_t(0), pixelCount, [&](size_t p) {
-        converged[p] = !toSample[p] || adaptiveError(sumAll[p], sumEven[p], taken[p]) < st.noiseThreshold;
-      });
-      toSample = pixelsToSample(converged, ww, wh);
-    }
-    roundBegin = roundEnd;
+    if (round + 1 < roundEnds.size()) sums.toSample = nextToSample(sums, st, round, mainRounds);
+    roundBegin = roundEnds[round];
   }
-  ImageF img(ww, wh, 3, 0.0f);
   const double exposureScale = std::pow(2.0, st.exposure);
-  const int64_t samplesTaken = std::accumulate(taken.begin(), taken.end(), int64_t(0));
-  tbb::parallel_for(0, wh, [&](int y) {
-    for (int x = 0; x < ww; ++x) {
-      const size_t p = size_t(y) * ww + x;
-      const double scale = exposureScale / std::max(1, taken[p]);
-      for (int ch = 0; ch < 3; ++ch) img.at(x, y, ch) = static_cast<float>(sumAll[p][ch] * scale);
-    }
-  });
-  if (featureSums) featureSums->write(*features, ww, wh, taken, exposureScale);
+  ImageF img = meanImage(sums, exposureScale);
+  if (sums.features) sums.features->write(*features, sums.ww, sums.wh, sums.taken, exposureScale);
   if (stats) {
     stats->rays = 0;
     for (int64_t r : rayCount) stats->rays += r;
-    stats->samples = samplesTaken;
+    stats->samples = std::accumulate(sums.taken.begin(), sums.taken.end(), int64_t(0));
     stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   return img;

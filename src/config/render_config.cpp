@@ -21,17 +21,11 @@ static DenoiseSettings parseDenoise(const YamlNode& node) {
     return x;
   };
   if (auto v = node.optional("color_sigma")) d.colorSigma = positive(*v, 1000);
-  if (auto v = node.optional("color_sigma_samples")) {
-    d.colorSigmaSamples = v->asDouble();
-    if (!(d.colorSigmaSamples >= 0 && d.colorSigmaSamples <= 1e6)) v->fail("must be in [0, 1000000]");
-  }
+  if (auto v = node.optional("color_sigma_samples")) d.colorSigmaSamples = v->asDoubleIn(0, 1e6);
   if (auto v = node.optional("normal_power")) d.normalPower = positive(*v, 1024);
   if (auto v = node.optional("depth_sigma")) d.depthSigma = positive(*v, 1000);
   if (auto v = node.optional("albedo_sigma")) d.albedoSigma = positive(*v, 100);
-  if (auto v = node.optional("pool_share")) {
-    d.poolShare = v->asDouble();
-    if (!(d.poolShare >= 0 && d.poolShare <= 1)) v->fail("must be in [0, 1]");
-  }
+  if (auto v = node.optional("pool_share")) d.poolShare = v->asDoubleIn(0, 1);
   return d;
 }
 

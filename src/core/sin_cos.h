@@ -1,0 +1,53 @@
+#pragma once
+// sin and cos of one angle together, as plain arithmetic: Taylor polynomials on |t| <= pi/4
+// after reducing x by multiples of pi/2 (pi/2 split in two parts, as fdlibm does, so that the
+// reduced angle keeps full precision). Within 4e-16 of the exact values for |x| <= 1000 (the
+// samplers' angles lie in [-pi, 2 pi]). Being arithmetic only, the result is the same on every
+// x86-64 machine, where the C library picks an FMA, AVX or SSE2 variant of sin and cos per CPU
+// (each rounding its own way); it is also cheaper than the library call on the path tracer's
+// hot paths.
+#include <cmath>
+
+namespace binsynth {
+
+struct SinCos {
+  double sin = 0, cos = 1;
+};
+
+// |t| <= pi/4. The first left-out terms, t^17 / 17! and t^18 / 18!, are below 5e-17 there.
+inline SinCos sinCosQuarter(double t) {
+  const double t2 = t * t;
+  double s = -1.0 / 1307674368000.0;  // -1 / 15!
+  s = s * t2 + 1.0 / 6227020800.0;
+  s = s * t2 - 1.0 / 39916800.0;
+  s = s * t2 + 1.0 / 362880.0;
+  s = s * t2 - 1.0 / 5040.0;
+  s = s * t2 + 1.0 / 120.0;
+  s = s * t2 - 1.0 / 6.0;
+  double c = 1.0 / 20922789888000.0;  // 1 / 16!
+  c = c * t2 - 1.0 / 87178291200.0;
+  c = c * t2 + 1.0 / 479001600.0;
+  c = c * t2 - 1.0 / 3628800.0;
+  c = c * t2 + 1.0 / 40320.0;
+  c = c * t2 - 1.0 / 720.0;
+  c = c * t2 + 1.0 / 24.0;
+  c = c * t2 - 0.5;
+  return {t + t * t2 * s, 1.0 + t2 * c};
+}
+
+// Any x with |x| <= 1000 (beyond, the reduction loses digits).
+inline SinCos sinCos(double x) {
+  constexpr double kTwoOverPi = 0.63661977236758134308;
+  constexpr double kPiO2Hi = 1.57079632673412561417;   // pi/2's first 33 bits: n * kPiO2Hi is exact
+  constexpr double kPiO2Lo = 6.07710050650619224932e-11;  // pi/2 - kPiO2Hi
+  const double n = std::floor(x * kTwoOverPi + 0.5);
+  const SinCos r = sinCosQuarter((x - n * kPiO2Hi) - n * kPiO2Lo);
+  switch (static_cast<long>(n) & 3) {
+    case 0: return r;
+    case 1: return {r.cos, -r.sin};
+    case 2: return {-r.sin, -r.cos};
+    default: return {-r.cos, r.sin};
+  }
+}
+
+}  // namespace binsynth

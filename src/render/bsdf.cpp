@@ -7,9 +7,11 @@
 
 namespace binsynth {
 
-double dielectricFresnel(double cosThetaI, double eta) {
+double dielectricFresnel(double cosThetaI, double eta) { return dielectricFresnel(cosThetaI, eta, 1 / (eta * eta)); }
+
+double dielectricFresnel(double cosThetaI, double eta, double invEta2) {
   cosThetaI = std::clamp(cosThetaI, 0.0, 1.0);
-  const double sin2T = (1 - cosThetaI * cosThetaI) / (eta * eta);
+  const double sin2T = (1 - cosThetaI * cosThetaI) * invEta2;
   if (sin2T >= 1) return 1.0;
   const double cosT = std::sqrt(1 - sin2T);
   // rs = a / b, rp = c / d, over one division: this runs several times per path vertex.
@@ -25,11 +27,12 @@ PrincipledBsdf::PrincipledBsdf(const Vec3d& baseColor, double roughness, double 
       alpha_(std::max(1e-3, roughness * roughness)),
       metallic_(metallic),
       ior_(ior),
+      invIor2_(1 / (ior * ior)),
       specular_(specular) {}
 
 Vec3d PrincipledBsdf::fresnel(double c) const {
   Vec3d f = Vec3d::Zero();
-  if (metallic_ < 1) f.setConstant((1 - metallic_) * specular_ * dielectricFresnel(c, ior_));
+  if (metallic_ < 1) f.setConstant((1 - metallic_) * specular_ * dielectricFresnel(c, ior_, invIor2_));
   if (metallic_ > 0) {
     const double x = 1 - std::clamp(c, 0.0, 1.0), x2 = x * x, m = x2 * x2 * x;  // Schlick
     f += metallic_ * (f0_ + (Vec3d::Ones() - f0_) * m);
@@ -75,9 +78,10 @@ Vec3d PrincipledBsdf::sampleVisibleNormal(const Vec3d& wo, const Vec2d& u) const
   const double lensq = vh.x() * vh.x() + vh.y() * vh.y();
   const Vec3d t1 = lensq > 0 ? Vec3d(-vh.y(), vh.x(), 0) / std::sqrt(lensq) : Vec3d(1, 0, 0);
   const Vec3d t2 = vh.cross(t1);
-  const double r = std::sqrt(u.x()), phi = 2 * kPi * u.y();
-  const double p1 = r * std::cos(phi);
-  double p2 = r * std::sin(phi);
+  const double r = std::sqrt(u.x());
+  const SinCos phi = sinCos(2 * kPi * u.y());
+  const double p1 = r * phi.cos;
+  double p2 = r * phi.sin;
   const double s = 0.5 * (1 + vh.z());
   p2 = (1 - s) * std::sqrt(std::max(0.0, 1 - p1 * p1)) + s * p2;
   const Vec3d nh = p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0, 1 - p1 * p1 - p2 * p2)) * vh;
@@ -132,7 +136,7 @@ BsdfEval PrincipledBsdf::evalWithPdf(const Vec3d& wo, const Vec3d& wi, Lobes lob
   return e;
 }
 
-BsdfSample PrincipledBsdf::sample(const Vec3d& wo, const Vec2d& u, Lobes lobes) const {
+BsdfSample PrincipledBsdf::sample(const Vec3d& wo, const Vec2d& u, Lobes lobes, Lobes alsoEval) const {
   BsdfSample s;
   if (wo.z() <= 0 || !lobes.any()) return s;
   const double pg = glossyPick(specularProbability(wo), lobes);
@@ -145,9 +149,10 @@ BsdfSample PrincipledBsdf::sample(const Vec3d& wo, const Vec2d& u, Lobes lobes) 
     s.lobe = Lobe::Diffuse;
   }
   if (s.wi.z() <= 0) return BsdfSample{};
-  const BsdfEval e = evalWithPdf(wo, s.wi, lobes, lobes);
+  const BsdfEval e = evalWithPdf(wo, s.wi, Lobes{lobes.diffuse || alsoEval.diffuse, lobes.glossy || alsoEval.glossy}, lobes);
   s.pdf = e.pdf;
-  s.f = e.f.sum();
+  s.f = e.f.of(lobes);
+  s.lobes = e.f;
   if (!(s.pdf > 0)) return BsdfSample{};
   return s;
 }

@@ -10,13 +10,6 @@ namespace binsynth {
 
 enum class Lobe { None, Diffuse, Glossy };
 
-struct BsdfSample {
-  Vec3d wi = Vec3d::Zero();
-  Vec3d f = Vec3d::Zero();  // BSDF value (not multiplied by the cosine)
-  double pdf = 0; // solid angle, of the whole mixture (used for MIS)
-  Lobe lobe = Lobe::None;
-};
-
 // A lobe mask restricts the BSDF to some lobes (per-lobe bounce limits): eval, pdf and sample
 // then describe the restricted BSDF, sampled only among the allowed lobes.
 struct BsdfLobes {
@@ -31,6 +24,14 @@ struct BsdfValue {
   Vec3d of(BsdfLobes lobes) const {
     return (lobes.diffuse ? diffuse : Vec3d::Zero()) + (lobes.glossy ? glossy : Vec3d::Zero());
   }
+};
+
+struct BsdfSample {
+  Vec3d wi = Vec3d::Zero();
+  Vec3d f = Vec3d::Zero();  // BSDF value of the sampled lobes (not multiplied by the cosine)
+  BsdfValue lobes;          // per lobe: the sampled lobes and the extra ones asked for
+  double pdf = 0;           // solid angle, of the whole mixture (used for MIS)
+  Lobe lobe = Lobe::None;
 };
 
 // The BSDF value and, for another lobe mask, the sampling density of the same direction: one
@@ -50,7 +51,9 @@ class PrincipledBsdf {
   BsdfEval evalWithPdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes, Lobes pdfLobes) const;
   double pdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const;
   // u.x picks the lobe and, rescaled within the choice (remapWithin), u is the direction.
-  BsdfSample sample(const Vec3d& wo, const Vec2d& u, Lobes lobes = {}) const;
+  // `alsoEval`: lobes not sampled whose value for the sampled direction is wanted as well
+  // (BsdfSample::lobes), from the same half vector.
+  BsdfSample sample(const Vec3d& wo, const Vec2d& u, Lobes lobes = {}, Lobes alsoEval = {false, false}) const;
 
   const Vec3d& baseColor() const { return f0_; }
   // Lobes that reflect anything (a metal has no diffuse lobe, a specular-0 dielectric no glossy one).
@@ -78,9 +81,11 @@ class PrincipledBsdf {
   Vec3d diffuse_;
   Vec3d f0_;
   double alpha_;
-  double metallic_, ior_, specular_;
+  double metallic_, ior_, invIor2_, specular_;
 };
 
 double dielectricFresnel(double cosThetaI, double eta);
+// The same with 1 / eta^2 given (a material computes it once, not at every call).
+double dielectricFresnel(double cosThetaI, double eta, double invEta2);
 
 }  // namespace binsynth

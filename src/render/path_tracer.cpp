@@ -207,7 +207,8 @@ struct ShadowRay {
 // One path vertex: given the hit `rh` of the path's ray (geomID invalid for a miss), adds what
 // that ray sees of the emitters, shades the surface and returns its next-event shadow ray, and
 // moves the path on to its continuation ray (or marks it done). The caller traces both rays,
-// one at a time or a packet of paths at once: the result does not depend on which.
+// one at a time or a packet of paths at once: the result does not depend on which. Not for a
+// path whose ray only looks for the sky (lookForSky).
 ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& rh, PixelSampler& sampler) {
   const PathTracerSettings& st = c.st;
   const LightSet& lights = c.lights;
@@ -217,10 +218,6 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
   const double tSurf = hitSurface ? double(rh.ray.tfar) : kInf;
   LightHit lh;
   const bool emitterFirst = lights.intersect(path.o, path.d, tSurf, lh);
-  if (path.skyOnly) {  // a last vertex's ray towards the sky: it sees the sky or nothing
-    if (!emitterFirst && !hitSurface) path.L += path.betaSky.cwiseProduct(lights.environment(path.d));
-    return shadow;
-  }
   if (emitterFirst) {
     const double w = path.specularChain ? 1.0 : powerHeuristic(path.prevPdf, lights.pdf(lh.light, path.prevP, path.d, lh.t));
     path.L += path.beta.cwiseProduct(lh.Le) * w;
@@ -305,9 +302,12 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
   const bool skyOnly = !cont.any();
   if (skyOnly && !(lights.hasConstantSky() && present.any())) return shadow;
 
-  // Continue by sampling the lobes that may continue.
+  // Continue by sampling the lobes that may continue (and evaluate the stuck ones, which look
+  // for a constant sky through the same ray).
+  const PrincipledBsdf::Lobes stuck{present.diffuse && !cont.diffuse, present.glossy && !cont.glossy};
+  const bool skyForStuck = !skyOnly && lights.hasConstantSky() && stuck.any();
   const Vec2d uDir = sampler.next2D();
-  const BsdfSample bs = bsdf.sample(wo, uDir, skyOnly ? present : cont);
+  const BsdfSample bs = bsdf.sample(wo, uDir, skyOnly ? present : cont, skyForStuck ? stuck : PrincipledBsdf::Lobes{false, false});
   if (bs.lobe == Lobe::None) return shadow;
   const Vec3d wiWorld = frame.toWorld(bs.wi);
   if (wiWorld.dot(s.ng) <= 0) return shadow;  // shading normal points below the geometry
@@ -317,9 +317,8 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
   path.skyOnly = skyOnly;
   if (skyOnly) {
     path.betaSky = beta;
-  } else if (const PrincipledBsdf::Lobes stuck{present.diffuse && !cont.diffuse, present.glossy && !cont.glossy};
-             lights.hasConstantSky() && stuck.any()) {
-    path.betaSky = path.beta.cwiseProduct(bsdf.eval(wo, bs.wi, stuck)) * (std::abs(bs.wi.z()) / bs.pdf);
+  } else if (skyForStuck) {
+    path.betaSky = path.beta.cwiseProduct(bs.lobes.of(stuck)) * (std::abs(bs.wi.z()) / bs.pdf);
     if (!path.betaSky.allFinite()) path.betaSky = Vec3d::Zero();
   }
   path.beta = skyOnly ? Vec3d::Zero() : beta;
@@ -362,6 +361,18 @@ bool occluded(const EmbreeScene& es, const ShadowRay& shadow) {
   return ray.tfar == -std::numeric_limits<float>::infinity();
 }
 
+// A last vertex's ray towards a constant sky (PathState::skyOnly): it sees the sky unless an
+// emitter or a surface is anywhere on it, which an any-hit query answers (cheaper than the
+// closest hit the ray would need to be shaded).
+void lookForSky(const TraceContext& c, PathState& path) {
+  path.done = true;
+  LightHit lh;
+  if (c.lights.intersect(path.o, path.d, kInf, lh)) return;
+  ShadowRay towardsSky;
+  towardsSky.o = path.o, towardsSky.d = path.d;
+  if (!occluded(c.es, towardsSky)) path.L += path.betaSky.cwiseProduct(c.lights.environment(path.d));
+}
+
 // The paths of one camera packet (16 lanes, the `valid` ones). The camera hits' shadow rays
 // start near each other and mostly go to the same light: they go to Embree as one packet (2.9x
 // the single-ray rate here). After that each path goes on alone: packets of its incoherent
@@ -393,6 +404,11 @@ void traceLanes(const TraceContext& c, const RTCRayHit16& cameraHits, const Vali
     PathState& path = paths[j];
     if (shadowValid.v[j] && shadowPacket.tfar[j] != -std::numeric_limits<float>::infinity()) path.L += shadows[j].contribution;
     while (!path.done) {
+      if (path.skyOnly) {
+        ++rays;
+        lookForSky(c, path);
+        break;
+      }
       RTCRayHit rh;
       intersect(c.es, path.o, path.d, rh);
       ++rays;

@@ -26,7 +26,6 @@ inline uint32_t laineKarras(uint32_t x, uint32_t seed) {
   x ^= x * 0x8d22f6e6u;
   return x;
 }
-inline uint32_t owenScramble(uint32_t x, uint32_t seed) { return reverseBits(laineKarras(reverseBits(x), seed)); }
 inline uint64_t mix64(uint64_t h) {  // murmur3's finaliser
   h ^= h >> 33;
   h *= 0xff51afd7ed558ccdull;
@@ -37,7 +36,8 @@ inline uint64_t mix64(uint64_t h) {  // murmur3's finaliser
 }
 inline uint32_t hash32(uint32_t a, uint32_t b) { return static_cast<uint32_t>(mix64((uint64_t(a) << 32) | b)); }
 // First two Sobol dimensions: van der Corput (reverseBits), and the one of polynomial x + 1.
-// Byte-wise tables of XORed direction numbers: four lookups instead of a loop over 32 bits.
+// Byte-wise tables of XORed direction numbers, bit-reversed (the Owen scramble works on
+// reversed bits): four lookups instead of a loop over 32 bits.
 struct Sobol1Tables {
   uint32_t t[4][256];
   Sobol1Tables() {
@@ -49,11 +49,12 @@ struct Sobol1Tables {
         uint32_t r = 0;
         for (int bit = 0; bit < 8; ++bit)
           if (v & (1 << bit)) r ^= dir[8 * b + bit];
-        t[b][v] = r;
+        t[b][v] = reverseBits(r);
       }
   }
 };
-inline uint32_t sobol1(uint32_t i) {
+// The second Sobol dimension of point i, bits reversed.
+inline uint32_t sobol1Reversed(uint32_t i) {
   static const Sobol1Tables tables;  // immutable after construction (thread-safe static init)
   return tables.t[0][i & 255] ^ tables.t[1][(i >> 8) & 255] ^ tables.t[2][(i >> 16) & 255] ^ tables.t[3][i >> 24];
 }
@@ -63,36 +64,32 @@ class PixelSampler {
  public:
   PixelSampler() = default;
   PixelSampler(uint64_t seed, uint32_t pixelIndex, uint32_t sampleIndex)
-      : key_(sobol_detail::hash32(static_cast<uint32_t>(seed ^ (seed >> 32)), pixelIndex)), sample_(sampleIndex) {}
+      : key_(sobol_detail::hash32(static_cast<uint32_t>(seed ^ (seed >> 32)), pixelIndex)), sampleReversed_(sobol_detail::reverseBits(sampleIndex)) {}
   // The next 2D point of this sample's path (dimension pair k = call number).
-  Vec2d next2D() {
+  Vec2d next2D() { return nextPoint(true); }
+  // The first coordinate of next2D() (the pair is used up; its second coordinate is not computed).
+  double next1D() { return nextPoint(false).x(); }
+
+ private:
+  Vec2d nextPoint(bool withY) {
     using namespace sobol_detail;
     // One 64-bit hash per dimension pair gives the shuffle seed and the two scramble seeds.
     const uint64_t h = mix64((uint64_t(key_) << 32) | pair_++);
     const uint32_t shuffleSeed = static_cast<uint32_t>(h), seedX = static_cast<uint32_t>(h >> 32);
-    const uint32_t seedY = static_cast<uint32_t>((h * 0x9e3779b97f4a7c15ull) >> 32);
-    const uint32_t index = owenScramble(sample_, shuffleSeed);  // shuffled order per pair
-    const uint32_t x = reverseBits(laineKarras(index, seedX));  // = owenScramble(reverseBits(index))
-    const uint32_t y = owenScramble(sobol1(index), seedY);
+    // owenScramble(x, s) = reverseBits(laineKarras(reverseBits(x), s)), with the reversals
+    // that cancel left out.
+    const uint32_t index = reverseBits(laineKarras(sampleReversed_, shuffleSeed));  // shuffled order per pair
+    const uint32_t x = reverseBits(laineKarras(index, seedX));                      // owenScramble(reverseBits(index))
     constexpr double s = 1.0 / 4294967296.0;
+    if (!withY) return {x * s, 0.0};
+    const uint32_t seedY = static_cast<uint32_t>((h * 0x9e3779b97f4a7c15ull) >> 32);
+    const uint32_t y = reverseBits(laineKarras(sobol1Reversed(index), seedY));  // owenScramble(sobol dimension 2 of index)
     return {x * s, y * s};
   }
-  double next1D() { return next2D().x(); }
 
- private:
   uint32_t key_ = 0;
-  uint32_t sample_ = 0;
+  uint32_t sampleReversed_ = 0;  // the sample index, bits reversed
   uint32_t pair_ = 0;
 };
-
-// Shirley and Chiu's concentric map of the unit square onto the unit disc (area-preserving, low
-// distortion: stratified samples stay stratified).
-inline Vec2d concentricDisk(const Vec2d& u) {
-  const double a = 2 * u.x() - 1, b = 2 * u.y() - 1;
-  if (a == 0 && b == 0) return Vec2d::Zero();
-  constexpr double kQuarterPi = 0.78539816339744830962;
-  if (std::abs(a) > std::abs(b)) return a * Vec2d(std::cos(kQuarterPi * b / a), std::sin(kQuarterPi * b / a));
-  return b * Vec2d(std::cos(2 * kQuarterPi - kQuarterPi * a / b), std::sin(2 * kQuarterPi - kQuarterPi * a / b));
-}
 
 }  // namespace binsynth

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/math.h"
+#include "core/sin_cos.h"
 
 namespace binsynth {
 
@@ -61,7 +62,8 @@ class SphericalRect {
   // = hv sqrt(d^2 / (1 - hv^2)).
   Vec3d sample(const Vec2d& u) const {
     const double au = u.x() * solidAngle_ + k_;
-    const double fu = (std::cos(au) * b0_ - b1_) / std::sin(au);
+    const SinCos a = sinCos(au);
+    const double fu = (a.cos * b0_ - b1_) / a.sin;
     double xu = -std::copysign(1.0, fu) * z0_ / std::sqrt(std::max(1e-300, fu * fu + b0_ * b0_ - 1));
     xu = std::clamp(xu, x0_, x1_);
     const double d2 = xu * xu + z0_ * z0_;

@@ -15,8 +15,10 @@ if(CCACHE_PROGRAM)
 endif()
 
 # No -march=native and no FMA contraction: the same source must give the same bytes on every
-# x86-64 machine of a cluster, not only on the one that compiled it.
-add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off)
+# x86-64 machine of a cluster, not only on the one that compiled it. -fno-math-errno changes no
+# value: nothing reads errno after maths, and without it every sqrt carries a test and a
+# branch to the C library (for the errno of a negative argument) on the path tracer's hot paths.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off -fno-math-errno)
 
 find_package(embree 3.13 REQUIRED)
 find_package(TBB REQUIRED)

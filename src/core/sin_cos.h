@@ -35,19 +35,21 @@ inline SinCos sinCosQuarter(double t) {
   return {t + t * t2 * s, 1.0 + t2 * c};
 }
 
-// Any x with |x| <= 1000 (beyond, the reduction loses digits).
+// Any x with |x| <= 1000 (beyond, the reduction loses digits and, past 1600, n is wrong).
 inline SinCos sinCos(double x) {
   constexpr double kTwoOverPi = 0.63661977236758134308;
   constexpr double kPiO2Hi = 1.57079632673412561417;   // pi/2's first 33 bits: n * kPiO2Hi is exact
   constexpr double kPiO2Lo = 6.07710050650619224932e-11;  // pi/2 - kPiO2Hi
-  const double n = std::floor(x * kTwoOverPi + 0.5);
+  // n = round(x / (pi/2)): truncating a positive number floors it (a conversion, no branch).
+  const long ni = static_cast<long>(x * kTwoOverPi + 1024.5) - 1024;
+  const double n = static_cast<double>(ni);
   const SinCos r = sinCosQuarter((x - n * kPiO2Hi) - n * kPiO2Lo);
-  switch (static_cast<long>(n) & 3) {
-    case 0: return r;
-    case 1: return {r.cos, -r.sin};
-    case 2: return {-r.sin, -r.cos};
-    default: return {-r.cos, r.sin};
-  }
+  // Quadrant q: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s) for q = 0..3. Chosen by index
+  // and sign, not by branches (q is random in the samplers: a branch would be mispredicted).
+  const unsigned q = static_cast<unsigned>(ni & 3);
+  const double v[2] = {r.sin, r.cos};
+  const double signSin = 1.0 - 2.0 * double((q >> 1) & 1), signCos = 1.0 - 2.0 * double(((q + 1) >> 1) & 1);
+  return {signSin * v[q & 1], signCos * v[(q & 1) ^ 1]};
 }
 
 }  // namespace binsynth

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/sin_cos.h"
 #include "render/sampling.h"
 
 namespace binsynth {

@@ -183,6 +183,20 @@ TEST(PathTracer, EvalMatchesPdfTimesWeightForSampledDirections) {
         EXPECT_EQ(e.pdf, bsdf.pdf(wo, bs.wi, pl));
         EXPECT_EQ(e.f.sum(), bsdf.evalLobes(wo, bs.wi, fl).sum());
       }
+    // Sampling one lobe while also evaluating the other (a lobe over its bounce limit): the
+    // sample is the same, and the other lobe's value is eval's, bit for bit.
+    for (const L only : {L{true, false}, L{false, true}}) {
+      const L other{!only.diffuse, !only.glossy};
+      PixelSampler s1(5, 2, uint32_t(k)), s2(5, 2, uint32_t(k));
+      const BsdfSample plain = bsdf.sample(wo, s1.next2D(), only), both = bsdf.sample(wo, s2.next2D(), only, other);
+      ASSERT_EQ(plain.lobe, both.lobe);
+      if (plain.lobe == Lobe::None) continue;
+      EXPECT_EQ(plain.wi, both.wi);
+      EXPECT_EQ(plain.pdf, both.pdf);
+      EXPECT_EQ(plain.f, both.f);
+      EXPECT_EQ(both.lobes.of(other), bsdf.eval(wo, both.wi, other));
+      EXPECT_EQ(both.lobes.of(only), both.f);
+    }
   }
 }
 

@@ -1,12 +1,10 @@
 #pragma once
 // sin and cos of one angle together, as plain arithmetic: Taylor polynomials on |t| <= pi/4
 // after reducing x by multiples of pi/2 (pi/2 split in two parts, as fdlibm does, so that the
-// reduced angle keeps full precision). Within 4e-16 of the exact values for |x| <= 1000 (the
-// samplers' angles lie in [-pi, 2 pi]). Being arithmetic only, the result is the same on every
-// x86-64 machine, where the C library picks an FMA, AVX or SSE2 variant of sin and cos per CPU
-// (each rounding its own way); it is also cheaper than the library call on the path tracer's
-// hot paths.
-#include <cmath>
+// reduced angle keeps full precision). Within 4e-16 of the C library's values for |x| <= 1000
+// (the samplers' angles lie in [-pi, 4 pi]). Being arithmetic only, the result is the same on
+// every x86-64 machine, where the C library picks an FMA, AVX or SSE2 variant of sin and cos
+// per CPU; in perf samples of the path tracer it costs about what glibc's sincos did.
 
 namespace binsynth {
 

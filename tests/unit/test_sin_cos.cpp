@@ -7,7 +7,7 @@
 namespace binsynth {
 
 // Against the C library's sin and cos on 4 million points of [-10, 10] (the samplers use
-// [-pi, 2 pi]), at the quadrant boundaries n pi/2 and around them, and at far angles.
+// [-pi, 4 pi]), at the quadrant boundaries n pi/2 and around them, and at far angles.
 TEST(SinCos, WithinFourTimesTenToTheMinusSixteenOfTheLibrary) {
   double worst = 0, worstX = 0;
   auto check = [&](double x) {

@@ -8,8 +8,6 @@
 
 namespace binsynth {
 
-double dielectricFresnel(double cosThetaI, double eta) { return dielectricFresnel(cosThetaI, eta, 1 / (eta * eta)); }
-
 double dielectricFresnel(double cosThetaI, double eta, double invEta2) {
   cosThetaI = std::clamp(cosThetaI, 0.0, 1.0);
   const double sin2T = (1 - cosThetaI * cosThetaI) * invEta2;

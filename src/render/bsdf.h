@@ -84,8 +84,8 @@ class PrincipledBsdf {
   double metallic_, ior_, invIor2_, specular_;
 };
 
-double dielectricFresnel(double cosThetaI, double eta);
-// The same with 1 / eta^2 given (a material computes it once, not at every call).
+// Fresnel reflectance of a dielectric of relative IOR eta; invEta2 = 1 / eta^2 (a material
+// computes it once, not at every call).
 double dielectricFresnel(double cosThetaI, double eta, double invEta2);
 
 }  // namespace binsynth

@@ -16,12 +16,11 @@ constexpr double kPi = 3.14159265358979323846;
 inline Vec2d concentricDisk(const Vec2d& u) {
   const double a = 2 * u.x() - 1, b = 2 * u.y() - 1;
   if (a == 0 && b == 0) return Vec2d::Zero();
-  constexpr double kQuarterPi = 0.78539816339744830962;
   if (std::abs(a) > std::abs(b)) {
-    const SinCos t = sinCosQuarter(kQuarterPi * (b / a));
+    const SinCos t = sinCosQuarter(kPi / 4 * (b / a));
     return a * Vec2d(t.cos, t.sin);
   }
-  const SinCos t = sinCosQuarter(kQuarterPi * (a / b));
+  const SinCos t = sinCosQuarter(kPi / 4 * (a / b));
   return b * Vec2d(t.sin, t.cos);
 }
 

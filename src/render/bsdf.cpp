@@ -55,20 +55,25 @@ static double lambda(const Vec3d& v, double alpha) {
 
 double PrincipledBsdf::smithG1(const Vec3d& v) const { return 1.0 / (1.0 + (cached_ && v == cache_.wo ? cache_.lambda : lambda(v, alpha_))); }
 
+// Proportional to the lobes' albedo estimates, clamped so that neither starves.
+static double glossyChoice(double fs, double fd) { return fd <= 0 ? 1.0 : fs <= 0 ? 0.0 : std::clamp(fs / (fs + fd), 0.1, 0.9); }
+
 const PrincipledBsdf::OutgoingTerms& PrincipledBsdf::outgoing(const Vec3d& wo) const {
   if (!cached_ || cache_.wo != wo) {
     cache_.wo = wo;
     cache_.fresnelLum = luminance(fresnel(wo.z()));
     cache_.lambda = lambda(wo, alpha_);
-    const double fs = cache_.fresnelLum, fd = luminance(diffuse_) * (1 - fs);
-    // Proportional to the lobes' albedo estimates, clamped so that neither starves.
-    cache_.glossyProb = fd <= 0 ? 1.0 : fs <= 0 ? 0.0 : std::clamp(fs / (fs + fd), 0.1, 0.9);
+    cache_.diffuseLum = luminance(diffuse_) * (1 - cache_.fresnelLum);
+    cache_.glossyProb = glossyChoice(cache_.fresnelLum, cache_.diffuseLum);
     cached_ = true;
   }
   return cache_;
 }
 
-double PrincipledBsdf::specularProbability(const Vec3d& wo) const { return outgoing(wo).glossyProb; }
+double PrincipledBsdf::specularProbability(const Vec3d& wo, LobeChoice choice) const {
+  const OutgoingTerms& t = outgoing(wo);
+  return choice.isDefault() ? t.glossyProb : glossyChoice(choice.glossy * t.fresnelLum, choice.diffuse * t.diffuseLum);
+}
 
 Vec3d PrincipledBsdf::sampleVisibleNormal(const Vec3d& wo, const Vec2d& u) const {
   // Stretch, sample the projected hemisphere, unstretch (Heitz 2018, "Sampling the GGX
@@ -99,9 +104,9 @@ static double glossyPick(double ps, PrincipledBsdf::Lobes lobes) {
   return ps;
 }
 
-double PrincipledBsdf::pdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes) const {
+double PrincipledBsdf::pdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes, LobeChoice choice) const {
   if (wo.z() <= 0 || wi.z() <= 0 || !lobes.any()) return 0;
-  const double pg = glossyPick(specularProbability(wo), lobes);
+  const double pg = glossyPick(specularProbability(wo, choice), lobes);
   double p = 0;
   if (pg > 0) {
     const Vec3d h = unit(wo + wi);
@@ -111,10 +116,10 @@ double PrincipledBsdf::pdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes) const 
   return p;
 }
 
-BsdfEval PrincipledBsdf::evalWithPdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes, Lobes pdfLobes) const {
+BsdfEval PrincipledBsdf::evalWithPdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes, Lobes pdfLobes, LobeChoice choice) const {
   BsdfEval e;
   if (wo.z() <= 0 || wi.z() <= 0) return e;
-  const double pg = pdfLobes.any() ? glossyPick(specularProbability(wo), pdfLobes) : 0.0;
+  const double pg = pdfLobes.any() ? glossyPick(specularProbability(wo, choice), pdfLobes) : 0.0;
   Vec3d h = Vec3d::Zero();
   double D = 0;
   if (lobes.glossy || pg > 0) h = unit(wo + wi), D = ggxD(h);
@@ -135,10 +140,10 @@ BsdfEval PrincipledBsdf::evalWithPdf(const Vec3d& wo, const Vec3d& wi, Lobes lob
   return e;
 }
 
-BsdfSample PrincipledBsdf::sample(const Vec3d& wo, const Vec2d& u, Lobes lobes, Lobes alsoEval) const {
+BsdfSample PrincipledBsdf::sample(const Vec3d& wo, const Vec2d& u, Lobes lobes, LobeChoice choice) const {
   BsdfSample s;
   if (wo.z() <= 0 || !lobes.any()) return s;
-  const double pg = glossyPick(specularProbability(wo), lobes);
+  const double pg = glossyPick(specularProbability(wo, choice), lobes);
   if (u.x() < pg) {
     const Vec3d h = sampleVisibleNormal(wo, Vec2d(remapWithin(u.x(), 0, pg), u.y()));
     s.wi = 2 * wo.dot(h) * h - wo;
@@ -148,7 +153,7 @@ BsdfSample PrincipledBsdf::sample(const Vec3d& wo, const Vec2d& u, Lobes lobes, 
     s.lobe = Lobe::Diffuse;
   }
   if (s.wi.z() <= 0) return BsdfSample{};
-  const BsdfEval e = evalWithPdf(wo, s.wi, Lobes{lobes.diffuse || alsoEval.diffuse, lobes.glossy || alsoEval.glossy}, lobes);
+  const BsdfEval e = evalWithPdf(wo, s.wi, lobes, lobes, choice);
   s.pdf = e.pdf;
   s.f = e.f.of(lobes);
   s.lobes = e.f;

@@ -17,6 +17,13 @@ struct BsdfLobes {
   bool any() const { return diffuse || glossy; }
 };
 
+// How much each allowed lobe counts when sampling picks a lobe: the glossy lobe is picked with
+// probability weight x albedo estimate over the allowed lobes' sum, clamped to [0.1, 0.9].
+struct LobeChoice {
+  double diffuse = 1, glossy = 1;
+  bool isDefault() const { return diffuse == 1 && glossy == 1; }
+};
+
 // The BSDF value split by lobe (a path's lobe limits weigh them differently in MIS).
 struct BsdfValue {
   Vec3d diffuse = Vec3d::Zero(), glossy = Vec3d::Zero();
@@ -28,8 +35,8 @@ struct BsdfValue {
 
 struct BsdfSample {
   Vec3d wi = Vec3d::Zero();
-  Vec3d f = Vec3d::Zero();  // BSDF value of the sampled lobes (not multiplied by the cosine)
-  BsdfValue lobes;          // per lobe: the sampled lobes and the extra ones asked for
+  Vec3d f = Vec3d::Zero();  // BSDF value of the allowed lobes (not multiplied by the cosine)
+  BsdfValue lobes;          // per allowed lobe (f is their sum)
   double pdf = 0;           // solid angle, of the whole mixture (used for MIS)
   Lobe lobe = Lobe::None;
 };
@@ -48,12 +55,11 @@ class PrincipledBsdf {
   using Lobes = BsdfLobes;
   Vec3d eval(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const { return evalLobes(wo, wi, lobes).sum(); }
   BsdfValue evalLobes(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const { return evalWithPdf(wo, wi, lobes, Lobes{false, false}).f; }
-  BsdfEval evalWithPdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes, Lobes pdfLobes) const;
-  double pdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}) const;
-  // u.x picks the lobe and, rescaled within the choice (remapWithin), u is the direction.
-  // `alsoEval`: lobes not sampled whose value for the sampled direction is wanted as well
-  // (BsdfSample::lobes), from the same half vector.
-  BsdfSample sample(const Vec3d& wo, const Vec2d& u, Lobes lobes = {}, Lobes alsoEval = {false, false}) const;
+  BsdfEval evalWithPdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes, Lobes pdfLobes, LobeChoice choice = {}) const;
+  double pdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}, LobeChoice choice = {}) const;
+  // u.x picks the lobe (with `choice`'s weights) and, rescaled within the pick (remapWithin), u
+  // is the direction. BsdfSample::lobes holds each allowed lobe's value for that direction.
+  BsdfSample sample(const Vec3d& wo, const Vec2d& u, Lobes lobes = {}, LobeChoice choice = {}) const;
 
   const Vec3d& baseColor() const { return f0_; }
   // Lobes that reflect anything (a metal has no diffuse lobe, a specular-0 dielectric no glossy one).
@@ -64,7 +70,7 @@ class PrincipledBsdf {
   double smithG1(const Vec3d& v) const;
   double alpha() const { return alpha_; }
   Vec3d fresnel(double cosThetaI) const;
-  double specularProbability(const Vec3d& wo) const;
+  double specularProbability(const Vec3d& wo, LobeChoice choice = {}) const;
   Vec3d sampleVisibleNormal(const Vec3d& wo, const Vec2d& u) const;  // Heitz 2018
   double visibleNormalPdf(const Vec3d& wo, const Vec3d& h) const;    // density of h, not of wi
 
@@ -73,7 +79,7 @@ class PrincipledBsdf {
   // several times with the same wo).
   struct OutgoingTerms {
     Vec3d wo{0, 0, 0};
-    double fresnelLum = 0, glossyProb = 0, lambda = 0;
+    double fresnelLum = 0, diffuseLum = 0, glossyProb = 0, lambda = 0;
   };
   const OutgoingTerms& outgoing(const Vec3d& wo) const;
   mutable OutgoingTerms cache_;

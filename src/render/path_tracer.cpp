@@ -204,6 +204,44 @@ struct ShadowRay {
   Vec3d contribution = Vec3d::Zero();
 };
 
+// Which lobes a path vertex continues through, and which lobes its continuation ray is drawn from.
+struct LobePlan {
+  // Lobes that reflect anything (a metal has no diffuse lobe); of those, the lobes the path may
+  // still continue through (total and per-lobe bounce limits, as Cycles counts them) and the
+  // stuck ones. Direct light reaches the eye through every lobe; only the lobes that continue
+  // compete with light sampling in MIS, the stuck ones are light-sampled alone.
+  PrincipledBsdf::Lobes present, cont, stuck;
+  // No lobe continues: a last vertex, whose ray only looks for a constant sky.
+  bool skyOnly = false;
+  // Under a constant sky the stuck lobes see the sky through the continuation ray. That ray is
+  // then drawn from all present lobes (as Cycles picks among all closures) and each lobe's value
+  // is weighed by the mixture's density: drawn from the continuing lobes alone, a glossy lobe's
+  // sky came through diffuse directions (const_env at 32 spp: 41.49 dB, now 42.2). Only the
+  // continuing lobes' share goes on past the next surface.
+  bool skyForStuck = false;
+  PrincipledBsdf::Lobes drawn;  // the lobes the continuation ray is drawn from
+  // The stuck lobes are picked with kStuckShare of their albedo weight: they bring only the sky,
+  // the continuing lobes also everything beyond the next surface.
+  LobeChoice choice;
+};
+
+// Measured on const_env (16 and 32 spp): a stuck weight of 1 gave 37.96 / 41.83 dB, 0.5
+// 38.29 / 42.10, 0.25 to 0.12 38.5 / 42.2 (the 10 % floor of the lobe choice then holds).
+constexpr double kStuckShare = 0.25;
+
+LobePlan planLobes(const PrincipledBsdf& bsdf, const PathState& path, const PathTracerSettings& st, bool constantSky) {
+  LobePlan p;
+  p.present = bsdf.nonZeroLobes();
+  p.cont.diffuse = p.present.diffuse && path.depth < st.maxBounces && path.diffuseBounces < st.maxDiffuseBounces;
+  p.cont.glossy = p.present.glossy && path.depth < st.maxBounces && path.glossyBounces < st.maxGlossyBounces;
+  p.stuck = {p.present.diffuse && !p.cont.diffuse, p.present.glossy && !p.cont.glossy};
+  p.skyOnly = !p.cont.any();
+  p.skyForStuck = !p.skyOnly && constantSky && p.stuck.any();
+  p.drawn = p.skyOnly || p.skyForStuck ? p.present : p.cont;
+  if (p.skyForStuck) p.choice = LobeChoice{p.stuck.diffuse ? kStuckShare : 1.0, p.stuck.glossy ? kStuckShare : 1.0};
+  return p;
+}
+
 // One path vertex: given the hit `rh` of the path's ray (geomID invalid for a miss), adds what
 // that ray sees of the emitters, shades the surface and returns its next-event shadow ray, and
 // moves the path on to its continuation ray (or marks it done). The caller traces both rays,
@@ -242,14 +280,7 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
   const Frame frame(s.ns);
   const Vec3d wo = frame.toLocal(-path.d);
   if (wo.z() <= 0) return shadow;
-  // Lobes the path may still continue through (total and per-lobe bounce limits, as Cycles
-  // counts them). Direct light reaches the eye through every lobe; only lobes that can
-  // continue compete with light sampling in MIS, the others are light-sampled alone.
-  // A lobe that reflects nothing does not continue either (a metal's diffuse lobe).
-  const PrincipledBsdf::Lobes present = bsdf.nonZeroLobes();
-  PrincipledBsdf::Lobes cont;
-  cont.diffuse = present.diffuse && depth < st.maxBounces && path.diffuseBounces < st.maxDiffuseBounces;
-  cont.glossy = present.glossy && depth < st.maxBounces && path.glossyBounces < st.maxGlossyBounces;
+  const LobePlan lp = planLobes(bsdf, path, st, lights.hasConstantSky());
 
   // Russian roulette as Cycles plays it: from surface hit `rouletteDepth` on, continue with
   // probability sqrt(max throughput) (sqrt: terminate later than the plain throughput would),
@@ -271,9 +302,9 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
     if (ls.pdf > 0 && ls.Li.maxCoeff() > 0 && ls.wi.dot(s.ng) > 0) {
       const Vec3d wi = frame.toLocal(ls.wi);
       const double cosI = std::abs(wi.z());
-      // The MIS weight needs the continuing lobes' density of wi (not for delta lights).
-      const bool mis = !ls.delta && cont.any();
-      const BsdfEval e = bsdf.evalWithPdf(wo, wi, PrincipledBsdf::Lobes{}, mis ? cont : PrincipledBsdf::Lobes{false, false});
+      // The MIS weight needs the continuation ray's density of wi (not for delta lights).
+      const bool mis = !ls.delta && lp.cont.any();
+      const BsdfEval e = bsdf.evalWithPdf(wo, wi, PrincipledBsdf::Lobes{}, mis ? lp.drawn : PrincipledBsdf::Lobes{false, false}, lp.choice);
       const BsdfValue& fLobes = e.f;
       const Vec3d fAll = fLobes.sum();
       if (fAll.maxCoeff() > 0) {
@@ -285,7 +316,7 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
         if (!lights.intersect(so, ls.wi, shortOfLight(ls.dist), blocker, ls.light)) {
           Vec3d f = fAll;
           if (mis) {
-            const Vec3d fCont = fLobes.of(cont);
+            const Vec3d fCont = fLobes.of(lp.cont);
             f = (fAll - fCont) + fCont * powerHeuristic(ls.pdf, e.pdf);
           }
           shadow.cast = true;
@@ -299,31 +330,29 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
   }
   // The last vertex under a constant sky casts one more ray, drawn from all its lobes, that
   // only looks for the sky (the sky gets no light samples).
-  const bool skyOnly = !cont.any();
-  if (skyOnly && !(lights.hasConstantSky() && present.any())) return shadow;
+  if (lp.skyOnly && !(lights.hasConstantSky() && lp.present.any())) return shadow;
 
-  // Continue by sampling the lobes that may continue (and evaluate the stuck ones, which look
-  // for a constant sky through the same ray).
-  const PrincipledBsdf::Lobes stuck{present.diffuse && !cont.diffuse, present.glossy && !cont.glossy};
-  const bool skyForStuck = !skyOnly && lights.hasConstantSky() && stuck.any();
   const Vec2d uDir = sampler.next2D();
-  const BsdfSample bs = bsdf.sample(wo, uDir, skyOnly ? present : cont, skyForStuck ? stuck : PrincipledBsdf::Lobes{false, false});
+  const BsdfSample bs = bsdf.sample(wo, uDir, lp.drawn, lp.choice);
   if (bs.lobe == Lobe::None) return shadow;
   const Vec3d wiWorld = frame.toWorld(bs.wi);
   if (wiWorld.dot(s.ng) <= 0) return shadow;  // shading normal points below the geometry
-  const Vec3d beta = path.beta.cwiseProduct(bs.f) * (std::abs(bs.wi.z()) / bs.pdf);
-  if (!beta.allFinite() || beta.maxCoeff() <= 0) return shadow;
+  const double weight = std::abs(bs.wi.z()) / bs.pdf;
+  const Vec3d beta = path.beta.cwiseProduct(lp.skyForStuck ? bs.lobes.of(lp.cont) : bs.f) * weight;
   path.betaSky = Vec3d::Zero();
-  path.skyOnly = skyOnly;
-  if (skyOnly) {
-    path.betaSky = beta;
-  } else if (skyForStuck) {
-    path.betaSky = path.beta.cwiseProduct(bs.lobes.of(stuck)) * (std::abs(bs.wi.z()) / bs.pdf);
+  if (lp.skyOnly || lp.skyForStuck) {
+    path.betaSky = lp.skyOnly ? beta : Vec3d(path.beta.cwiseProduct(bs.lobes.of(lp.stuck)) * weight);
     if (!path.betaSky.allFinite()) path.betaSky = Vec3d::Zero();
   }
-  path.beta = skyOnly ? Vec3d::Zero() : beta;
-  if (bs.lobe == Lobe::Diffuse) ++path.diffuseBounces;
-  if (bs.lobe == Lobe::Glossy) ++path.glossyBounces;
+  const bool goesOn = !lp.skyOnly && beta.allFinite() && beta.maxCoeff() > 0;
+  if (!goesOn && path.betaSky.maxCoeff() <= 0) return shadow;
+  path.skyOnly = !goesOn;
+  path.beta = goesOn ? beta : Vec3d::Zero();
+  // The bounce counts for the lobe the path goes on through: the sampled one, or the one
+  // continuing lobe when a stuck lobe drew the direction.
+  const Lobe through = lp.skyForStuck ? (lp.cont.diffuse ? Lobe::Diffuse : Lobe::Glossy) : bs.lobe;
+  if (through == Lobe::Diffuse) ++path.diffuseBounces;
+  if (through == Lobe::Glossy) ++path.glossyBounces;
   path.specularChain = false;
   path.prevPdf = bs.pdf;
   path.prevP = s.p;

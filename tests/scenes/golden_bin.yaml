@@ -17,4 +17,4 @@ objects:
 lights:
   - {type: point, position: [100, -150, 400], intensity: 1.5}
   - {type: environment, color: [0.8, 0.85, 1.0], intensity: 0.4}
-render: {spp: 16, max_bounces: 3}
+render: {spp: 16, max_bounces: 3, glossy_bounces: 0}  # BlenderProc's limits, as the dataset presets

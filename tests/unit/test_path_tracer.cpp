@@ -183,19 +183,24 @@ TEST(PathTracer, EvalMatchesPdfTimesWeightForSampledDirections) {
         EXPECT_EQ(e.pdf, bsdf.pdf(wo, bs.wi, pl));
         EXPECT_EQ(e.f.sum(), bsdf.evalLobes(wo, bs.wi, fl).sum());
       }
-    // Sampling one lobe while also evaluating the other (a lobe over its bounce limit): the
-    // sample is the same, and the other lobe's value is eval's, bit for bit.
-    for (const L only : {L{true, false}, L{false, true}}) {
-      const L other{!only.diffuse, !only.glossy};
-      PixelSampler s1(5, 2, uint32_t(k)), s2(5, 2, uint32_t(k));
-      const BsdfSample plain = bsdf.sample(wo, s1.next2D(), only), both = bsdf.sample(wo, s2.next2D(), only, other);
-      ASSERT_EQ(plain.lobe, both.lobe);
-      if (plain.lobe == Lobe::None) continue;
-      EXPECT_EQ(plain.wi, both.wi);
-      EXPECT_EQ(plain.pdf, both.pdf);
-      EXPECT_EQ(plain.f, both.f);
-      EXPECT_EQ(both.lobes.of(other), bsdf.eval(wo, both.wi, other));
-      EXPECT_EQ(both.lobes.of(only), both.f);
+    // A lobe choice with other weights (a stuck lobe's quarter share), on a dark base whose
+    // glossy pick is inside the clamp: the sample's density is pdf()'s with that choice, its
+    // per-lobe values are eval's, and its glossy pick follows the weighted albedo estimates.
+    const PrincipledBsdf dark(Vec3d(0.06, 0.05, 0.04), 0.4, 0.0, 1.5, 1.0);
+    for (const LobeChoice ch : {LobeChoice{1.0, 0.25}, LobeChoice{0.25, 1.0}}) {
+      PixelSampler s1(5, 2, uint32_t(k));
+      const BsdfSample cs = dark.sample(wo, s1.next2D(), L{}, ch);
+      if (cs.lobe == Lobe::None) continue;
+      EXPECT_NEAR(cs.pdf, dark.pdf(wo, cs.wi, L{}, ch), 1e-12 * cs.pdf);
+      EXPECT_NE(cs.pdf, dark.pdf(wo, cs.wi));
+      EXPECT_EQ(cs.lobes.diffuse, dark.evalLobes(wo, cs.wi, L{true, false}).diffuse);
+      EXPECT_EQ(cs.lobes.glossy, dark.evalLobes(wo, cs.wi, L{false, true}).glossy);
+      EXPECT_EQ(cs.f, cs.lobes.sum());
+      const double pg = dark.specularProbability(wo), fs = luminance(dark.fresnel(wo.z()));
+      ASSERT_GT(pg, 0.2);
+      ASSERT_LT(pg, 0.8);
+      const double fd = fs * (1 - pg) / pg;  // the default pick is fs / (fs + fd)
+      EXPECT_NEAR(dark.specularProbability(wo, ch), std::clamp(ch.glossy * fs / (ch.glossy * fs + ch.diffuse * fd), 0.1, 0.9), 1e-12);
     }
   }
 }
@@ -357,6 +362,62 @@ TEST(PathTracer, ImageDoesNotDependOnTheLightSelection) {
   }
   EXPECT_GT(mean[0], 0.05);
   EXPECT_NEAR(mean[0] / mean[1], 1.0, 0.01);
+}
+
+// A glossy plastic floor with no glossy bounce left (BlenderProc's glossy_bounces: 0) under a
+// constant sky: its glossy lobe sees the sky only through the continuation ray, which is then
+// drawn from both lobes (render/path_tracer.cpp, LobePlan). One bounce: each pixel is the sky
+// times the BSDF's directional albedo, integrated here by quadrature. With a rect light added,
+// whose next-event weights must use that same mixed density, the images add up.
+TEST(PathTracer, AStuckGlossyLobeSeesTheSkyAndTheLightsAddUp) {
+  Scene s = emptySceneAtOrigin(smallIntrinsics(24, 18, 30));
+  s.camera.worldFromCam = worldFromCamLookAt(Vec3d(0, -70, 40), Vec3d::Zero(), Vec3d(0, 0, 1));
+  Material plastic;
+  plastic.baseColor = Vec3f(0.08f, 0.1f, 0.3f), plastic.roughness = 0.3f, plastic.specular = 1.0f;
+  s.materials[0] = plastic;
+  s.addInstance("floor", addModel(s, makePlane(4000, 4000)), Rigid3d::Identity(), 0);
+  Light env;
+  env.type = LightType::Environment;
+  env.intensity = 1.0;
+  const Light rect = downwardRectLight(Vec3d(0, 0, 60), Vec2d(80, 80), 2.0);
+  PathTracerSettings st;
+  st.spp = 512;
+  st.maxBounces = 1;
+  st.maxGlossyBounces = 0;
+  st.filterWidth = 0.01;  // the pixel centre's direction, as in the quadrature below
+  EmbreeDevice dev;
+  const EmbreeScene es(dev, s);
+  const TextureCache tex(s);
+  const auto renderWith = [&](const std::vector<Light>& ls) { return renderPathTraced(es, LightSet(ls), tex, st); };
+  // The lamp hides some sky (emitters are opaque): the sum is checked against the sky seen
+  // past the same lamp switched off.
+  Light darkRect = rect;
+  darkRect.intensity = 0;
+  const ImageF sky = renderWith({env}), skyPastLamp = renderWith({darkRect, env}), lamp = renderWith({rect}), both = renderWith({rect, env});
+
+  const PrincipledBsdf bsdf(plastic.baseColor.cast<double>(), plastic.roughness, 0.0, plastic.ior, plastic.specular);
+  const PinholeIntrinsics& k = s.camera.intrinsics;
+  double got = 0, want = 0, sumSky = 0, sumLamp = 0, sumBoth = 0;
+  for (int y = 0; y < k.height; ++y)
+    for (int x = 0; x < k.width; ++x) {
+      const Vec3d d = (s.camera.worldFromCam.linear() * k.camRayThrough(x, y)).normalized();  // pixel centres at integer coordinates
+      const Vec3d wo = -d;  // floor frame = world, n = +z
+      double albedo = 0;    // luminance of the integral of f cos over the hemisphere
+      const int nT = 256, nP = 256;
+      for (int i = 0; i < nT; ++i)
+        for (int j = 0; j < nP; ++j) {
+          const double th = (i + 0.5) / nT * 0.5 * kPi, ph = (j + 0.5) / nP * 2 * kPi;
+          const Vec3d wi(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+          albedo += luminance(bsdf.eval(wo, wi)) * wi.z() * std::sin(th) * (0.5 * kPi / nT) * (2 * kPi / nP);
+        }
+      const auto lum = [&](const ImageF& im) { return luminance(Vec3d(im.at(x, y, 0), im.at(x, y, 1), im.at(x, y, 2))); };
+      got += lum(sky), want += albedo * env.intensity;
+      sumSky += lum(skyPastLamp), sumLamp += lum(lamp), sumBoth += lum(both);
+    }
+  std::printf("sky / quadrature %.5f, both / (sky + lamp) %.5f, lamp / sky %.3f\n", got / want, sumBoth / (sumSky + sumLamp), sumLamp / sumSky);
+  EXPECT_NEAR(got / want, 1.0, 0.005);
+  EXPECT_GT(sumLamp, 0.3 * sumSky);
+  EXPECT_NEAR(sumBoth / (sumSky + sumLamp), 1.0, 0.003);
 }
 
 // A sphere lit by a point light in a constant sky.

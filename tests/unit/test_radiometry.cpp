@@ -27,6 +27,8 @@ constexpr double kMapMeanR = 0.445060801, kMapMeanG = 0.402853070, kMapMeanB = 0
 // 0.00225823 (the light and the BSDF lobe chosen with the coordinate that then places the
 // sample, rescaled), then 0.00182446 and 0.00175085 (Russian roulette from the second
 // bounce's hit on, as Cycles). A change of sampling that adds more than 5 % of noise fails.
+// (The stuck lobes' sky ray drawn from all lobes, 2026-12-21, left the constant sky's at
+// 0.00183443: this small scene barely moves; the benchmark's const_env gained 0.5-0.9 dB.)
 constexpr double kConstMse16 = 0.00182446 * 1.05, kMapMse16 = 0.00175085 * 1.05;
 
 // A floor, a grey sphere and a metal box lit by a rect light and a sphere light, under a

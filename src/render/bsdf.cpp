@@ -140,7 +140,7 @@ BsdfEval PrincipledBsdf::evalWithPdf(const Vec3d& wo, const Vec3d& wi, Lobes lob
   return e;
 }
 
-BsdfSample PrincipledBsdf::sample(const Vec3d& wo, const Vec2d& u, Lobes lobes, LobeChoice choice) const {
+BsdfSample PrincipledBsdf::sample(const Vec3d& wo, const Vec2d& u, Lobes lobes, LobeChoice choice, Lobes alsoEval) const {
   BsdfSample s;
   if (wo.z() <= 0 || !lobes.any()) return s;
   const double pg = glossyPick(specularProbability(wo, choice), lobes);
@@ -153,7 +153,7 @@ BsdfSample PrincipledBsdf::sample(const Vec3d& wo, const Vec2d& u, Lobes lobes, 
     s.lobe = Lobe::Diffuse;
   }
   if (s.wi.z() <= 0) return BsdfSample{};
-  const BsdfEval e = evalWithPdf(wo, s.wi, lobes, lobes, choice);
+  const BsdfEval e = evalWithPdf(wo, s.wi, Lobes{lobes.diffuse || alsoEval.diffuse, lobes.glossy || alsoEval.glossy}, lobes, choice);
   s.pdf = e.pdf;
   s.f = e.f.of(lobes);
   s.lobes = e.f;

@@ -36,7 +36,7 @@ struct BsdfValue {
 struct BsdfSample {
   Vec3d wi = Vec3d::Zero();
   Vec3d f = Vec3d::Zero();  // BSDF value of the allowed lobes (not multiplied by the cosine)
-  BsdfValue lobes;          // per allowed lobe (f is their sum)
+  BsdfValue lobes;          // per lobe: the allowed ones (f is their sum) and the alsoEval ones
   double pdf = 0;           // solid angle, of the whole mixture (used for MIS)
   Lobe lobe = Lobe::None;
 };
@@ -58,8 +58,9 @@ class PrincipledBsdf {
   BsdfEval evalWithPdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes, Lobes pdfLobes, LobeChoice choice = {}) const;
   double pdf(const Vec3d& wo, const Vec3d& wi, Lobes lobes = {}, LobeChoice choice = {}) const;
   // u.x picks the lobe (with `choice`'s weights) and, rescaled within the pick (remapWithin), u
-  // is the direction. BsdfSample::lobes holds each allowed lobe's value for that direction.
-  BsdfSample sample(const Vec3d& wo, const Vec2d& u, Lobes lobes = {}, LobeChoice choice = {}) const;
+  // is the direction. BsdfSample::lobes holds each allowed lobe's value for that direction and,
+  // from the same half vector, the value of the `alsoEval` lobes (not sampled).
+  BsdfSample sample(const Vec3d& wo, const Vec2d& u, Lobes lobes = {}, LobeChoice choice = {}, Lobes alsoEval = {false, false}) const;
 
   const Vec3d& baseColor() const { return f0_; }
   // Lobes that reflect anything (a metal has no diffuse lobe, a specular-0 dielectric no glossy one).

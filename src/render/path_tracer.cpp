@@ -213,21 +213,28 @@ struct LobePlan {
   PrincipledBsdf::Lobes present, cont, stuck;
   // No lobe continues: a last vertex, whose ray only looks for a constant sky.
   bool skyOnly = false;
-  // Under a constant sky the stuck lobes see the sky through the continuation ray. That ray is
-  // then drawn from all present lobes (as Cycles picks among all closures) and each lobe's value
-  // is weighed by the mixture's density: drawn from the continuing lobes alone, a glossy lobe's
-  // sky came through diffuse directions (const_env at 32 spp: 41.49 dB, now 42.2). Only the
-  // continuing lobes' share goes on past the next surface.
+  // Under a constant sky the stuck lobes see the sky through the continuation ray. From
+  // kMixtureSpp samples per pixel on, that ray is drawn from all present lobes (as Cycles picks
+  // among all closures) and each lobe's value is weighed by the mixture's density; below, it is
+  // drawn from the continuing lobes alone, and a glossy lobe's sky comes through diffuse
+  // directions. Only the continuing lobes' share goes on past the next surface.
   bool skyForStuck = false;
+  bool mixture = false;
   PrincipledBsdf::Lobes drawn;  // the lobes the continuation ray is drawn from
-  // The stuck lobes are picked with kStuckShare of their albedo weight: they bring only the sky,
-  // the continuing lobes also everything beyond the next surface.
+  // In the mixture the stuck lobes are picked with kStuckShare of their albedo weight: they
+  // bring only the sky, the continuing lobes also everything beyond the next surface.
   LobeChoice choice;
 };
 
-// Measured on const_env (16 and 32 spp): a stuck weight of 1 gave 37.96 / 41.83 dB, 0.5
-// 38.29 / 42.10, 0.25 to 0.12 38.5 / 42.2 (the 10 % floor of the lobe choice then holds).
+// Measured on const_env (16 and 32 spp, raw): a stuck weight of 1 gave 37.96 / 41.83 dB, 0.5
+// 38.29 / 42.10, 0.25 to 0.12 38.5 / 42.2 (the 10 % floor of the lobe choice then holds); the
+// continuing lobes alone, 37.96 / 41.49.
 constexpr double kStuckShare = 0.25;
+// Below this, a pixel's few samples pick a stuck lobe (a tenth of the rays) once or not at all,
+// and that one pick, weighed 10x, is salt noise the denoiser keeps. On const_env the continuing
+// lobes alone did better up to 8-12 spp raw (8 spp: 34.67 dB against 34.57) and up to 12 spp
+// denoised (3 spp: 43.68 against 43.32; 12 spp: 49.35 against 49.06).
+constexpr int kMixtureSpp = 16;
 
 LobePlan planLobes(const PrincipledBsdf& bsdf, const PathState& path, const PathTracerSettings& st, bool constantSky) {
   LobePlan p;
@@ -237,8 +244,9 @@ LobePlan planLobes(const PrincipledBsdf& bsdf, const PathState& path, const Path
   p.stuck = {p.present.diffuse && !p.cont.diffuse, p.present.glossy && !p.cont.glossy};
   p.skyOnly = !p.cont.any();
   p.skyForStuck = !p.skyOnly && constantSky && p.stuck.any();
-  p.drawn = p.skyOnly || p.skyForStuck ? p.present : p.cont;
-  if (p.skyForStuck) p.choice = LobeChoice{p.stuck.diffuse ? kStuckShare : 1.0, p.stuck.glossy ? kStuckShare : 1.0};
+  p.mixture = p.skyForStuck && st.spp >= kMixtureSpp;
+  p.drawn = p.skyOnly || p.mixture ? p.present : p.cont;
+  if (p.mixture) p.choice = LobeChoice{p.stuck.diffuse ? kStuckShare : 1.0, p.stuck.glossy ? kStuckShare : 1.0};
   return p;
 }
 
@@ -333,7 +341,7 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
   if (lp.skyOnly && !(lights.hasConstantSky() && lp.present.any())) return shadow;
 
   const Vec2d uDir = sampler.next2D();
-  const BsdfSample bs = bsdf.sample(wo, uDir, lp.drawn, lp.choice);
+  const BsdfSample bs = bsdf.sample(wo, uDir, lp.drawn, lp.choice, lp.skyForStuck && !lp.mixture ? lp.stuck : PrincipledBsdf::Lobes{false, false});
   if (bs.lobe == Lobe::None) return shadow;
   const Vec3d wiWorld = frame.toWorld(bs.wi);
   if (wiWorld.dot(s.ng) <= 0) return shadow;  // shading normal points below the geometry

@@ -183,6 +183,20 @@ TEST(PathTracer, EvalMatchesPdfTimesWeightForSampledDirections) {
         EXPECT_EQ(e.pdf, bsdf.pdf(wo, bs.wi, pl));
         EXPECT_EQ(e.f.sum(), bsdf.evalLobes(wo, bs.wi, fl).sum());
       }
+    // Sampling one lobe while also evaluating the other (a lobe over its bounce limit): the
+    // sample is the same, and the other lobe's value is eval's, bit for bit.
+    for (const L only : {L{true, false}, L{false, true}}) {
+      const L other{!only.diffuse, !only.glossy};
+      PixelSampler s1(5, 2, uint32_t(k)), s2(5, 2, uint32_t(k));
+      const BsdfSample plain = bsdf.sample(wo, s1.next2D(), only), both = bsdf.sample(wo, s2.next2D(), only, LobeChoice{}, other);
+      ASSERT_EQ(plain.lobe, both.lobe);
+      if (plain.lobe == Lobe::None) continue;
+      EXPECT_EQ(plain.wi, both.wi);
+      EXPECT_EQ(plain.pdf, both.pdf);
+      EXPECT_EQ(plain.f, both.f);
+      EXPECT_EQ(both.lobes.of(other), bsdf.eval(wo, both.wi, other));
+      EXPECT_EQ(both.lobes.of(only), both.f);
+    }
     // A lobe choice with other weights (a stuck lobe's quarter share), on a dark base whose
     // glossy pick is inside the clamp: the sample's density is pdf()'s with that choice, its
     // per-lobe values are eval's, and its glossy pick follows the weighted albedo estimates.
@@ -366,14 +380,16 @@ TEST(PathTracer, ImageDoesNotDependOnTheLightSelection) {
 
 // A glossy plastic floor with no glossy bounce left (BlenderProc's glossy_bounces: 0) under a
 // constant sky: its glossy lobe sees the sky only through the continuation ray, which is then
-// drawn from both lobes (render/path_tracer.cpp, LobePlan). One bounce: each pixel is the sky
-// times the BSDF's directional albedo, integrated here by quadrature. With a rect light added,
-// whose next-event weights must use that same mixed density, the images add up.
+// drawn from both lobes from 16 spp on, from the diffuse lobe alone below (render/path_tracer.cpp,
+// LobePlan): both are checked, the second as the mean of 256 renders at 8 spp. One bounce: each
+// pixel is the sky times the BSDF's directional albedo, integrated here by quadrature. With a
+// rect light added, whose next-event weights must use the continuation's density, the images
+// add up.
 TEST(PathTracer, AStuckGlossyLobeSeesTheSkyAndTheLightsAddUp) {
   Scene s = emptySceneAtOrigin(smallIntrinsics(24, 18, 30));
   s.camera.worldFromCam = worldFromCamLookAt(Vec3d(0, -70, 40), Vec3d::Zero(), Vec3d(0, 0, 1));
   Material plastic;
-  plastic.baseColor = Vec3f(0.08f, 0.1f, 0.3f), plastic.roughness = 0.3f, plastic.specular = 1.0f;
+  plastic.baseColor = Vec3f(0.08f, 0.1f, 0.3f), plastic.roughness = 0.5f, plastic.specular = 1.0f;
   s.materials[0] = plastic;
   s.addInstance("floor", addModel(s, makePlane(4000, 4000)), Rigid3d::Identity(), 0);
   Light env;
@@ -381,43 +397,57 @@ TEST(PathTracer, AStuckGlossyLobeSeesTheSkyAndTheLightsAddUp) {
   env.intensity = 1.0;
   const Light rect = downwardRectLight(Vec3d(0, 0, 60), Vec2d(80, 80), 2.0);
   PathTracerSettings st;
-  st.spp = 512;
   st.maxBounces = 1;
   st.maxGlossyBounces = 0;
   st.filterWidth = 0.01;  // the pixel centre's direction, as in the quadrature below
   EmbreeDevice dev;
   const EmbreeScene es(dev, s);
   const TextureCache tex(s);
-  const auto renderWith = [&](const std::vector<Light>& ls) { return renderPathTraced(es, LightSet(ls), tex, st); };
-  // The lamp hides some sky (emitters are opaque): the sum is checked against the sky seen
-  // past the same lamp switched off.
-  Light darkRect = rect;
-  darkRect.intensity = 0;
-  const ImageF sky = renderWith({env}), skyPastLamp = renderWith({darkRect, env}), lamp = renderWith({rect}), both = renderWith({rect, env});
-
-  const PrincipledBsdf bsdf(plastic.baseColor.cast<double>(), plastic.roughness, 0.0, plastic.ior, plastic.specular);
-  const PinholeIntrinsics& k = s.camera.intrinsics;
-  double got = 0, want = 0, sumSky = 0, sumLamp = 0, sumBoth = 0;
-  for (int y = 0; y < k.height; ++y)
-    for (int x = 0; x < k.width; ++x) {
-      const Vec3d d = (s.camera.worldFromCam.linear() * k.camRayThrough(x, y)).normalized();  // pixel centres at integer coordinates
-      const Vec3d wo = -d;  // floor frame = world, n = +z
-      double albedo = 0;    // luminance of the integral of f cos over the hemisphere
-      const int nT = 256, nP = 256;
-      for (int i = 0; i < nT; ++i)
-        for (int j = 0; j < nP; ++j) {
-          const double th = (i + 0.5) / nT * 0.5 * kPi, ph = (j + 0.5) / nP * 2 * kPi;
-          const Vec3d wi(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
-          albedo += luminance(bsdf.eval(wo, wi)) * wi.z() * std::sin(th) * (0.5 * kPi / nT) * (2 * kPi / nP);
-        }
-      const auto lum = [&](const ImageF& im) { return luminance(Vec3d(im.at(x, y, 0), im.at(x, y, 1), im.at(x, y, 2))); };
-      got += lum(sky), want += albedo * env.intensity;
-      sumSky += lum(skyPastLamp), sumLamp += lum(lamp), sumBoth += lum(both);
+  const auto renderWith = [&](const std::vector<Light>& ls) {  // the mean over seeds
+    const int renders = st.spp < 16 ? 256 : 1;
+    ImageF mean;
+    for (int seed = 0; seed < renders; ++seed) {
+      PathTracerSettings one = st;
+      one.seed = seed;
+      const ImageF img = renderPathTraced(es, LightSet(ls), tex, one);
+      if (seed == 0) mean = ImageF(img.width, img.height, 3, 0.0f);
+      for (size_t i = 0; i < img.pixels.size(); ++i) mean.pixels[i] += img.pixels[i] / renders;
     }
-  std::printf("sky / quadrature %.5f, both / (sky + lamp) %.5f, lamp / sky %.3f\n", got / want, sumBoth / (sumSky + sumLamp), sumLamp / sumSky);
-  EXPECT_NEAR(got / want, 1.0, 0.005);
-  EXPECT_GT(sumLamp, 0.3 * sumSky);
-  EXPECT_NEAR(sumBoth / (sumSky + sumLamp), 1.0, 0.003);
+    return mean;
+  };
+  for (const int spp : {512, 8}) {
+    st.spp = spp;
+    // The lamp hides some sky (emitters are opaque): the sum is checked against the sky seen
+    // past the same lamp switched off.
+    Light darkRect = rect;
+    darkRect.intensity = 0;
+    const ImageF sky = renderWith({env}), skyPastLamp = renderWith({darkRect, env}), lamp = renderWith({rect}), both = renderWith({rect, env});
+
+    const PrincipledBsdf bsdf(plastic.baseColor.cast<double>(), plastic.roughness, 0.0, plastic.ior, plastic.specular);
+    const PinholeIntrinsics& k = s.camera.intrinsics;
+    double got = 0, want = 0, sumSky = 0, sumLamp = 0, sumBoth = 0;
+    for (int y = 0; y < k.height; ++y)
+      for (int x = 0; x < k.width; ++x) {
+        const Vec3d d = (s.camera.worldFromCam.linear() * k.camRayThrough(x, y)).normalized();  // pixel centres at integer coordinates
+        const Vec3d wo = -d;  // floor frame = world, n = +z
+        double albedo = 0;    // luminance of the integral of f cos over the hemisphere
+        const int nT = 256, nP = 256;
+        for (int i = 0; i < nT; ++i)
+          for (int j = 0; j < nP; ++j) {
+            const double th = (i + 0.5) / nT * 0.5 * kPi, ph = (j + 0.5) / nP * 2 * kPi;
+            const Vec3d wi(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+            albedo += luminance(bsdf.eval(wo, wi)) * wi.z() * std::sin(th) * (0.5 * kPi / nT) * (2 * kPi / nP);
+          }
+        const auto lum = [&](const ImageF& im) { return luminance(Vec3d(im.at(x, y, 0), im.at(x, y, 1), im.at(x, y, 2))); };
+        got += lum(sky), want += albedo * env.intensity;
+        sumSky += lum(skyPastLamp), sumLamp += lum(lamp), sumBoth += lum(both);
+      }
+    std::printf("%d spp: sky / quadrature %.5f, both / (sky + lamp) %.5f, lamp / sky %.3f\n", spp, got / want, sumBoth / (sumSky + sumLamp),
+                sumLamp / sumSky);
+    EXPECT_NEAR(got / want, 1.0, 0.005) << spp << " spp";
+    EXPECT_GT(sumLamp, 0.3 * sumSky);
+    EXPECT_NEAR(sumBoth / (sumSky + sumLamp), 1.0, 0.001) << spp << " spp";  // same seeds: nearly exact
+  }
 }
 
 // A sphere lit by a point light in a constant sky.

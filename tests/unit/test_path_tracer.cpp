@@ -415,6 +415,22 @@ TEST(PathTracer, AStuckGlossyLobeSeesTheSkyAndTheLightsAddUp) {
     }
     return mean;
   };
+  // Per pixel, the luminance of the integral of f cos over the hemisphere (the camera ray of the
+  // pixel centre, at integer coordinates; floor frame = world, n = +z).
+  const PrincipledBsdf bsdf(plastic.baseColor.cast<double>(), plastic.roughness, 0.0, plastic.ior, plastic.specular);
+  const PinholeIntrinsics& k = s.camera.intrinsics;
+  std::vector<double> albedo(size_t(k.width) * k.height, 0.0);
+  for (int y = 0; y < k.height; ++y)
+    for (int x = 0; x < k.width; ++x) {
+      const Vec3d wo = -(s.camera.worldFromCam.linear() * k.camRayThrough(x, y)).normalized();
+      const int nT = 256, nP = 256;
+      for (int i = 0; i < nT; ++i)
+        for (int j = 0; j < nP; ++j) {
+          const double th = (i + 0.5) / nT * 0.5 * kPi, ph = (j + 0.5) / nP * 2 * kPi;
+          const Vec3d wi(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
+          albedo[size_t(y) * k.width + x] += luminance(bsdf.eval(wo, wi)) * wi.z() * std::sin(th) * (0.5 * kPi / nT) * (2 * kPi / nP);
+        }
+    }
   for (const int spp : {512, 8}) {
     st.spp = spp;
     // The lamp hides some sky (emitters are opaque): the sum is checked against the sky seen
@@ -422,24 +438,11 @@ TEST(PathTracer, AStuckGlossyLobeSeesTheSkyAndTheLightsAddUp) {
     Light darkRect = rect;
     darkRect.intensity = 0;
     const ImageF sky = renderWith({env}), skyPastLamp = renderWith({darkRect, env}), lamp = renderWith({rect}), both = renderWith({rect, env});
-
-    const PrincipledBsdf bsdf(plastic.baseColor.cast<double>(), plastic.roughness, 0.0, plastic.ior, plastic.specular);
-    const PinholeIntrinsics& k = s.camera.intrinsics;
     double got = 0, want = 0, sumSky = 0, sumLamp = 0, sumBoth = 0;
     for (int y = 0; y < k.height; ++y)
       for (int x = 0; x < k.width; ++x) {
-        const Vec3d d = (s.camera.worldFromCam.linear() * k.camRayThrough(x, y)).normalized();  // pixel centres at integer coordinates
-        const Vec3d wo = -d;  // floor frame = world, n = +z
-        double albedo = 0;    // luminance of the integral of f cos over the hemisphere
-        const int nT = 256, nP = 256;
-        for (int i = 0; i < nT; ++i)
-          for (int j = 0; j < nP; ++j) {
-            const double th = (i + 0.5) / nT * 0.5 * kPi, ph = (j + 0.5) / nP * 2 * kPi;
-            const Vec3d wi(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
-            albedo += luminance(bsdf.eval(wo, wi)) * wi.z() * std::sin(th) * (0.5 * kPi / nT) * (2 * kPi / nP);
-          }
         const auto lum = [&](const ImageF& im) { return luminance(Vec3d(im.at(x, y, 0), im.at(x, y, 1), im.at(x, y, 2))); };
-        got += lum(sky), want += albedo * env.intensity;
+        got += lum(sky), want += albedo[size_t(y) * k.width + x] * env.intensity;
         sumSky += lum(skyPastLamp), sumLamp += lum(lamp), sumBoth += lum(both);
       }
     std::printf("%d spp: sky / quadrature %.5f, both / (sky + lamp) %.5f, lamp / sky %.3f\n", spp, got / want, sumBoth / (sumSky + sumLamp),

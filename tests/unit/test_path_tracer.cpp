@@ -3,6 +3,8 @@
 #include <tbb/task_arena.h>
 
 #include <cmath>
+#include <tuple>
+#include <vector>
 
 #include "render/adaptive_sampling.h"
 #include "render/bsdf.h"
@@ -381,7 +383,8 @@ TEST(PathTracer, ImageDoesNotDependOnTheLightSelection) {
 // A glossy plastic floor with no glossy bounce left (BlenderProc's glossy_bounces: 0) under a
 // constant sky: its glossy lobe sees the sky only through the continuation ray, which is then
 // drawn from both lobes from 16 spp on, from the diffuse lobe alone below (render/path_tracer.cpp,
-// LobePlan): both are checked, the second as the mean of 256 renders at 8 spp. One bounce: each
+// LobePlan): both are checked, the second as the mean of 256 renders at 8 spp; and the same with
+// the diffuse lobe stuck instead. One bounce: each
 // pixel is the sky times the BSDF's directional albedo, integrated here by quadrature. With a
 // rect light added, whose next-event weights must use the continuation's density, the images
 // add up.
@@ -398,7 +401,6 @@ TEST(PathTracer, AStuckGlossyLobeSeesTheSkyAndTheLightsAddUp) {
   const Light rect = downwardRectLight(Vec3d(0, 0, 60), Vec2d(80, 80), 2.0);
   PathTracerSettings st;
   st.maxBounces = 1;
-  st.maxGlossyBounces = 0;
   st.filterWidth = 0.01;  // the pixel centre's direction, as in the quadrature below
   EmbreeDevice dev;
   const EmbreeScene es(dev, s);
@@ -431,8 +433,11 @@ TEST(PathTracer, AStuckGlossyLobeSeesTheSkyAndTheLightsAddUp) {
           albedo[size_t(y) * k.width + x] += luminance(bsdf.eval(wo, wi)) * wi.z() * std::sin(th) * (0.5 * kPi / nT) * (2 * kPi / nP);
         }
     }
-  for (const int spp : {512, 8}) {
+  // The glossy lobe stuck (both estimators), then the diffuse one (diffuse_bounces: 0, one glossy
+  // bounce; the mixture only).
+  for (const auto& [spp, diffuseBounces, glossyBounces] : {std::tuple{512, 1, 0}, std::tuple{8, 1, 0}, std::tuple{512, 0, 1}}) {
     st.spp = spp;
+    st.maxDiffuseBounces = diffuseBounces, st.maxGlossyBounces = glossyBounces;
     // The lamp hides some sky (emitters are opaque): the sum is checked against the sky seen
     // past the same lamp switched off.
     Light darkRect = rect;
@@ -445,9 +450,9 @@ TEST(PathTracer, AStuckGlossyLobeSeesTheSkyAndTheLightsAddUp) {
         got += lum(sky), want += albedo[size_t(y) * k.width + x] * env.intensity;
         sumSky += lum(skyPastLamp), sumLamp += lum(lamp), sumBoth += lum(both);
       }
-    std::printf("%d spp: sky / quadrature %.5f, both / (sky + lamp) %.5f, lamp / sky %.3f\n", spp, got / want, sumBoth / (sumSky + sumLamp),
-                sumLamp / sumSky);
-    EXPECT_NEAR(got / want, 1.0, 0.005) << spp << " spp";
+    std::printf("%d spp, %d diffuse / %d glossy bounces: sky / quadrature %.5f, both / (sky + lamp) %.5f, lamp / sky %.3f\n", spp,
+                diffuseBounces, glossyBounces, got / want, sumBoth / (sumSky + sumLamp), sumLamp / sumSky);
+    EXPECT_NEAR(got / want, 1.0, 0.005) << spp << " spp, " << diffuseBounces << " diffuse bounces";
     EXPECT_GT(sumLamp, 0.3 * sumSky);
     EXPECT_NEAR(sumBoth / (sumSky + sumLamp), 1.0, 0.001) << spp << " spp";  // same seeds: nearly exact
   }

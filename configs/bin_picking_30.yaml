@@ -15,6 +15,6 @@ materials: {albedo_jitter: 0.05, roughness_jitter: 0.1}
 # BlenderProc's bounce limits (max 3 bounces, no glossy bounces; glossy_bounces: 1 adds glossy
 # interreflections) at equal or better quality than its Cycles at 50 samples: 3 samples and the
 # denoiser (8x at instance edges and where it pools little) score 0.2-5.1 dB above Cycles'
-# 50-spp PSNR on all three scripts/bench_vs_cycles scenes and 0.65 dB above on the cup pile
+# 50-spp PSNR on all three scripts/bench_vs_cycles scenes and 0.6-0.65 dB above on the cup pile
 # (docs/rendering.md). denoise: false and spp: 50 give the raw path tracer at about that quality.
 render: {spp: 3, denoise: true, max_bounces: 3, glossy_bounces: 0}

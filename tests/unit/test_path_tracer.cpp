@@ -103,6 +103,17 @@ TEST(PathTracer, WhiteFurnace) {
   EXPECT_LT(worst, 0.25) << "per-pixel noise at 64 spp";
 }
 
+// Midpoint rule over the upper hemisphere in (theta, phi), nT x nP cells: fn(w, phi, dOmega)
+// for each cell's centre direction w (z up) and its solid angle.
+template <class Fn>
+void forHemisphereCells(int nT, int nP, Fn&& fn) {
+  for (int i = 0; i < nT; ++i)
+    for (int j = 0; j < nP; ++j) {
+      const double th = 0.5 * kPi * (i + 0.5) / nT, phi = 2 * kPi * (j + 0.5) / nP, sn = std::sin(th);
+      fn(Vec3d(sn * std::cos(phi), sn * std::sin(phi), std::cos(th)), phi, sn * (0.5 * kPi / nT) * (2 * kPi / nP));
+    }
+}
+
 TEST(PathTracer, GgxPdfIntegratesToOneAndMatchesSampling) {
   for (double rough : {0.2, 0.5, 0.9}) {
     for (double thetaO : {0.1, 0.8, 1.3}) {
@@ -112,28 +123,21 @@ TEST(PathTracer, GgxPdfIntegratesToOneAndMatchesSampling) {
       // Midpoint rule in (theta, phi): fine in theta, as D peaks within ~alpha of the normal.
       const int nT = 2000, nP = 1200;
       double dInt = 0, vndfInt = 0;
-      for (int i = 0; i < nT; ++i)
-        for (int j = 0; j < nP; ++j) {
-          const double th = 0.5 * kPi * (i + 0.5) / nT, phi = 2 * kPi * (j + 0.5) / nP, c = std::cos(th), sn = std::sin(th);
-          const Vec3d h(sn * std::cos(phi), sn * std::sin(phi), c);
-          const double dw = sn * (0.5 * kPi / nT) * (2 * kPi / nP);
-          dInt += bsdf.ggxD(h) * c * dw;
-          vndfInt += bsdf.visibleNormalPdf(wo, h) * dw;
-        }
+      forHemisphereCells(nT, nP, [&](const Vec3d& h, double, double dw) {
+        dInt += bsdf.ggxD(h) * h.z() * dw;
+        vndfInt += bsdf.visibleNormalPdf(wo, h) * dw;
+      });
       EXPECT_NEAR(dInt, 1.0, 0.01) << "roughness " << rough;
       EXPECT_NEAR(vndfInt, 1.0, 0.01) << "roughness " << rough << " theta_o " << thetaO;
       // The pdf of reflected directions over the upper hemisphere integrates to the share of
       // samples that do not reflect below the horizon (those are discarded by sample()).
       double integral = 0;
       std::vector<double> binPdf(10 * 20, 0.0);
-      for (int i = 0; i < nT; ++i)
-        for (int j = 0; j < nP; ++j) {
-          const double th = 0.5 * kPi * (i + 0.5) / nT, phi = 2 * kPi * (j + 0.5) / nP, c = std::cos(th), sn = std::sin(th);
-          const Vec3d wi(sn * std::cos(phi), sn * std::sin(phi), c);
-          const double p = bsdf.pdf(wo, wi) * sn * (0.5 * kPi / nT) * (2 * kPi / nP);
-          integral += p;
-          binPdf[std::min(9, int(c * 10)) * 20 + std::min(19, int(phi / (2 * kPi) * 20))] += p;
-        }
+      forHemisphereCells(nT, nP, [&](const Vec3d& wi, double phi, double dw) {
+        const double p = bsdf.pdf(wo, wi) * dw;
+        integral += p;
+        binPdf[std::min(9, int(wi.z() * 10)) * 20 + std::min(19, int(phi / (2 * kPi) * 20))] += p;
+      });
       // Chi-square of 200k samples against the same bins.
       const int N = 200000;
       std::vector<double> counts(200, 0.0);
@@ -425,13 +429,9 @@ TEST(PathTracer, AStuckGlossyLobeSeesTheSkyAndTheLightsAddUp) {
   for (int y = 0; y < k.height; ++y)
     for (int x = 0; x < k.width; ++x) {
       const Vec3d wo = -(s.camera.worldFromCam.linear() * k.camRayThrough(x, y)).normalized();
-      const int nT = 256, nP = 256;
-      for (int i = 0; i < nT; ++i)
-        for (int j = 0; j < nP; ++j) {
-          const double th = (i + 0.5) / nT * 0.5 * kPi, ph = (j + 0.5) / nP * 2 * kPi;
-          const Vec3d wi(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th));
-          albedo[size_t(y) * k.width + x] += luminance(bsdf.eval(wo, wi)) * wi.z() * std::sin(th) * (0.5 * kPi / nT) * (2 * kPi / nP);
-        }
+      forHemisphereCells(256, 256, [&](const Vec3d& wi, double, double dw) {
+        albedo[size_t(y) * k.width + x] += luminance(bsdf.eval(wo, wi)) * wi.z() * dw;
+      });
     }
   // The glossy lobe stuck (both estimators), then the diffuse one (diffuse_bounces: 0, one glossy
   // bounce; the mixture only).

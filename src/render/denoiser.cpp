@@ -151,7 +151,7 @@ struct RowScratch {
 };
 
 // One a-trous pass with a 5x5 B3-spline kernel at `step` px; sigmaScale: per pixel, 1 +
-// colorSigmaSamples / own samples (the same in every pass). Per pixel, taps are summed in
+// colorSigmaSamples (or ...Mixture) / own samples (the same in every pass). Per pixel, taps are summed in
 // the same order (rows of the kernel, then columns) whatever the vector width.
 Planes atrousPass(const Planes& in, const Guides& guide, const std::vector<float>& sigmaScale, int step, const DenoiseSettings& s) {
   const int w = in.w, h = in.h;
@@ -274,6 +274,7 @@ ImageF denoiseImage(const ImageF& color, const PixelFeatures& f, const std::vect
   pl.r.resize(n), pl.g.resize(n), pl.b.resize(n), pl.var.resize(n);
   std::vector<float> sigmaScale(n, 1.0f);
   const bool counted = f.ownSamples.width == w && f.ownSamples.height == h;
+  const double sigmaSamples = f.lobeMixture ? s.colorSigmaSamplesMixture : s.colorSigmaSamples;
   tbb::parallel_for(0, h, [&](int y) {
     for (int x = 0; x < w; ++x) {
       const size_t p = size_t(y) * w + x;
@@ -286,7 +287,7 @@ ImageF denoiseImage(const ImageF& color, const PixelFeatures& f, const std::vect
       pl.r[p] = finite(ownLayer(0) / ar), pl.g[p] = finite(ownLayer(1) / ag), pl.b[p] = finite(ownLayer(2) / ab);
       const float la = lum(ar, ag, ab);
       pl.var[p] = finite(f.variance.at(x, y) / (la * la));
-      if (counted) sigmaScale[p] = float(1 + s.colorSigmaSamples / std::max(1.0f, f.ownSamples.at(x, y)));
+      if (counted) sigmaScale[p] = float(1 + sigmaSamples / std::max(1.0f, f.ownSamples.at(x, y)));
     }
   });
   Guides guide = makeGuides(f, instance);

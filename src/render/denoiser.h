@@ -32,6 +32,10 @@ struct DenoiseSettings {
   // sigma is colorSigma.
   double colorSigma = 1.3;
   double colorSigmaSamples = 16;
+  // Used instead of colorSigmaSamples where the tracer drew stuck lobes' sky rays from the lobe
+  // mixture (PixelFeatures::lobeMixture: a constant sky, spp >= kMixtureSpp, a per-lobe bounce
+  // limit below the total). Those samples have heavier tails; measured in docs/rendering.md.
+  double colorSigmaSamplesMixture = 32;
   double normalPower = 256.0;
   double depthSigma = 1.0;
   double albedoSigma = 0.1;

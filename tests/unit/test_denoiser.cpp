@@ -318,4 +318,43 @@ TEST(Denoiser, TheColourWeightWidensWhereTheVarianceRestsOnFewSamples) {
   EXPECT_LT(widened, narrow / 2) << "raw " << before << ", fixed sigma " << narrow << ", widened " << widened;
 }
 
+
+TEST(Denoiser, TheLobeMixturesSamplesTakeTheirOwnColourSigmaSampleCount) {
+  // The lit floor under its constant sky, with no glossy bounce: from kMixtureSpp on the tracer
+  // draws the glossy lobe's sky rays from the lobe mixture, and says so in its features.
+  const Scene scene = litFloor();
+  const Traced t(scene);
+  PathTracerSettings st;
+  st.seed = 1, st.maxGlossyBounces = 0;
+  auto features = [&](const PathTracerSettings& s, const LightSet& lights) {
+    PixelFeatures f;
+    const ImageF img = renderPathTraced(t.es, lights, t.tex, s, nullptr, &f);
+    return std::pair{img, f};
+  };
+  st.spp = kMixtureSpp - 1;
+  EXPECT_FALSE(usesLobeMixture(st, t.lights));
+  EXPECT_FALSE(features(st, t.lights).second.lobeMixture);
+  st.spp = kMixtureSpp;
+  ASSERT_TRUE(usesLobeMixture(st, t.lights));
+  const auto [color, f] = features(st, t.lights);
+  ASSERT_TRUE(f.lobeMixture);
+  PathTracerSettings noStop = st;
+  noStop.maxGlossyBounces = noStop.maxBounces;  // no lobe is ever stuck while another goes on
+  EXPECT_FALSE(usesLobeMixture(noStop, t.lights));
+  const std::vector<Light> lamp{scene.lights.at(0)};
+  const LightSet lampOnly(lamp);  // no sky
+  EXPECT_FALSE(usesLobeMixture(st, lampOnly));
+  EXPECT_FALSE(features(st, lampOnly).second.lobeMixture);
+  // Such features take colorSigmaSamplesMixture where others take colorSigmaSamples.
+  DenoiseSettings d = on();
+  ASSERT_NE(d.colorSigmaSamples, d.colorSigmaSamplesMixture);
+  PixelFeatures plain = f;
+  plain.lobeMixture = false;
+  DenoiseSettings asMixture = d;
+  asMixture.colorSigmaSamples = d.colorSigmaSamplesMixture;
+  const ImageF out = denoiseImage(color, f, t.gt.instance, d);
+  EXPECT_EQ(out.pixels, denoiseImage(color, plain, t.gt.instance, asMixture).pixels);
+  EXPECT_NE(out.pixels, denoiseImage(color, plain, t.gt.instance, d).pixels);
+}
+
 }  // namespace binsynth

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "config/material_library.h"
+#include "config/render_config.h"
 #include "config/scene_file.h"
 #include "core/error.h"
 #include "temp_dir.h"
@@ -168,6 +169,22 @@ TEST(SceneFile, BadLightsAndPoses) {
   expectError(d.write("c.yaml", base + "lights:\n  - {type: environment, map: missing.exr}\n"), {"lights[0].map", "not found"});
   expectError(d.write("e.yaml", std::string(kCamera) + "objects:\n  - {primitive: {type: box, size: [1, 1, 1]}, pose: {R: [1, 0, 0, 0, 1, 0, 0, 0, 2]}}\n"),
               {"objects[0].pose.R", "not a rotation"});
+}
+
+
+TEST(SceneFile, TheDenoisersMixtureSampleCountIsReadAndRecordedWhereItApplies) {
+  auto parse = [](const std::string& yaml) { return parseRenderSettings(YamlNode::loadString(yaml, "r.yaml")); };
+  const PathTracerSettings s = parse("{spp: 16, denoise: {color_sigma_samples: 12, color_sigma_samples_mixture: 40}}");
+  EXPECT_EQ(s.denoise.colorSigmaSamples, 12);
+  EXPECT_EQ(s.denoise.colorSigmaSamplesMixture, 40);
+  EXPECT_EQ(renderRecord(s)["denoise"]["color_sigma_samples_mixture"], 40);
+  // Below kMixtureSpp the tracer never uses the mixture: the record leaves the value out.
+  PathTracerSettings few = parse("{spp: 3, denoise: true}");
+  ASSERT_LT(few.spp, kMixtureSpp);
+  EXPECT_FALSE(renderRecord(few)["denoise"].contains("color_sigma_samples_mixture"));
+  EXPECT_EQ(renderRecord(few)["denoise"]["color_sigma_samples"], DenoiseSettings{}.colorSigmaSamples);
+  few.spp = kMixtureSpp;
+  EXPECT_EQ(renderRecord(few)["denoise"]["color_sigma_samples_mixture"], DenoiseSettings{}.colorSigmaSamplesMixture);
 }
 
 }  // namespace binsynth

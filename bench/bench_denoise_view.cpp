@@ -2,7 +2,9 @@
 // renders it (the config's pile, materials, lights, camera and render settings): seconds per
 // 640x480 image and PSNR against a high-sample reference of another seed on a centre window, at
 // 8/16/32/64/128 spp raw and denoised, and at the config's own settings.
-// Usage: bench_denoise_view CONFIG.yaml [--scene K] [--view V] [--ref-spp 4096] [--cache DIR]
+// --tune N: instead, one N-spp render (raw, with the denoiser's extra samples) denoised with a
+// grid of colour weights, as bench_vs_cycles --tune does on its scenes.
+// Usage: bench_denoise_view CONFIG.yaml [--scene K] [--view V] [--ref-spp 4096] [--cache DIR] [--tune N]
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -16,6 +18,7 @@
 #include "config/material_library.h"
 #include "core/heap_reuse.h"
 #include "jobs/generate_job.h"
+#include "render/denoiser.h"
 #include "render/embree_scene.h"
 #include "render/ground_truth.h"
 #include "render/light_set.h"
@@ -45,15 +48,35 @@ Timed render(const EmbreeScene& es, const LightSet& lights, const TextureCache& 
   return t;
 }
 
+// The grid of --tune on one noisy render: colour sigma and its sample count (the one that
+// applies to the tracer's estimator, PixelFeatures::lobeMixture).
+void tune(const EmbreeScene& es, const LightSet& lights, const TextureCache& tex, PathTracerSettings st, const GroundTruth& gt, const ImageF& ref,
+          const int* win) {
+  st.seed = 1;
+  st.denoise = DenoiseSettings{};
+  st.denoise.enabled = true;  // the tracer's extra samples
+  PixelFeatures f;
+  f.layerIds = gt.instance;
+  const ImageF noisy = renderPathTraced(es, lights, tex, st, nullptr, &f);
+  std::printf("%d spp, before the filter: %.2f dB%s\n", st.spp, windowPsnr(noisy, ref, win), f.lobeMixture ? " (lobe mixture)" : "");
+  for (double samples : {0.0, 8.0, 16.0, 24.0, 32.0, 48.0, 64.0})
+    for (double color : {1.0, 1.3, 1.6}) {
+      DenoiseSettings d = st.denoise;
+      d.colorSigma = color, d.colorSigmaSamples = d.colorSigmaSamplesMixture = samples;
+      std::printf("%d spp color_sigma_samples %.0f color_sigma %.1f: %.2f dB\n", st.spp, samples, color,
+                  windowPsnr(denoiseImage(noisy, f, gt.instance, d), ref, win));
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   binsynth::keepFreedHeapForReuse();  // the renderer's memory as `binsynth` runs it
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s CONFIG.yaml [--scene K] [--view V] [--ref-spp N] [--cache DIR]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s CONFIG.yaml [--scene K] [--view V] [--ref-spp N] [--cache DIR] [--tune N]\n", argv[0]);
     return 2;
   }
-  int scene = -1, view = 0, refSpp = 4096;
+  int scene = -1, view = 0, refSpp = 4096, tuneSpp = 0;
   GenerateOptions opts;
   opts.cacheDir = fs::temp_directory_path() / "binsynth_bench_cache";
   for (int i = 2; i + 1 < argc; i += 2) {
@@ -62,6 +85,7 @@ int main(int argc, char** argv) {
     else if (a == "--view") view = std::atoi(argv[i + 1]);
     else if (a == "--ref-spp") refSpp = std::atoi(argv[i + 1]);
     else if (a == "--cache") opts.cacheDir = argv[i + 1];
+    else if (a == "--tune") tuneSpp = std::atoi(argv[i + 1]);
   }
   spdlog::set_level(spdlog::level::warn);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
@@ -84,6 +108,12 @@ int main(int argc, char** argv) {
   std::printf("%s, scene %d view %d: %zu instances, %zu lights, %dx%d; reference %d spp on the %dx%d centre window (%.0f s)\n",
               config.string().c_str(), scene, view, s.instances.size(), s.lights.size(), gt.width, gt.height, refSpp, win[2], win[3],
               reference.seconds);
+  if (tuneSpp > 0) {
+    PathTracerSettings st = cfg.render;
+    st.spp = tuneSpp;
+    tune(shading, lights, tex, st, gt, reference.image, win);
+    return 0;
+  }
   std::printf("%-34s %8s %10s %10s\n", "render", "spp", "s/image", "PSNR dB");
   auto row = [&](const std::string& name, PathTracerSettings st) {
     st.seed = 1;

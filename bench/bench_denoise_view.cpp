@@ -4,19 +4,25 @@
 // 8/16/32/64/128 spp raw and denoised, and at the config's own settings.
 // --tune N: instead, one N-spp render (raw, with the denoiser's extra samples) denoised with a
 // grid of colour weights, as bench_vs_cycles --tune does on its scenes.
-// Usage: bench_denoise_view CONFIG.yaml [--scene K] [--view V] [--ref-spp 4096] [--cache DIR] [--tune N]
+// --spp a,b,...: the sample counts instead of 8,16,32,64,128.
+// --out DIR: also writes the reference window, every image (EXR) and the visible instance ids
+// (ids.exr, -1 = none), for error maps.
+// Usage: bench_denoise_view CONFIG.yaml [--scene K] [--view V] [--ref-spp 4096] [--cache DIR] [--tune N] [--spp a,b]
+//        [--out DIR]
 #include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "config/dataset_config.h"
 #include "config/material_library.h"
 #include "core/heap_reuse.h"
+#include "image/image_io.h"
 #include "jobs/generate_job.h"
 #include "render/denoiser.h"
 #include "render/embree_scene.h"
@@ -48,8 +54,7 @@ Timed render(const EmbreeScene& es, const LightSet& lights, const TextureCache& 
   return t;
 }
 
-// The grid of --tune on one noisy render: colour sigma and its sample count (the one that
-// applies to the tracer's estimator, PixelFeatures::lobeMixture).
+// The grid of --tune on one noisy render: colour sigma and its sample count.
 void tune(const EmbreeScene& es, const LightSet& lights, const TextureCache& tex, PathTracerSettings st, const GroundTruth& gt, const ImageF& ref,
           const int* win) {
   st.seed = 1;
@@ -58,11 +63,11 @@ void tune(const EmbreeScene& es, const LightSet& lights, const TextureCache& tex
   PixelFeatures f;
   f.layerIds = gt.instance;
   const ImageF noisy = renderPathTraced(es, lights, tex, st, nullptr, &f);
-  std::printf("%d spp, before the filter: %.2f dB%s\n", st.spp, windowPsnr(noisy, ref, win), f.lobeMixture ? " (lobe mixture)" : "");
-  for (double samples : {0.0, 8.0, 16.0, 24.0, 32.0, 48.0, 64.0})
+  std::printf("%d spp, before the filter: %.2f dB\n", st.spp, windowPsnr(noisy, ref, win));
+  for (double samples : {0.0, 8.0, 16.0, 24.0, 32.0, 48.0, 64.0, 96.0, 128.0, 192.0})
     for (double color : {1.0, 1.3, 1.6}) {
       DenoiseSettings d = st.denoise;
-      d.colorSigma = color, d.colorSigmaSamples = d.colorSigmaSamplesMixture = samples;
+      d.colorSigma = color, d.colorSigmaSamples = samples, d.colorSigmaSamplesPerSpp = 0;  // m itself, whatever the spp
       std::printf("%d spp color_sigma_samples %.0f color_sigma %.1f: %.2f dB\n", st.spp, samples, color,
                   windowPsnr(denoiseImage(noisy, f, gt.instance, d), ref, win));
     }
@@ -73,10 +78,13 @@ void tune(const EmbreeScene& es, const LightSet& lights, const TextureCache& tex
 int main(int argc, char** argv) {
   binsynth::keepFreedHeapForReuse();  // the renderer's memory as `binsynth` runs it
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s CONFIG.yaml [--scene K] [--view V] [--ref-spp N] [--cache DIR] [--tune N]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s CONFIG.yaml [--scene K] [--view V] [--ref-spp N] [--cache DIR] [--tune N] [--spp a,b] [--out DIR]\n", argv[0]);
     return 2;
   }
   int scene = -1, view = 0, refSpp = 4096, tuneSpp = 0;
+  fs::path out;
+  std::vector<int> sweep{8, 16, 32, 64, 128};
+  std::string item;
   GenerateOptions opts;
   opts.cacheDir = fs::temp_directory_path() / "binsynth_bench_cache";
   for (int i = 2; i + 1 < argc; i += 2) {
@@ -86,6 +94,11 @@ int main(int argc, char** argv) {
     else if (a == "--ref-spp") refSpp = std::atoi(argv[i + 1]);
     else if (a == "--cache") opts.cacheDir = argv[i + 1];
     else if (a == "--tune") tuneSpp = std::atoi(argv[i + 1]);
+    else if (a == "--out") out = argv[i + 1];
+    else if (a == "--spp") {
+      sweep.clear();
+      for (std::stringstream list(argv[i + 1]); std::getline(list, item, ',');) sweep.push_back(std::atoi(item.c_str()));
+    }
   }
   spdlog::set_level(spdlog::level::warn);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
@@ -115,12 +128,24 @@ int main(int argc, char** argv) {
     return 0;
   }
   std::printf("%-34s %8s %10s %10s\n", "render", "spp", "s/image", "PSNR dB");
+  if (!out.empty()) {
+    fs::create_directories(out);
+    writeExr(out / "reference.exr", reference.image);
+    ImageF ids(gt.width, gt.height, 1);
+    for (size_t i = 0; i < ids.pixels.size(); ++i) ids.pixels[i] = float(gt.instance[i]);
+    writeExr(out / "ids.exr", ids);
+  }
   auto row = [&](const std::string& name, PathTracerSettings st) {
     st.seed = 1;
     const Timed t = render(shading, lights, tex, st, gt);
     std::printf("%-34s %8.1f %10.2f %10.2f\n", name.c_str(), t.meanSpp, t.seconds, windowPsnr(t.image, reference.image, win));
+    if (!out.empty()) {
+      std::string file = name.substr(0, name.find(" ("));
+      for (char& ch : file) ch = ch == ' ' ? '_' : ch;
+      writeExr(out / (file + ".exr"), t.image);
+    }
   };
-  for (int spp : {8, 16, 32, 64, 128}) {
+  for (int spp : sweep) {
     PathTracerSettings st = cfg.render;
     st.spp = spp;
     st.denoise.enabled = false;

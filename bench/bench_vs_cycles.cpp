@@ -365,14 +365,13 @@ void denoiseOnly(const Options& o, const BenchScene& b, const fs::path& dir) {
       PixelFeatures f;
       if (!std::getenv("BENCH_NO_LAYERS")) f.layerIds = gt.instance;
       const ImageF noisy = renderPathTraced(es, lights, tex, st, nullptr, &f);
-      std::printf("%d spp, before the filter: %.2f dB%s\n", spp, windowPsnr(noisy, ref.image, b.window),
-                  f.lobeMixture ? " (lobe mixture: color_sigma_samples_mixture)" : "");
-      for (double samples : {0.0, 8.0, 16.0, 32.0, 48.0})
+      std::printf("%d spp, before the filter: %.2f dB\n", spp, windowPsnr(noisy, ref.image, b.window));
+      for (double samples : {0.0, 8.0, 16.0, 24.0, 32.0, 48.0, 64.0, 96.0, 128.0, 192.0})
         for (double color : {1.0, 1.3, 1.6, 2.5})
           for (int passes : {3, 4}) {
             DenoiseSettings d = st.denoise;
-            // Both: which of them applies depends on the estimator (PixelFeatures::lobeMixture).
-            d.passes = passes, d.colorSigma = color, d.colorSigmaSamples = d.colorSigmaSamplesMixture = samples;
+            // The sample count m itself (DenoiseSettings::colorSigma), whatever the spp.
+            d.passes = passes, d.colorSigma = color, d.colorSigmaSamples = samples, d.colorSigmaSamplesPerSpp = 0;
             std::printf("%d spp color_sigma_samples %.0f color_sigma %.1f passes %d: %.2f dB\n", spp, samples, color, passes,
                         windowPsnr(denoiseImage(noisy, f, gt.instance, d), ref.image, b.window));
           }

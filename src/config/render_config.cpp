@@ -4,7 +4,7 @@ namespace binsynth {
 
 static int boundedInt(const YamlNode& n, int lo, int hi) { return static_cast<int>(n.asIntIn(lo, hi)); }
 
-// denoise: true | false | {passes, color_sigma, color_sigma_samples, color_sigma_samples_mixture, normal_power, depth_sigma,
+// denoise: true | false | {passes, color_sigma, color_sigma_samples, color_sigma_samples_per_spp, normal_power, depth_sigma,
 //                          albedo_sigma, edge_samples, pool_share}
 static DenoiseSettings parseDenoise(const YamlNode& node) {
   DenoiseSettings d;
@@ -12,7 +12,7 @@ static DenoiseSettings parseDenoise(const YamlNode& node) {
     d.enabled = node.asBool();
     return d;
   }
-  node.allowOnly({"passes", "color_sigma", "color_sigma_samples", "color_sigma_samples_mixture", "normal_power", "depth_sigma", "albedo_sigma", "edge_samples", "pool_share"}, " for render.denoise");
+  node.allowOnly({"passes", "color_sigma", "color_sigma_samples", "color_sigma_samples_per_spp", "normal_power", "depth_sigma", "albedo_sigma", "edge_samples", "pool_share"}, " for render.denoise");
   d.enabled = true;
   if (auto v = node.optional("passes")) d.passes = boundedInt(*v, 1, 10);
   if (auto v = node.optional("edge_samples")) d.edgeSamples = boundedInt(*v, 1, 64);
@@ -23,7 +23,7 @@ static DenoiseSettings parseDenoise(const YamlNode& node) {
   };
   if (auto v = node.optional("color_sigma")) d.colorSigma = positive(*v, 1000);
   if (auto v = node.optional("color_sigma_samples")) d.colorSigmaSamples = v->asDoubleIn(0, 1e6);
-  if (auto v = node.optional("color_sigma_samples_mixture")) d.colorSigmaSamplesMixture = v->asDoubleIn(0, 1e6);
+  if (auto v = node.optional("color_sigma_samples_per_spp")) d.colorSigmaSamplesPerSpp = v->asDoubleIn(0, 1e3);
   if (auto v = node.optional("normal_power")) d.normalPower = positive(*v, 1024);
   if (auto v = node.optional("depth_sigma")) d.depthSigma = positive(*v, 1000);
   if (auto v = node.optional("albedo_sigma")) d.albedoSigma = positive(*v, 100);
@@ -78,8 +78,10 @@ nlohmann::json renderRecord(const PathTracerSettings& s) {
               {"color_sigma_samples", s.denoise.colorSigmaSamples}, {"normal_power", s.denoise.normalPower},
               {"depth_sigma", s.denoise.depthSigma}, {"albedo_sigma", s.denoise.albedoSigma}, {"edge_samples", s.denoise.edgeSamples},
               {"pool_share", s.denoise.poolShare}});
-  // The mixture's value applies only from kMixtureSpp on: records below keep their old bytes.
-  if (s.denoise.enabled && s.spp >= kMixtureSpp) d["color_sigma_samples_mixture"] = s.denoise.colorSigmaSamplesMixture;
+  // Recorded where it raises the colour sigma's sample count (above 8 spp by default): records of
+  // lower spp (the presets' 3) keep their bytes.
+  if (s.denoise.enabled && s.denoise.colorSigmaSamplesPerSpp * s.spp > s.denoise.colorSigmaSamples)
+    d["color_sigma_samples_per_spp"] = s.denoise.colorSigmaSamplesPerSpp;
   nlohmann::json r = {{"spp", s.spp}, {"max_bounces", s.maxBounces}, {"diffuse_bounces", s.maxDiffuseBounces}, {"glossy_bounces", s.maxGlossyBounces},
                       {"roulette_depth", s.rouletteDepth}, {"filter", pixelFilterName(s.filter)}, {"filter_width", s.filterWidth},
                       {"exposure", s.exposure}, {"noise_threshold", s.noiseThreshold}, {"adaptive_min_samples", s.adaptiveMinSamples},

@@ -150,8 +150,8 @@ struct RowScratch {
   explicit RowScratch(int w) : nw(w), e(w), a(w), b(w), c(w), d(w), f(w), lp(w), scale(w) {}
 };
 
-// One a-trous pass with a 5x5 B3-spline kernel at `step` px; sigmaScale: per pixel, 1 +
-// colorSigmaSamples (or ...Mixture) / own samples (the same in every pass). Per pixel, taps are summed in
+// One a-trous pass with a 5x5 B3-spline kernel at `step` px; sigmaScale: per pixel, 1 + m / own
+// samples (DenoiseSettings::colorSigma; the same in every pass). Per pixel, taps are summed in
 // the same order (rows of the kernel, then columns) whatever the vector width.
 Planes atrousPass(const Planes& in, const Guides& guide, const std::vector<float>& sigmaScale, int step, const DenoiseSettings& s) {
   const int w = in.w, h = in.h;
@@ -274,7 +274,7 @@ ImageF denoiseImage(const ImageF& color, const PixelFeatures& f, const std::vect
   pl.r.resize(n), pl.g.resize(n), pl.b.resize(n), pl.var.resize(n);
   std::vector<float> sigmaScale(n, 1.0f);
   const bool counted = f.ownSamples.width == w && f.ownSamples.height == h;
-  const double sigmaSamples = f.lobeMixture ? s.colorSigmaSamplesMixture : s.colorSigmaSamples;
+  const double sigmaSamples = std::max(s.colorSigmaSamples, s.colorSigmaSamplesPerSpp * f.spp);
   tbb::parallel_for(0, h, [&](int y) {
     for (int x = 0; x < w; ++x) {
       const size_t p = size_t(y) * w + x;

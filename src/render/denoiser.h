@@ -24,18 +24,17 @@ struct DenoiseSettings {
   // Chosen on the bench_vs_cycles pile (scripts/bench_vs_cycles --tune, docs/rendering.md).
   int passes = 3;            // steps 1, 2, 4, ... px: a footprint of 2 (2^passes - 1) px
   // The colour weight's sigma of a pixel whose variance comes from n own-layer samples
-  // (PixelFeatures::ownSamples) is colorSigma (1 + colorSigmaSamples / n): twice colorSigma at
-  // n = colorSigmaSamples. A path tracer's luminance samples are skewed (mostly dim, a few
-  // bright), so the sample variance of a few of them is below the true variance in most pixels
-  // and a fixed sigma would keep those pixels from pooling: the blotches of low sample counts.
-  // Pixels with many samples (the extra round's) get a tighter weight. Without ownSamples the
+  // (PixelFeatures::ownSamples) is colorSigma (1 + m / n): twice colorSigma at n = m, with
+  // m = max(colorSigmaSamples, colorSigmaSamplesPerSpp x the image's spp (PixelFeatures::spp)).
+  // A path tracer's luminance samples are skewed (mostly dim, a few bright), so the sample
+  // variance of a few of them is below the true variance in most pixels and a fixed sigma would
+  // keep those pixels from pooling: the blotches of low sample counts. Pixels with many samples
+  // (the extra round's) get a tighter weight. The best m grew with spp (16 at 3-8 spp, about
+  // 2 spp at 16-64 spp, on every benchmark scene; docs/rendering.md). Without ownSamples the
   // sigma is colorSigma.
   double colorSigma = 1.3;
   double colorSigmaSamples = 16;
-  // Used instead of colorSigmaSamples where the tracer drew stuck lobes' sky rays from the lobe
-  // mixture (PixelFeatures::lobeMixture: a constant sky, spp >= kMixtureSpp, a per-lobe bounce
-  // limit below the total). Those samples have heavier tails; measured in docs/rendering.md.
-  double colorSigmaSamplesMixture = 32;
+  double colorSigmaSamplesPerSpp = 2;
   double normalPower = 256.0;
   double depthSigma = 1.0;
   double albedoSigma = 0.1;

@@ -4,7 +4,6 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
-#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -231,10 +230,11 @@ struct LobePlan {
 // 38.29 / 42.10, 0.25 to 0.12 38.5 / 42.2 (the 10 % floor of the lobe choice then holds); the
 // continuing lobes alone, 37.96 / 41.49.
 constexpr double kStuckShare = 0.25;
-// kMixtureSpp (path_tracer.h): below it, a pixel's few samples pick a stuck lobe (a tenth of the
-// rays) once or not at all, and that one pick, weighed 10x, is salt noise the denoiser keeps. On
-// const_env the continuing lobes alone did better up to 8-12 spp raw (8 spp: 34.67 dB against
-// 34.57) and up to 12 spp denoised (3 spp: 43.68 against 43.32; 12 spp: 49.35 against 49.06).
+// Below this, a pixel's few samples pick a stuck lobe (a tenth of the rays) once or not at all,
+// and that one pick, weighed 10x, is salt noise the denoiser keeps. On const_env the continuing
+// lobes alone did better up to 8-12 spp raw (8 spp: 34.67 dB against 34.57) and up to 12 spp
+// denoised (3 spp: 43.68 against 43.32; 12 spp: 49.35 against 49.06).
+constexpr int kMixtureSpp = 16;
 
 LobePlan planLobes(const PrincipledBsdf& bsdf, const PathState& path, const PathTracerSettings& st, bool constantSky) {
   LobePlan p;
@@ -244,7 +244,7 @@ LobePlan planLobes(const PrincipledBsdf& bsdf, const PathState& path, const Path
   p.stuck = {p.present.diffuse && !p.cont.diffuse, p.present.glossy && !p.cont.glossy};
   p.skyOnly = !p.cont.any();
   p.skyForStuck = !p.skyOnly && constantSky && p.stuck.any();
-  p.mixture = p.skyForStuck && st.spp >= kMixtureSpp;  // constantSky is in skyForStuck: as usesLobeMixture
+  p.mixture = p.skyForStuck && st.spp >= kMixtureSpp;
   p.drawn = p.skyOnly || p.mixture ? p.present : p.cont;
   if (p.mixture) p.choice = LobeChoice{p.stuck.diffuse ? kStuckShare : 1.0, p.stuck.glossy ? kStuckShare : 1.0};
   return p;
@@ -665,13 +665,6 @@ ImageF meanImage(const ImageSums& sums, double exposureScale) {
 
 }  // namespace
 
-bool usesLobeMixture(const PathTracerSettings& st, const LightSet& lights) {
-  // planLobes' mixture: a constant sky, kMixtureSpp, and a vertex where a lobe is stuck while
-  // another continues, which needs a per-lobe limit below the total one.
-  const bool someLobeStops = std::min(st.maxDiffuseBounces, st.maxGlossyBounces) < st.maxBounces;
-  return lights.hasConstantSky() && st.spp >= kMixtureSpp && someLobeStops;
-}
-
 ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const TextureCache& tex, const PathTracerSettings& st,
                         PathTracerStats* stats, PixelFeatures* features) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -713,7 +706,7 @@ ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const Tex
   ImageF img = meanImage(sums, exposureScale);
   if (sums.features) {
     sums.features->write(*features, sums.ww, sums.wh, sums.taken, exposureScale);
-    features->lobeMixture = usesLobeMixture(st, lights);
+    features->spp = st.spp;
   }
   if (stats) {
     stats->rays = 0;

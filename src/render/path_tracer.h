@@ -59,15 +59,6 @@ struct PathTracerStats {
 ImageF renderPathTraced(const EmbreeScene& es, const LightSet& lights, const TextureCache& textures, const PathTracerSettings& settings,
                         PathTracerStats* stats = nullptr, PixelFeatures* features = nullptr);
 
-// Under a constant sky, a lobe a bounce limit stops (a dielectric's glossy lobe at
-// glossy_bounces 0) still sees the sky through the vertex's continuation ray. From kMixtureSpp
-// samples per pixel on, that ray is drawn from the mixture of all lobes; below, from the lobes
-// that continue (path_tracer.cpp, LobePlan; docs/rendering.md).
-constexpr int kMixtureSpp = 16;
-// Whether a render with these settings and lights may draw rays from that mixture (a material
-// with both lobes somewhere in the scene then does).
-bool usesLobeMixture(const PathTracerSettings& settings, const LightSet& lights);
-
 const char* pixelFilterName(PixelFilter f);
 
 }  // namespace binsynth

@@ -23,10 +23,7 @@ struct PixelFeatures {
   ImageF other;     // 3 channels: sum of the other samples' colour / all samples (with exposure)
   ImageF ownShare;  // 1 channel: own-layer samples / all samples (1 without layerIds)
   ImageF ownSamples;  // 1 channel: the number of own-layer samples (the variance's sample count)
-  // Whether the tracer drew the continuation rays of stuck lobes from the mixture of all lobes
-  // (render/path_tracer.h, usesLobeMixture): its samples then have heavier tails, a few rare
-  // stuck-lobe picks weighed up, and the denoiser widens its colour weight more.
-  bool lobeMixture = false;
+  int spp = 0;        // the image's samples per pixel (PathTracerSettings::spp; 0 = not known)
 };
 
 }  // namespace binsynth

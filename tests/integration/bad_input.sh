@@ -92,8 +92,8 @@ check bad_denoise_color_sigma_samples "$cam
 objects:
 $box
 render: {denoise: {color_sigma_samples: -1}}" "render.denoise.color_sigma_samples"
-check bad_denoise_color_sigma_samples_mixture "$cam
+check bad_denoise_color_sigma_samples_per_spp "$cam
 objects:
 $box
-render: {denoise: {color_sigma_samples_mixture: -3}}" "render.denoise.color_sigma_samples_mixture"
+render: {denoise: {color_sigma_samples_per_spp: -3}}" "render.denoise.color_sigma_samples_per_spp"
 echo "bad input (path tracer): ok"

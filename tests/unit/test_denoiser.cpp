@@ -155,7 +155,9 @@ TEST(Denoiser, AnInstanceEdgeStaysWithinHalfAPixel) {
     ++rows;
   }
   EXPECT_GT(rows, 30);
-  EXPECT_LT(mse(out, n.reference), mse(n.color, n.reference) / 4);
+  // 4.00x less than raw with the colour sigma's count m = 16, 3.92x with m = 2 x 16 spp (the
+  // default since 2026-12-21, +0.5-1.3 dB on the benchmark scenes at 16-32 spp).
+  EXPECT_LT(mse(out, n.reference), mse(n.color, n.reference) / 3.5);
 }
 
 TEST(Denoiser, InstanceEdgePixelsAloneTakeTheExtraSamples) {
@@ -293,6 +295,7 @@ TEST(Denoiser, FeaturesAreTheFirstHitsMeans) {
       EXPECT_GT(n.features.variance.at(x, y), 0);
       EXPECT_EQ(n.features.ownSamples.at(x, y), 16.0f);
     }
+  EXPECT_EQ(n.features.spp, 16);
 }
 
 TEST(Denoiser, TheColourWeightWidensWhereTheVarianceRestsOnFewSamples) {
@@ -301,10 +304,10 @@ TEST(Denoiser, TheColourWeightWidensWhereTheVarianceRestsOnFewSamples) {
   const Noisy n = renderNoisy(litFloor(), false, 4);
   ASSERT_EQ(n.features.ownSamples.at(10, 10), 4.0f);
   const DenoiseSettings d = on();
-  ASSERT_GT(d.colorSigmaSamples, 0);
+  ASSERT_GT(d.colorSigmaSamples, d.colorSigmaSamplesPerSpp * 4);  // m = colorSigmaSamples at 4 spp
   DenoiseSettings fixed = d, wide = d;
-  fixed.colorSigmaSamples = 0;
-  wide.colorSigmaSamples = 0, wide.colorSigma = d.colorSigma * (1 + d.colorSigmaSamples / 4);
+  fixed.colorSigmaSamples = fixed.colorSigmaSamplesPerSpp = 0;
+  wide.colorSigmaSamples = wide.colorSigmaSamplesPerSpp = 0, wide.colorSigma = d.colorSigma * (1 + d.colorSigmaSamples / 4);
   const ImageF out = denoiseImage(n.color, n.features, n.ids, d);
   // The sigma of a 4-sample pixel is colorSigma (1 + colorSigmaSamples / 4).
   const ImageF outWide = denoiseImage(n.color, n.features, n.ids, wide);
@@ -319,42 +322,23 @@ TEST(Denoiser, TheColourWeightWidensWhereTheVarianceRestsOnFewSamples) {
 }
 
 
-TEST(Denoiser, TheLobeMixturesSamplesTakeTheirOwnColourSigmaSampleCount) {
-  // The lit floor under its constant sky, with no glossy bounce: from kMixtureSpp on the tracer
-  // draws the glossy lobe's sky rays from the lobe mixture, and says so in its features.
-  const Scene scene = litFloor();
-  const Traced t(scene);
-  PathTracerSettings st;
-  st.seed = 1, st.maxGlossyBounces = 0;
-  auto features = [&](const PathTracerSettings& s, const LightSet& lights) {
-    PixelFeatures f;
-    const ImageF img = renderPathTraced(t.es, lights, t.tex, s, nullptr, &f);
-    return std::pair{img, f};
-  };
-  st.spp = kMixtureSpp - 1;
-  EXPECT_FALSE(usesLobeMixture(st, t.lights));
-  EXPECT_FALSE(features(st, t.lights).second.lobeMixture);
-  st.spp = kMixtureSpp;
-  ASSERT_TRUE(usesLobeMixture(st, t.lights));
-  const auto [color, f] = features(st, t.lights);
-  ASSERT_TRUE(f.lobeMixture);
-  PathTracerSettings noStop = st;
-  noStop.maxGlossyBounces = noStop.maxBounces;  // no lobe is ever stuck while another goes on
-  EXPECT_FALSE(usesLobeMixture(noStop, t.lights));
-  const std::vector<Light> lamp{scene.lights.at(0)};
-  const LightSet lampOnly(lamp);  // no sky
-  EXPECT_FALSE(usesLobeMixture(st, lampOnly));
-  EXPECT_FALSE(features(st, lampOnly).second.lobeMixture);
-  // Such features take colorSigmaSamplesMixture where others take colorSigmaSamples.
-  DenoiseSettings d = on();
-  ASSERT_NE(d.colorSigmaSamples, d.colorSigmaSamplesMixture);
-  PixelFeatures plain = f;
-  plain.lobeMixture = false;
-  DenoiseSettings asMixture = d;
-  asMixture.colorSigmaSamples = d.colorSigmaSamplesMixture;
-  const ImageF out = denoiseImage(color, f, t.gt.instance, d);
-  EXPECT_EQ(out.pixels, denoiseImage(color, plain, t.gt.instance, asMixture).pixels);
-  EXPECT_NE(out.pixels, denoiseImage(color, plain, t.gt.instance, d).pixels);
+TEST(Denoiser, TheColourSigmasSampleCountGrowsWithTheSpp) {
+  // m = max(colorSigmaSamples, colorSigmaSamplesPerSpp x spp): 16 at 4 spp (the test above),
+  // 2 x 32 = 64 at 32 spp.
+  const Noisy n = renderNoisy(litFloor(), false, 32);
+  ASSERT_EQ(n.features.spp, 32);
+  const DenoiseSettings d = on();
+  ASSERT_GT(d.colorSigmaSamplesPerSpp * 32, d.colorSigmaSamples);
+  DenoiseSettings asCount = d, floorOnly = d;
+  asCount.colorSigmaSamples = d.colorSigmaSamplesPerSpp * 32, asCount.colorSigmaSamplesPerSpp = 0;
+  floorOnly.colorSigmaSamplesPerSpp = 0;
+  const ImageF out = denoiseImage(n.color, n.features, n.ids, d);
+  EXPECT_EQ(out.pixels, denoiseImage(n.color, n.features, n.ids, asCount).pixels);
+  EXPECT_NE(out.pixels, denoiseImage(n.color, n.features, n.ids, floorOnly).pixels);
+  // Features of an unknown spp (0) leave the floor alone.
+  PixelFeatures unknown = n.features;
+  unknown.spp = 0;
+  EXPECT_EQ(denoiseImage(n.color, unknown, n.ids, d).pixels, denoiseImage(n.color, n.features, n.ids, floorOnly).pixels);
 }
 
 }  // namespace binsynth

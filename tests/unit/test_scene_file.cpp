@@ -172,19 +172,21 @@ TEST(SceneFile, BadLightsAndPoses) {
 }
 
 
-TEST(SceneFile, TheDenoisersMixtureSampleCountIsReadAndRecordedWhereItApplies) {
+TEST(SceneFile, TheDenoisersPerSppSampleCountIsReadAndRecordedWhereItCounts) {
   auto parse = [](const std::string& yaml) { return parseRenderSettings(YamlNode::loadString(yaml, "r.yaml")); };
-  const PathTracerSettings s = parse("{spp: 16, denoise: {color_sigma_samples: 12, color_sigma_samples_mixture: 40}}");
+  const PathTracerSettings s = parse("{spp: 16, denoise: {color_sigma_samples: 12, color_sigma_samples_per_spp: 3}}");
   EXPECT_EQ(s.denoise.colorSigmaSamples, 12);
-  EXPECT_EQ(s.denoise.colorSigmaSamplesMixture, 40);
-  EXPECT_EQ(renderRecord(s)["denoise"]["color_sigma_samples_mixture"], 40);
-  // Below kMixtureSpp the tracer never uses the mixture: the record leaves the value out.
+  EXPECT_EQ(s.denoise.colorSigmaSamplesPerSpp, 3);
+  EXPECT_EQ(renderRecord(s)["denoise"]["color_sigma_samples_per_spp"], 3);
+  // Where 2 x spp does not exceed color_sigma_samples (16) it changes nothing, and the record
+  // leaves it out: the presets' 3-spp records keep their bytes.
   PathTracerSettings few = parse("{spp: 3, denoise: true}");
-  ASSERT_LT(few.spp, kMixtureSpp);
-  EXPECT_FALSE(renderRecord(few)["denoise"].contains("color_sigma_samples_mixture"));
-  EXPECT_EQ(renderRecord(few)["denoise"]["color_sigma_samples"], DenoiseSettings{}.colorSigmaSamples);
-  few.spp = kMixtureSpp;
-  EXPECT_EQ(renderRecord(few)["denoise"]["color_sigma_samples_mixture"], DenoiseSettings{}.colorSigmaSamplesMixture);
+  EXPECT_FALSE(renderRecord(few)["denoise"].contains("color_sigma_samples_per_spp"));
+  EXPECT_EQ(renderRecord(few)["denoise"]["color_sigma_samples"], 16);
+  few.spp = 8;
+  EXPECT_FALSE(renderRecord(few)["denoise"].contains("color_sigma_samples_per_spp"));
+  few.spp = 9;
+  EXPECT_EQ(renderRecord(few)["denoise"]["color_sigma_samples_per_spp"], 2);
 }
 
 }  // namespace binsynth

@@ -156,7 +156,7 @@ TEST(Denoiser, AnInstanceEdgeStaysWithinHalfAPixel) {
   }
   EXPECT_GT(rows, 30);
   // 4.00x less than raw with the colour sigma's count m = 16, 3.92x with m = 2 x 16 spp (the
-  // default since 2026-12-21, +0.5-1.3 dB on the benchmark scenes at 16-32 spp).
+  // default since 2026-12-21, +0.45-1.6 dB on the benchmark scenes at 16-64 spp).
   EXPECT_LT(mse(out, n.reference), mse(n.color, n.reference) / 3.5);
 }
 
@@ -320,7 +320,6 @@ TEST(Denoiser, TheColourWeightWidensWhereTheVarianceRestsOnFewSamples) {
   const double widened = mse(out, n.reference), narrow = mse(outFixed, n.reference), before = mse(n.color, n.reference);
   EXPECT_LT(widened, narrow / 2) << "raw " << before << ", fixed sigma " << narrow << ", widened " << widened;
 }
-
 
 TEST(Denoiser, TheColourSigmasSampleCountGrowsWithTheSpp) {
   // m = max(colorSigmaSamples, colorSigmaSamplesPerSpp x spp): 16 at 4 spp (the test above),

@@ -171,7 +171,6 @@ TEST(SceneFile, BadLightsAndPoses) {
               {"objects[0].pose.R", "not a rotation"});
 }
 
-
 TEST(SceneFile, TheDenoisersPerSppSampleCountIsReadAndRecordedWhereItCounts) {
   auto parse = [](const std::string& yaml) { return parseRenderSettings(YamlNode::loadString(yaml, "r.yaml")); };
   const PathTracerSettings s = parse("{spp: 16, denoise: {color_sigma_samples: 12, color_sigma_samples_per_spp: 3}}");

@@ -11,6 +11,7 @@
 //        [--out DIR]
 #include <spdlog/spdlog.h>
 
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -141,7 +142,7 @@ int main(int argc, char** argv) {
     std::printf("%-34s %8.1f %10.2f %10.2f\n", name.c_str(), t.meanSpp, t.seconds, windowPsnr(t.image, reference.image, win));
     if (!out.empty()) {
       std::string file = name.substr(0, name.find(" ("));
-      for (char& ch : file) ch = ch == ' ' ? '_' : ch;
+      for (char& ch : file) ch = std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
       writeExr(out / (file + ".exr"), t.image);
     }
   };

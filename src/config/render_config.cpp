@@ -80,7 +80,7 @@ nlohmann::json renderRecord(const PathTracerSettings& s) {
               {"pool_share", s.denoise.poolShare}});
   // Recorded where it raises the colour sigma's sample count (above 8 spp by default): records of
   // lower spp (the presets' 3) keep their bytes.
-  if (s.denoise.enabled && s.denoise.colorSigmaSamplesPerSpp * s.spp > s.denoise.colorSigmaSamples)
+  if (s.denoise.enabled && colorSigmaSampleCount(s.denoise, s.spp) > s.denoise.colorSigmaSamples)
     d["color_sigma_samples_per_spp"] = s.denoise.colorSigmaSamplesPerSpp;
   nlohmann::json r = {{"spp", s.spp}, {"max_bounces", s.maxBounces}, {"diffuse_bounces", s.maxDiffuseBounces}, {"glossy_bounces", s.maxGlossyBounces},
                       {"roulette_depth", s.rouletteDepth}, {"filter", pixelFilterName(s.filter)}, {"filter_width", s.filterWidth},

@@ -274,7 +274,7 @@ ImageF denoiseImage(const ImageF& color, const PixelFeatures& f, const std::vect
   pl.r.resize(n), pl.g.resize(n), pl.b.resize(n), pl.var.resize(n);
   std::vector<float> sigmaScale(n, 1.0f);
   const bool counted = f.ownSamples.width == w && f.ownSamples.height == h;
-  const double sigmaSamples = std::max(s.colorSigmaSamples, s.colorSigmaSamplesPerSpp * f.spp);
+  const double sigmaSamples = colorSigmaSampleCount(s, f.spp);
   tbb::parallel_for(0, h, [&](int y) {
     for (int x = 0; x < w; ++x) {
       const size_t p = size_t(y) * w + x;

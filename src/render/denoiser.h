@@ -11,6 +11,7 @@
 //   - colour: exp(-|l_p - l_q| / (sigma_p sqrt(var l_p))), var from the samples themselves and
 //     sigma_p wider where var rests on few samples (DenoiseSettings::colorSigmaSamples).
 // Pixels are independent within a pass: the result is the same on any thread count.
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -48,6 +49,9 @@ struct DenoiseSettings {
   int edgeSamples = 8;
   double poolShare = 0.3;
 };
+
+// m of the colour weight (above) for an image of `spp` samples per pixel.
+inline double colorSigmaSampleCount(const DenoiseSettings& s, int spp) { return std::max(s.colorSigmaSamples, s.colorSigmaSamplesPerSpp * spp); }
 
 // Per pixel, the share of a flat region's weight that the guide weights (ids, normals, depth,
 // albedo; not the colour) of the first two passes give its neighbourhood, averaged over the two:

@@ -2,13 +2,15 @@
 // renders it (the config's pile, materials, lights, camera and render settings): seconds per
 // 640x480 image and PSNR against a high-sample reference of another seed on a centre window, at
 // 8/16/32/64/128 spp raw and denoised, and at the config's own settings.
-// --tune N: instead, one N-spp render (raw, with the denoiser's extra samples) denoised with a
-// grid of colour weights, as bench_vs_cycles --tune does on its scenes.
+// --tune N: instead, one N-spp render (raw, with the denoiser's extra samples) denoised with 0-3
+// first-order passes, then with a grid of colour weights, as bench_vs_cycles --tune does on its
+// scenes.
 // --spp a,b,...: the sample counts instead of 8,16,32,64,128.
 // --out DIR: also writes the reference window, every image (EXR) and the visible instance ids
 // (ids.exr, -1 = none), for error maps.
+// --seed N: the seed of the raw and denoised renders (1; the reference's is 12345).
 // Usage: bench_denoise_view CONFIG.yaml [--scene K] [--view V] [--ref-spp 4096] [--cache DIR] [--tune N] [--spp a,b]
-//        [--out DIR]
+//        [--out DIR] [--seed N]
 #include <spdlog/spdlog.h>
 
 #include <cctype>
@@ -58,13 +60,17 @@ Timed render(const EmbreeScene& es, const LightSet& lights, const TextureCache& 
 // The grid of --tune on one noisy render: colour sigma and its sample count.
 void tune(const EmbreeScene& es, const LightSet& lights, const TextureCache& tex, PathTracerSettings st, const GroundTruth& gt, const ImageF& ref,
           const int* win) {
-  st.seed = 1;
   st.denoise = DenoiseSettings{};
   st.denoise.enabled = true;  // the tracer's extra samples
   PixelFeatures f;
   f.layerIds = gt.instance;
   const ImageF noisy = renderPathTraced(es, lights, tex, st, nullptr, &f);
   std::printf("%d spp, before the filter: %.2f dB\n", st.spp, windowPsnr(noisy, ref, win));
+  for (int firstOrder : {0, 1, 2, 3}) {
+    DenoiseSettings d = st.denoise;
+    d.firstOrderPasses = firstOrder;
+    std::printf("%d spp first_order_passes %d: %.2f dB\n", st.spp, firstOrder, windowPsnr(denoiseImage(noisy, f, gt.instance, d), ref, win));
+  }
   for (double samples : {0.0, 8.0, 16.0, 24.0, 32.0, 48.0, 64.0, 96.0, 128.0, 192.0})
     for (double color : {1.0, 1.3, 1.6}) {
       DenoiseSettings d = st.denoise;
@@ -79,10 +85,11 @@ void tune(const EmbreeScene& es, const LightSet& lights, const TextureCache& tex
 int main(int argc, char** argv) {
   binsynth::keepFreedHeapForReuse();  // the renderer's memory as `binsynth` runs it
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s CONFIG.yaml [--scene K] [--view V] [--ref-spp N] [--cache DIR] [--tune N] [--spp a,b] [--out DIR]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s CONFIG.yaml [--scene K] [--view V] [--ref-spp N] [--cache DIR] [--tune N] [--spp a,b] [--out DIR] [--seed N]\n", argv[0]);
     return 2;
   }
   int scene = -1, view = 0, refSpp = 4096, tuneSpp = 0;
+  uint64_t seed = 1;
   fs::path out;
   std::vector<int> sweep{8, 16, 32, 64, 128};
   std::string item;
@@ -96,6 +103,7 @@ int main(int argc, char** argv) {
     else if (a == "--cache") opts.cacheDir = argv[i + 1];
     else if (a == "--tune") tuneSpp = std::atoi(argv[i + 1]);
     else if (a == "--out") out = argv[i + 1];
+    else if (a == "--seed") seed = std::strtoull(argv[i + 1], nullptr, 10);
     else if (a == "--spp") {
       sweep.clear();
       for (std::stringstream list(argv[i + 1]); std::getline(list, item, ',');) sweep.push_back(std::atoi(item.c_str()));
@@ -125,6 +133,7 @@ int main(int argc, char** argv) {
   if (tuneSpp > 0) {
     PathTracerSettings st = cfg.render;
     st.spp = tuneSpp;
+    st.seed = seed;
     tune(shading, lights, tex, st, gt, reference.image, win);
     return 0;
   }
@@ -137,7 +146,7 @@ int main(int argc, char** argv) {
     writeExr(out / "ids.exr", ids);
   }
   auto row = [&](const std::string& name, PathTracerSettings st) {
-    st.seed = 1;
+    st.seed = seed;
     const Timed t = render(shading, lights, tex, st, gt);
     std::printf("%-34s %8.1f %10.2f %10.2f\n", name.c_str(), t.meanSpp, t.seconds, windowPsnr(t.image, reference.image, win));
     if (!out.empty()) {

@@ -366,6 +366,11 @@ void denoiseOnly(const Options& o, const BenchScene& b, const fs::path& dir) {
       if (!std::getenv("BENCH_NO_LAYERS")) f.layerIds = gt.instance;
       const ImageF noisy = renderPathTraced(es, lights, tex, st, nullptr, &f);
       std::printf("%d spp, before the filter: %.2f dB\n", spp, windowPsnr(noisy, ref.image, b.window));
+      for (int firstOrder : {0, 1, 2, 3}) {
+        DenoiseSettings d = st.denoise;
+        d.firstOrderPasses = firstOrder;
+        std::printf("%d spp first_order_passes %d: %.2f dB\n", spp, firstOrder, windowPsnr(denoiseImage(noisy, f, gt.instance, d), ref.image, b.window));
+      }
       for (double samples : {0.0, 8.0, 16.0, 24.0, 32.0, 48.0, 64.0, 96.0, 128.0, 192.0})
         for (double color : {1.0, 1.3, 1.6, 2.5})
           for (int passes : {3, 4}) {

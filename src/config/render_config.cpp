@@ -5,14 +5,16 @@ namespace binsynth {
 static int boundedInt(const YamlNode& n, int lo, int hi) { return static_cast<int>(n.asIntIn(lo, hi)); }
 
 // denoise: true | false | {passes, color_sigma, color_sigma_samples, color_sigma_samples_per_spp, normal_power, depth_sigma,
-//                          albedo_sigma, edge_samples, pool_share}
+//                          albedo_sigma, edge_samples, pool_share, first_order_passes, first_order_max_inflation}
 static DenoiseSettings parseDenoise(const YamlNode& node) {
   DenoiseSettings d;
   if (!node.isMap()) {
     d.enabled = node.asBool();
     return d;
   }
-  node.allowOnly({"passes", "color_sigma", "color_sigma_samples", "color_sigma_samples_per_spp", "normal_power", "depth_sigma", "albedo_sigma", "edge_samples", "pool_share"}, " for render.denoise");
+  node.allowOnly({"passes", "color_sigma", "color_sigma_samples", "color_sigma_samples_per_spp", "normal_power", "depth_sigma", "albedo_sigma", "edge_samples", "pool_share",
+                  "first_order_passes", "first_order_max_inflation"},
+                 " for render.denoise");
   d.enabled = true;
   if (auto v = node.optional("passes")) d.passes = boundedInt(*v, 1, 10);
   if (auto v = node.optional("edge_samples")) d.edgeSamples = boundedInt(*v, 1, 64);
@@ -28,6 +30,8 @@ static DenoiseSettings parseDenoise(const YamlNode& node) {
   if (auto v = node.optional("depth_sigma")) d.depthSigma = positive(*v, 1000);
   if (auto v = node.optional("albedo_sigma")) d.albedoSigma = positive(*v, 100);
   if (auto v = node.optional("pool_share")) d.poolShare = v->asDoubleIn(0, 1);
+  if (auto v = node.optional("first_order_passes")) d.firstOrderPasses = boundedInt(*v, 0, 10);
+  if (auto v = node.optional("first_order_max_inflation")) d.firstOrderMaxInflation = v->asDoubleIn(1, 1e6);
   return d;
 }
 
@@ -73,11 +77,12 @@ PathTracerSettings parseRenderSettings(const YamlNode& node, PathTracerSettings 
 nlohmann::json renderRecord(const PathTracerSettings& s) {
   nlohmann::json d = {{"enabled", s.denoise.enabled}};
   if (s.denoise.enabled)
-    d.update({{"method", "a-trous, albedo-demodulated, guided by normal, depth, albedo, instance id and sample variance"},
+    d.update({{"method", "a-trous, albedo-demodulated, guided by normal, depth, albedo, instance id and sample variance; plane fits in the first passes"},
               {"passes", s.denoise.passes}, {"color_sigma", s.denoise.colorSigma},
               {"color_sigma_samples", s.denoise.colorSigmaSamples}, {"normal_power", s.denoise.normalPower},
               {"depth_sigma", s.denoise.depthSigma}, {"albedo_sigma", s.denoise.albedoSigma}, {"edge_samples", s.denoise.edgeSamples},
-              {"pool_share", s.denoise.poolShare}});
+              {"pool_share", s.denoise.poolShare}, {"first_order_passes", s.denoise.firstOrderPasses},
+              {"first_order_max_inflation", s.denoise.firstOrderMaxInflation}});
   // Recorded where it raises the colour sigma's sample count (above 8 spp by default): records of
   // lower spp (the presets' 3) keep their bytes.
   if (s.denoise.enabled && colorSigmaSampleCount(s.denoise, s.spp) > s.denoise.colorSigmaSamples)

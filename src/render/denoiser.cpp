@@ -150,9 +150,63 @@ struct RowScratch {
   explicit RowScratch(int w) : nw(w), e(w), a(w), b(w), c(w), d(w), f(w), lp(w), scale(w) {}
 };
 
+// The extra sums of a first-order pass for the pixels of one row: the weights' moments in the
+// tap offset (i, j), and the colour's and the variance's (w^2 V) first and second ones.
+class PlaneSums {
+ public:
+  explicit PlaneSums(int w) {
+    for (auto& v : m_) v.assign(w, 0.0f);
+  }
+  void clear() {
+    for (auto& v : m_) std::fill(v.begin(), v.end(), 0.0f);
+  }
+  // Tap (i, j) of the pixels x0 <= x < x1, whose weights are wq[x] and colours at q0 + x.
+  void add(int i, int j, int x0, int x1, const float* wq, size_t q0, const float* R, const float* G, const float* B, const float* V) {
+    const float fi = float(i), fj = float(j);
+    float* m[kCount];
+    for (int c = 0; c < kCount; ++c) m[c] = m_[c].data();
+#pragma GCC ivdep
+    for (int x = x0; x < x1; ++x) {
+      const size_t q = q0 + x;
+      const float wi = wq[x] * fi, wj = wq[x] * fj, vv = wq[x] * wq[x] * V[q];
+      m[kWi][x] += wi, m[kWj][x] += wj, m[kWii][x] += wi * fi, m[kWjj][x] += wj * fj, m[kWij][x] += wi * fj;
+      m[kRi][x] += wi * R[q], m[kRj][x] += wj * R[q], m[kGi][x] += wi * G[q], m[kGj][x] += wj * G[q];
+      m[kBi][x] += wi * B[q], m[kBj][x] += wj * B[q];
+      m[kVi][x] += vv * fi, m[kVj][x] += vv * fj, m[kVii][x] += vv * fi * fi, m[kVjj][x] += vv * fj * fj, m[kVij][x] += vv * fi * fj;
+    }
+  }
+  // The plane a + b i + c j fitted to pixel x's taps by weighted least squares, at (0, 0), per
+  // channel, and its variance; s*: the zeroth-order sums of w, w R, w G, w B and w^2 V. False
+  // (the caller keeps the weighted mean) where the plane is not determined, as on a 1-px rim
+  // whose taps lie on one line, or its variance exceeds maxInflation x the mean's, as where the
+  // taps bunch on one side and the plane would extrapolate far.
+  bool fit(int x, float sw, float sr, float sg, float sb, float sv, double maxInflation, float& r, float& g, float& b, float& var) const {
+    auto at = [&](int c) { return double(m_[c][x]); };
+    const double s0 = sw, si = at(kWi), sj = at(kWj), sii = at(kWii), sjj = at(kWjj), sij = at(kWij);
+    // The first row of the inverse normal matrix (symmetric): the equivalent kernel k0 + ki i + kj j.
+    const double c0 = sii * sjj - sij * sij, ci = sij * sj - si * sjj, cj = si * sij - sii * sj;
+    const double det = s0 * c0 + si * ci + sj * cj;
+    if (!(det > 1e-9 * s0 * s0 * s0)) return false;
+    const double k0 = c0 / det, ki = ci / det, kj = cj / det;
+    const double v = k0 * k0 * sv + ki * ki * at(kVii) + kj * kj * at(kVjj) + 2 * (k0 * ki * at(kVi) + k0 * kj * at(kVj) + ki * kj * at(kVij));
+    if (!(v <= maxInflation * sv / (s0 * s0))) return false;
+    r = float(std::max(0.0, k0 * sr + ki * at(kRi) + kj * at(kRj)));
+    g = float(std::max(0.0, k0 * sg + ki * at(kGi) + kj * at(kGj)));
+    b = float(std::max(0.0, k0 * sb + ki * at(kBi) + kj * at(kBj)));
+    var = float(std::max(0.0, v));
+    return true;
+  }
+
+ private:
+  enum { kWi, kWj, kWii, kWjj, kWij, kRi, kRj, kGi, kGj, kBi, kBj, kVi, kVj, kVii, kVjj, kVij, kCount };
+  std::vector<float> m_[kCount];
+};
+
 // One a-trous pass with a 5x5 B3-spline kernel at `step` px; sigmaScale: per pixel, 1 + m / own
 // samples (DenoiseSettings::colorSigma; the same in every pass). Per pixel, taps are summed in
-// the same order (rows of the kernel, then columns) whatever the vector width.
+// the same order (rows of the kernel, then columns) whatever the vector width. FirstOrder: the
+// result is the weighted plane fit (PlaneSums::fit) instead of the weighted mean.
+template <bool FirstOrder>
 Planes atrousPass(const Planes& in, const Guides& guide, const std::vector<float>& sigmaScale, int step, const DenoiseSettings& s) {
   const int w = in.w, h = in.h;
   Planes out = in;
@@ -160,11 +214,13 @@ Planes atrousPass(const Planes& in, const Guides& guide, const std::vector<float
   const GuideWeight guideWeight(s);
   tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
     RowScratch t(w);
+    PlaneSums ps(FirstOrder ? w : 0);
     float *nw = t.nw.data(), *e = t.e.data(), *sw = t.a.data(), *sr = t.b.data(), *sg = t.c.data(), *sb = t.d.data(), *sv = t.f.data();
     float *lp = t.lp.data(), *colorScale = t.scale.data();
     const float *R = in.r.data(), *G = in.g.data(), *B = in.b.data(), *V = in.var.data();
     for (int y = rows.begin(); y != rows.end(); ++y) {
       const size_t p0 = size_t(y) * w;
+      if constexpr (FirstOrder) ps.clear();
       for (int x = 0; x < w; ++x) {
         // The variance at p, blurred over 3x3 (one noisy estimate must not decide alone).
         float v = 0, vw = 0;
@@ -193,11 +249,15 @@ Planes atrousPass(const Planes& in, const Guides& guide, const std::vector<float
           const float wq = k * guidedWeight(tw[x], ee);
           // A zero weight adds (+-)0: the planes are finite (denoiseImage), so as if skipped.
           aw[x] += wq, ar[x] += wq * R[q], ag[x] += wq * G[q], ab[x] += wq * B[q], av[x] += wq * wq * V[q];
+          if constexpr (FirstOrder) nw[x] = wq;  // for the plane's sums below (the guide weight is not read again)
         }
+        if constexpr (FirstOrder) ps.add(i, j, x0, x1, tw, q0, R, G, B, V);
       });
       for (int x = 0; x < w; ++x)
         if (sw[x] > 0) {
           const size_t p = p0 + x;
+          if constexpr (FirstOrder)
+            if (ps.fit(x, sw[x], sr[x], sg[x], sb[x], sv[x], s.firstOrderMaxInflation, out.r[p], out.g[p], out.b[p], out.var[p])) continue;
           out.r[p] = sr[x] / sw[x], out.g[p] = sg[x] / sw[x], out.b[p] = sb[x] / sw[x], out.var[p] = sv[x] / (sw[x] * sw[x]);
         }
     }
@@ -295,7 +355,8 @@ ImageF denoiseImage(const ImageF& color, const PixelFeatures& f, const std::vect
     for (size_t p = 0; p < n; ++p)
       if (f.ownShare.pixels[p] <= 0) guide.id[p] = kNoLayer;
   if (counted) singleSampleVariance(pl, guide, f.ownSamples, s);
-  for (int i = 0; i < s.passes; ++i) pl = atrousPass(pl, guide, sigmaScale, 1 << i, s);
+  for (int i = 0; i < s.passes; ++i)
+    pl = i < s.firstOrderPasses ? atrousPass<true>(pl, guide, sigmaScale, 1 << i, s) : atrousPass<false>(pl, guide, sigmaScale, 1 << i, s);
   ImageF out = color;
   tbb::parallel_for(0, h, [&](int y) {
     for (int x = 0; x < w; ++x) {

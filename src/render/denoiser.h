@@ -10,6 +10,11 @@
 //   - albedo: exp(-|a_p - a_q|^2 / albedoSigma^2);
 //   - colour: exp(-|l_p - l_q| / (sigma_p sqrt(var l_p))), var from the samples themselves and
 //     sigma_p wider where var rests on few samples (DenoiseSettings::colorSigmaSamples).
+// The first passes (DenoiseSettings::firstOrderPasses) fit a plane in the image position to the
+// weighted taps instead of taking their weighted mean (a first-order, local linear regression):
+// where the weights keep only one side of the kernel (beside an instance edge, a crease, a
+// contact shadow's own gradient), a weighted mean of a shading gradient is biased towards that
+// side, a plane is not.
 // Pixels are independent within a pass: the result is the same on any thread count.
 #include <algorithm>
 #include <cstdint>
@@ -39,6 +44,13 @@ struct DenoiseSettings {
   double normalPower = 256.0;
   double depthSigma = 1.0;
   double albedoSigma = 0.1;
+  // Passes that fit a plane (above); later passes take the weighted mean. 2 of the 3 passes
+  // scored best on the bin_picking_300 views and the cup and plate piles under a constant sky
+  // (+0.6 to +1.9 dB at 16 spp); 1 did 0.2-0.3 dB better on the HDR-lit and metal piles
+  // (docs/rendering.md). A pixel keeps the mean where the plane's variance would exceed
+  // firstOrderMaxInflation x the mean's.
+  int firstOrderPasses = 2;
+  double firstOrderMaxInflation = 4;
   // Pixels the filter pools little take edgeSamples x spp samples, in a last round:
   //  - instance edges (an id in their 3x3 neighbourhood differs from their own; with
   //    PixelFeatures::layerIds): the part of their footprint on the neighbouring instance is

@@ -96,4 +96,12 @@ check bad_denoise_color_sigma_samples_per_spp "$cam
 objects:
 $box
 render: {denoise: {color_sigma_samples_per_spp: -3}}" "render.denoise.color_sigma_samples_per_spp"
+check bad_denoise_first_order_passes "$cam
+objects:
+$box
+render: {denoise: {first_order_passes: -1}}" "render.denoise.first_order_passes"
+check bad_denoise_first_order_max_inflation "$cam
+objects:
+$box
+render: {denoise: {first_order_max_inflation: 0.5}}" "render.denoise.first_order_max_inflation"
 echo "bad input (path tracer): ok"

@@ -341,3 +341,84 @@ TEST(Denoiser, TheColourSigmasSampleCountGrowsWithTheSpp) {
 }
 
 }  // namespace binsynth
+
+namespace binsynth {
+namespace {
+
+// Features of a flat, evenly textured plane of 16-sample pixels, facing the camera: ids per
+// pixel from `id(x, y)`, demodulated colour from `colour(x, y)` (albedo 0.5), and a luminance
+// variance of `variance` everywhere (the colour itself noise-free).
+template <class Id, class Colour>
+std::pair<ImageF, PixelFeatures> syntheticPlane(int w, int h, const Id& id, const Colour& colour, float variance, std::vector<int32_t>& ids) {
+  ImageF c(w, h, 3);
+  PixelFeatures f;
+  f.albedo = ImageF(w, h, 3, 0.5f), f.normal = ImageF(w, h, 3, 0.0f), f.depth = ImageF(w, h, 1, 100.0f);
+  f.variance = ImageF(w, h, 1, variance * 0.25f), f.ownSamples = ImageF(w, h, 1, 16.0f);
+  f.spp = 16;
+  ids.assign(size_t(w) * h, 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      f.normal.at(x, y, 2) = 1.0f;
+      ids[size_t(y) * w + x] = id(x, y);
+      for (int ch = 0; ch < 3; ++ch) c.at(x, y, ch) = 0.5f * colour(x, y);
+    }
+  return {c, f};
+}
+
+}  // namespace
+
+TEST(Denoiser, PlaneFitsKeepAShadingRampBesideAnInstanceEdge) {
+  // A brightness ramp along x on instance 1 (x < 24) beside instance 2: at the edge the weights
+  // keep one side of the kernel, and a weighted mean of the ramp is biased towards it; a plane
+  // fitted to the taps reproduces the ramp, whatever the weights.
+  std::vector<int32_t> ids;
+  const auto [color, f] = syntheticPlane(
+      48, 32, [](int x, int) { return x < 24 ? 1 : 2; }, [](int x, int y) { return 0.2f + 0.01f * x + 0.002f * y; }, 1e-4f, ids);
+  DenoiseSettings planes = on(), means = on();
+  planes.passes = planes.firstOrderPasses = 2;
+  means.passes = 2, means.firstOrderPasses = 0;
+  const ImageF outPlanes = denoiseImage(color, f, ids, planes), outMeans = denoiseImage(color, f, ids, means);
+  double worstPlanes = 0, worstMeans = 0;
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 48; ++x) {
+      worstPlanes = std::max(worstPlanes, double(std::abs(outPlanes.at(x, y, 1) - color.at(x, y, 1))));
+      worstMeans = std::max(worstMeans, double(std::abs(outMeans.at(x, y, 1) - color.at(x, y, 1))));
+    }
+  EXPECT_LT(worstPlanes, 1e-5) << "the ramp is reproduced";
+  EXPECT_GT(worstMeans, 2e-3) << "a weighted mean is biased at the edge (the test can fail)";
+  // With the defaults (a third pass of means, at 4 px), the edge columns' error is a fraction.
+  const ImageF outDefault = denoiseImage(color, f, ids, on());
+  DenoiseSettings zeroth = on();
+  zeroth.firstOrderPasses = 0;
+  const ImageF outZeroth = denoiseImage(color, f, ids, zeroth);
+  double errDefault = 0, errZeroth = 0;
+  for (int y = 4; y < 28; ++y)
+    for (int x : {22, 23, 24, 25}) {
+      errDefault += std::abs(outDefault.at(x, y, 1) - color.at(x, y, 1));
+      errZeroth += std::abs(outZeroth.at(x, y, 1) - color.at(x, y, 1));
+    }
+  EXPECT_LT(errDefault, errZeroth / 4) << "defaults " << errDefault << ", means only " << errZeroth;
+}
+
+TEST(Denoiser, APlaneFitOnAOnePixelRimFallsBackToTheMean) {
+  // A 1-px horizontal rim of its own instance: its taps lie on one line, the plane is not
+  // determined, and the rim keeps the weighted mean (finite, the same as without plane fits).
+  // One pass: in later ones the rim's colour weight would see its neighbours' variance (the
+  // variance is blurred over 3x3 whatever the ids), which the plane fits change.
+  std::vector<int32_t> ids;
+  const auto [color, f] = syntheticPlane(
+      40, 24, [](int, int y) { return y == 12 ? 7 : 1; }, [](int x, int y) { return 0.3f + 0.05f * float((x * 7 + y * 13) % 5); }, 1e-3f, ids);
+  DenoiseSettings plane = on(), zeroth = on();
+  plane.passes = zeroth.passes = 1;
+  plane.firstOrderPasses = 1, zeroth.firstOrderPasses = 0;
+  const ImageF out = denoiseImage(color, f, ids, plane), outZeroth = denoiseImage(color, f, ids, zeroth);
+  for (int x = 0; x < 40; ++x)
+    for (int ch = 0; ch < 3; ++ch) {
+      ASSERT_TRUE(std::isfinite(out.at(x, 12, ch))) << x;
+      EXPECT_EQ(out.at(x, 12, ch), outZeroth.at(x, 12, ch)) << x;
+    }
+  for (float v : denoiseImage(color, f, ids, on()).pixels) ASSERT_TRUE(std::isfinite(v));
+  EXPECT_NE(out.pixels, outZeroth.pixels) << "elsewhere the planes change the result";
+}
+
+}  // namespace binsynth

@@ -188,4 +188,16 @@ TEST(SceneFile, TheDenoisersPerSppSampleCountIsReadAndRecordedWhereItCounts) {
   EXPECT_EQ(renderRecord(few)["denoise"]["color_sigma_samples_per_spp"], 2);
 }
 
+TEST(SceneFile, TheDenoisersPlaneFitsAreReadAndRecorded) {
+  auto parse = [](const std::string& yaml) { return parseRenderSettings(YamlNode::loadString(yaml, "r.yaml")); };
+  const PathTracerSettings s = parse("{spp: 3, denoise: {first_order_passes: 1, first_order_max_inflation: 2.5}}");
+  EXPECT_EQ(s.denoise.firstOrderPasses, 1);
+  EXPECT_EQ(s.denoise.firstOrderMaxInflation, 2.5);
+  EXPECT_EQ(renderRecord(s)["denoise"]["first_order_passes"], 1);
+  EXPECT_EQ(renderRecord(s)["denoise"]["first_order_max_inflation"], 2.5);
+  const PathTracerSettings d = parse("{spp: 3, denoise: true}");
+  EXPECT_EQ(renderRecord(d)["denoise"]["first_order_passes"], 2);
+  EXPECT_EQ(renderRecord(d)["denoise"]["first_order_max_inflation"], 4);
+}
+
 }  // namespace binsynth

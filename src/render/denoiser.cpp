@@ -190,6 +190,7 @@ class PlaneSums {
     const double k0 = c0 / det, ki = ci / det, kj = cj / det;
     const double v = k0 * k0 * sv + ki * ki * at(kVii) + kj * kj * at(kVjj) + 2 * (k0 * ki * at(kVi) + k0 * kj * at(kVj) + ki * kj * at(kVij));
     if (!(v <= maxInflation * sv / (s0 * s0))) return false;
+    // Light is not negative: a plane extrapolated below 0 (towards a dark corner) stops at 0.
     r = float(std::max(0.0, k0 * sr + ki * at(kRi) + kj * at(kRj)));
     g = float(std::max(0.0, k0 * sg + ki * at(kGi) + kj * at(kGj)));
     b = float(std::max(0.0, k0 * sb + ki * at(kBi) + kj * at(kBj)));

@@ -46,7 +46,7 @@ struct DenoiseSettings {
   double albedoSigma = 0.1;
   // Passes that fit a plane (above); later passes take the weighted mean. 2 of the 3 passes
   // scored best on the bin_picking_300 views and the cup and plate piles under a constant sky
-  // (+0.6 to +1.9 dB at 16 spp); 1 did 0.2-0.3 dB better on the HDR-lit and metal piles
+  // (+0.8 to +1.9 dB at 16 spp); 1 did 0.1-0.6 dB better on the HDR-lit and metal piles
   // (docs/rendering.md). A pixel keeps the mean where the plane's variance would exceed
   // firstOrderMaxInflation x the mean's.
   int firstOrderPasses = 2;

@@ -57,7 +57,8 @@ Timed render(const EmbreeScene& es, const LightSet& lights, const TextureCache& 
   return t;
 }
 
-// The grid of --tune on one noisy render: colour sigma and its sample count.
+// The grid of --tune on one noisy render: the first-order passes, then the colour sigma and its
+// sample count.
 void tune(const EmbreeScene& es, const LightSet& lights, const TextureCache& tex, PathTracerSettings st, const GroundTruth& gt, const ImageF& ref,
           const int* win) {
   st.denoise = DenoiseSettings{};

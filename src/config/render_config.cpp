@@ -83,8 +83,8 @@ nlohmann::json renderRecord(const PathTracerSettings& s) {
               {"depth_sigma", s.denoise.depthSigma}, {"albedo_sigma", s.denoise.albedoSigma}, {"edge_samples", s.denoise.edgeSamples},
               {"pool_share", s.denoise.poolShare}, {"first_order_passes", s.denoise.firstOrderPasses},
               {"first_order_max_inflation", s.denoise.firstOrderMaxInflation}});
-  // Recorded where it raises the colour sigma's sample count (above 8 spp by default): records of
-  // lower spp (the presets' 3) keep their bytes.
+  // Recorded where it raises the colour sigma's sample count (above 8 spp by default); records of
+  // lower spp (the presets' 3) leave it out.
   if (s.denoise.enabled && colorSigmaSampleCount(s.denoise, s.spp) > s.denoise.colorSigmaSamples)
     d["color_sigma_samples_per_spp"] = s.denoise.colorSigmaSamplesPerSpp;
   nlohmann::json r = {{"spp", s.spp}, {"max_bounces", s.maxBounces}, {"diffuse_bounces", s.maxDiffuseBounces}, {"glossy_bounces", s.maxGlossyBounces},

@@ -340,14 +340,11 @@ TEST(Denoiser, TheColourSigmasSampleCountGrowsWithTheSpp) {
   EXPECT_EQ(denoiseImage(n.color, unknown, n.ids, d).pixels, denoiseImage(n.color, n.features, n.ids, floorOnly).pixels);
 }
 
-}  // namespace binsynth
-
-namespace binsynth {
 namespace {
 
 // Features of a flat, evenly textured plane of 16-sample pixels, facing the camera: ids per
-// pixel from `id(x, y)`, demodulated colour from `colour(x, y)` (albedo 0.5), and a luminance
-// variance of `variance` everywhere (the colour itself noise-free).
+// pixel from `id(x, y)`, demodulated colour from `colour(x, y)` (albedo 0.5), and a variance of
+// the demodulated luminance of `variance` everywhere (the colour itself noise-free).
 template <class Id, class Colour>
 std::pair<ImageF, PixelFeatures> syntheticPlane(int w, int h, const Id& id, const Colour& colour, float variance, std::vector<int32_t>& ids) {
   ImageF c(w, h, 3);

@@ -14,7 +14,8 @@ lights: {count: [1, 4], intensity: [3, 12], temperature_k: [3500, 6500], environ
 materials: {albedo_jitter: 0.05, roughness_jitter: 0.1}
 # BlenderProc's bounce limits (max 3 bounces, no glossy bounces; glossy_bounces: 1 adds glossy
 # interreflections) at equal or better quality than its Cycles at 50 samples: 3 samples and the
-# denoiser (8x at instance edges and where it pools little) score 0.2-5.1 dB above Cycles'
-# 50-spp PSNR on all three scripts/bench_vs_cycles scenes and 0.6-0.65 dB above on the cup pile
+# denoiser (8x at instance edges and where it pools little, plane fits in its first passes)
+# score 0.3-5.4 dB above Cycles' 50-spp PSNR on all three scripts/bench_vs_cycles scenes (seeds
+# 1-6) and 0.7-1.5 dB above on the cup pile (seeds 1-5)
 # (docs/rendering.md). denoise: false and spp: 50 give the raw path tracer at about that quality.
 render: {spp: 3, denoise: true, max_bounces: 3, glossy_bounces: 0}

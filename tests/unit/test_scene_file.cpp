@@ -26,6 +26,9 @@ Scene load(const std::filesystem::path& p) {
   return loadSceneFile(p, o);
 }
 
+// The `render:` mapping of a scene file, from YAML text.
+PathTracerSettings parseRender(const std::string& yaml) { return parseRenderSettings(YamlNode::loadString(yaml, "r.yaml")); }
+
 // Loads and expects an InputError whose message contains every fragment.
 void expectError(const std::filesystem::path& p, std::initializer_list<std::string> fragments) {
   try {
@@ -172,14 +175,13 @@ TEST(SceneFile, BadLightsAndPoses) {
 }
 
 TEST(SceneFile, TheDenoisersPerSppSampleCountIsReadAndRecordedWhereItCounts) {
-  auto parse = [](const std::string& yaml) { return parseRenderSettings(YamlNode::loadString(yaml, "r.yaml")); };
-  const PathTracerSettings s = parse("{spp: 16, denoise: {color_sigma_samples: 12, color_sigma_samples_per_spp: 3}}");
+  const PathTracerSettings s = parseRender("{spp: 16, denoise: {color_sigma_samples: 12, color_sigma_samples_per_spp: 3}}");
   EXPECT_EQ(s.denoise.colorSigmaSamples, 12);
   EXPECT_EQ(s.denoise.colorSigmaSamplesPerSpp, 3);
   EXPECT_EQ(renderRecord(s)["denoise"]["color_sigma_samples_per_spp"], 3);
   // Where 2 x spp does not exceed color_sigma_samples (16) it changes nothing, and the record
-  // leaves it out: the presets' 3-spp records keep their bytes.
-  PathTracerSettings few = parse("{spp: 3, denoise: true}");
+  // leaves it out (the presets' 3-spp records).
+  PathTracerSettings few = parseRender("{spp: 3, denoise: true}");
   EXPECT_FALSE(renderRecord(few)["denoise"].contains("color_sigma_samples_per_spp"));
   EXPECT_EQ(renderRecord(few)["denoise"]["color_sigma_samples"], 16);
   few.spp = 8;
@@ -189,13 +191,12 @@ TEST(SceneFile, TheDenoisersPerSppSampleCountIsReadAndRecordedWhereItCounts) {
 }
 
 TEST(SceneFile, TheDenoisersPlaneFitsAreReadAndRecorded) {
-  auto parse = [](const std::string& yaml) { return parseRenderSettings(YamlNode::loadString(yaml, "r.yaml")); };
-  const PathTracerSettings s = parse("{spp: 3, denoise: {first_order_passes: 1, first_order_max_inflation: 2.5}}");
+  const PathTracerSettings s = parseRender("{spp: 3, denoise: {first_order_passes: 1, first_order_max_inflation: 2.5}}");
   EXPECT_EQ(s.denoise.firstOrderPasses, 1);
   EXPECT_EQ(s.denoise.firstOrderMaxInflation, 2.5);
   EXPECT_EQ(renderRecord(s)["denoise"]["first_order_passes"], 1);
   EXPECT_EQ(renderRecord(s)["denoise"]["first_order_max_inflation"], 2.5);
-  const PathTracerSettings d = parse("{spp: 3, denoise: true}");
+  const PathTracerSettings d = parseRender("{spp: 3, denoise: true}");
   EXPECT_EQ(renderRecord(d)["denoise"]["first_order_passes"], 2);
   EXPECT_EQ(renderRecord(d)["denoise"]["first_order_max_inflation"], 4);
 }

@@ -11,24 +11,13 @@
 #include "dataset/coco_rle.h"
 #include "dataset/encode.h"
 #include "dataset/gt_info.h"
+#include "dataset/view_labels.h"
 #include "image/image_io.h"
 
 namespace binsynth {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-namespace {
-
-// Amodal in-image box with COCO's +1 convention; {-1} when the mask is empty.
-std::array<int, 4> cocoBox(const AmodalMask& m, int width, int height) {
-  int x0 = width, y0 = height, x1 = -1, y1 = -1;
-  for (int y = std::max(0, m.y0); y < std::min(height, m.y0 + m.h); ++y)
-    for (int x = std::max(0, m.x0); x < std::min(width, m.x0 + m.w); ++x)
-      if (m.covered[static_cast<size_t>(y - m.y0) * m.w + (x - m.x0)]) x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
-  if (x1 < 0) return {-1, -1, -1, -1};
-  return {x0, y0, x1 - x0 + 1, y1 - y0 + 1};
-}
-}  // namespace
 
 BopSceneWriter::BopSceneWriter(fs::path dir, int sceneIndex, const BopWriteOptions& options)
     : dir_(std::move(dir)), sceneIndex_(sceneIndex), opts_(options) {
@@ -53,7 +42,17 @@ void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt
 }
 
 void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt, const ImageU8& srgb, const ImageF* depthMm) {
-  const PinholeIntrinsics& K = scene.camera.intrinsics;
+  addView(imId, scene, scene.camera, gt, srgb, depthMm);
+}
+
+void BopSceneWriter::addView(int imId, const Scene& scene, const PinholeCamera& camera, const GroundTruth& gt, const ImageU8& srgb,
+                             const ImageF* depthMm) {
+  addView(imId, scene, camera, gt, deriveLabels(scene, camera, gt, opts_.depthScale, opts_.visibility), srgb, depthMm);
+}
+
+void BopSceneWriter::addView(int imId, const Scene& scene, const PinholeCamera& camera, const GroundTruth& gt, const ViewLabels& labels,
+                             const ImageU8& srgb, const ImageF* depthMm) {
+  const PinholeIntrinsics& K = camera.intrinsics;
   const std::string im = fmt::format("{:06d}", imId);
   // Depth past 65535 units would be written as 65535: refuse the view instead (the scene stays
   // incomplete) rather than write a saturated depth that looks complete.
@@ -74,47 +73,40 @@ void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt
         if (opts_.cleanDepthFolder) writePng16(dir_ / "depth_gt" / (im + ".png"), encodeDepth16(gt, opts_.depthScale));
       });
 
-  const Rigid3d camFromWorld = scene.camera.camFromWorld();
+  const Rigid3d camFromWorld = camera.camFromWorld();
   json& cam = camera_[std::to_string(imId)];
   cam = {{"cam_K", rowMajorJson(K.K())}, {"depth_scale", opts_.depthScale}, {"cam_R_w2c", rowMajorJson(camFromWorld.linear())},
          {"cam_t_w2c", vec3Json(camFromWorld.translation())}};
   addDistortionJson(K, cam);
   coco_["images"].push_back({{"id", imId}, {"file_name", "rgb/" + im + "." + ext}, {"width", K.width}, {"height", K.height},
                              {"date_captured", ""}, {"license", 1}, {"coco_url", ""}, {"flickr_url", ""}});
-  const std::vector<VisibleMask> visible = visibleMasks(gt, K, opts_.depthScale, opts_.visibility);
-  const std::vector<InstanceGtInfo> infos = computeAllGtInfo(gt, visible);
-  std::vector<int> annotated;
-  for (size_t inst = 0; inst < scene.instances.size(); ++inst) {
-    const Instance& instance = scene.instances[inst];
-    if (!instance.annotated) continue;
-    annotated.push_back(static_cast<int>(inst));
+  const std::vector<InstanceLabel>& annotated = labels.annotated;
+  for (const InstanceLabel& l : annotated) {
     bool known = false;
-    for (const json& c : coco_["categories"]) known |= c["id"].get<int>() == instance.objId;
-    if (!known) coco_["categories"].push_back({{"id", instance.objId}, {"name", std::to_string(instance.objId)}, {"supercategory", opts_.datasetName}});
+    for (const json& c : coco_["categories"]) known |= c["id"].get<int>() == l.objId;
+    if (!known) coco_["categories"].push_back({{"id", l.objId}, {"name", std::to_string(l.objId)}, {"supercategory", opts_.datasetName}});
   }
   // Mask files and RLE strings per instance in parallel (300 parts = 600 PNGs per image); the
   // JSON entries are then assembled in gt order, so the bytes do not depend on the threads.
   std::vector<std::vector<uint32_t>> rle(annotated.size());
   tbb::parallel_for(size_t(0), annotated.size(), [&](size_t g) {
-    const int inst = annotated[g];
-    const ImageU8 visib = visibleMaskImage(visible[inst], gt.width, gt.height);
+    const int inst = annotated[g].instance;
+    const ImageU8 visib = visibleMaskImage(labels.visible[inst], gt.width, gt.height);
     const std::string mname = fmt::format("{}_{:06d}.png", im, g);
     writeMaskPng(dir_ / "mask" / mname, amodalMaskImage(gt, inst));
     writeMaskPng(dir_ / "mask_visib" / mname, visib);
-    if (infos[inst].pxCountVisib > 0) rle[g] = encodeRle(visib);
+    if (annotated[g].info.pxCountVisib > 0) rle[g] = encodeRle(visib);
   });
   json gtList = json::array(), infoList = json::array();
   for (size_t g = 0; g < annotated.size(); ++g) {
-    const int inst = annotated[g];
-    const Instance& instance = scene.instances[inst];
-    const Rigid3d camFromModel = camFromWorld * instance.worldFromModel;
-    gtList.push_back({{"obj_id", instance.objId}, {"cam_R_m2c", rowMajorJson(camFromModel.linear())}, {"cam_t_m2c", vec3Json(camFromModel.translation())}});
-    const InstanceGtInfo& info = infos[inst];
+    const InstanceLabel& l = annotated[g];
+    gtList.push_back({{"obj_id", l.objId}, {"cam_R_m2c", rowMajorJson(l.camFromModel.linear())}, {"cam_t_m2c", vec3Json(l.camFromModel.translation())}});
+    const InstanceGtInfo& info = l.info;
     infoList.push_back({{"bbox_obj", info.bboxObj.array()}, {"bbox_visib", info.bboxVisib.array()}, {"px_count_all", info.pxCountAll},
                         {"px_count_valid", info.pxCountValid}, {"px_count_visib", info.pxCountVisib}, {"visib_fract", info.visibFract}});
     if (info.pxCountVisib > 0) {
-      coco_["annotations"].push_back({{"id", nextAnnotationId_++}, {"image_id", imId}, {"category_id", instance.objId}, {"iscrowd", 0},
-                                      {"area", info.pxCountVisib}, {"bbox", cocoBox(gt.amodal[inst], K.width, K.height)},
+      coco_["annotations"].push_back({{"id", nextAnnotationId_++}, {"image_id", imId}, {"category_id", l.objId}, {"iscrowd", 0},
+                                      {"area", info.pxCountVisib}, {"bbox", l.cocoBox},
                                       {"segmentation", {{"counts", rle[g]}, {"size", {K.height, K.width}}}},
                                       {"width", K.width}, {"height", K.height}, {"ignore", info.visibFract < 0.1}});
     }

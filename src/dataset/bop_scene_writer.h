@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "dataset/sensor_frame.h"
+#include "dataset/view_labels.h"
 #include "dataset/visibility.h"
 #include "image/image.h"
 #include "render/ground_truth.h"
@@ -37,6 +39,16 @@ class BopSceneWriter {
   // The same with the image already in its 8-bit display encoding (written as it is), and
   // optionally the depth to write instead of the ground truth's (a sensor model's, mm).
   void addView(int imId, const Scene& scene, const GroundTruth& gt, const ImageU8& srgb, const ImageF* depthMm = nullptr);
+  // The same for a view traced from `camera` (scene.camera is not read), optionally with its
+  // labels already derived (deriveLabels with this writer's depth scale and visibility rule).
+  void addView(int imId, const Scene& scene, const PinholeCamera& camera, const GroundTruth& gt, const ImageU8& srgb,
+               const ImageF* depthMm = nullptr);
+  void addView(int imId, const Scene& scene, const PinholeCamera& camera, const GroundTruth& gt, const ViewLabels& labels,
+               const ImageU8& srgb, const ImageF* depthMm = nullptr);
+  // A frame of this scene (frame.view is the image id).
+  void addFrame(const Scene& scene, const SensorFrame& frame) {
+    addView(frame.view, scene, frame.camera, frame.gt, frame.labels, frame.rgb, &frame.depth);
+  }
   // A further JSON file of the scene (binsynth's own records, e.g. scene_physics.json), written
   // by finish() before the file that marks the scene complete. BOP readers ignore it.
   void addSceneFile(const std::string& name, nlohmann::json content);

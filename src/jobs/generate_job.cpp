@@ -54,49 +54,6 @@ void countPile(const DropResult& drop, StageSeconds& st) {
   st.warnings += !drop.warnings.empty();
 }
 
-// What every scene shares: materials and each part type's collision pieces, all checked before
-// anything is written.
-struct JobAssets {
-  std::vector<Material> typeMats;
-  std::vector<PartPhysics> typePhys;
-  Material floorMat;
-  std::vector<Material> binPresets, distractorPresets;
-};
-
-JobAssets prepareAssets(const DatasetConfig& cfg, const GenerateOptions& opts, double& collisionSeconds) {
-  MaterialLibrary library(opts.materialDirs);
-  const YamlNode here = YamlNode::loadString("{}", "dataset config");
-  JobAssets a;
-  for (const PartType& t : cfg.parts) a.typeMats.push_back(library.preset(t.part.material, here));
-  a.floorMat = library.preset(cfg.floor.material, here);
-  for (const std::string& name : cfg.binLook.materials.empty() ? std::vector<std::string>{cfg.binLook.material} : cfg.binLook.materials)
-    a.binPresets.push_back(library.preset(name, here));
-  if (cfg.distractors.any())
-    for (const std::string& name : cfg.distractors.materials) a.distractorPresets.push_back(library.preset(name, here));
-  try {
-    for (const PartType& t : cfg.parts) checkModelFitsBin(*t.part.model, cfg.bin);
-  } catch (const InputError& e) {
-    throw InputError(cfg.binWhere + ": " + e.what());
-  }
-  const auto t0 = Clock::now();
-  for (const PartType& t : cfg.parts) a.typePhys.push_back(makePartPhysics(t.part, cfg.decomposition, opts.cacheDir));
-  collisionSeconds = since(t0);
-  // The fullest scene the config can ask for: every type at its maximum (shared counts split by weight).
-  double shared = 0;
-  for (const PartType& t : cfg.parts) shared += t.count ? 0 : t.weight;
-  std::vector<DropKind> most;
-  for (size_t i = 0; i < cfg.parts.size(); ++i) {
-    const PartType& t = cfg.parts[i];
-    most.push_back({a.typePhys[i], t.count ? t.count->second : static_cast<int>(std::ceil(cfg.count.second * t.weight / shared))});
-  }
-  try {
-    checkDropFits(most, cfg.bin);
-  } catch (const InputError& e) {
-    throw InputError(cfg.countWhere + ": " + e.what());
-  }
-  return a;
-}
-
 // What the dataset folder gets from this job: camera.json, one model per part type, the
 // dataset-wide settings, and the job's record (its scenes, the config as written with the seed
 // and first_scene it ran with, the content hashes of its meshes, and a hash over all of it).
@@ -151,121 +108,6 @@ void checkFreeSpace(const DatasetConfig& cfg, const fs::path& outDir) {
                                          outDir.string(), *free / 1e6, need / 1e6));
 }
 
-// What a drop kind is: part type `index`, or distractor `index` of the scene.
-struct BodyKind {
-  enum class Role { Part, Distractor } role;
-  int index;
-};
-
-// The settled bodies of a scene, each with its kind (drop.kind indexes `kinds`).
-struct Pile {
-  DropResult drop;
-  std::vector<BodyKind> kinds;
-  std::vector<Distractor> distractors;
-  std::vector<PlacedPart> parts;
-  std::vector<int> asked, placed;  // per part type
-  int partsAsked = 0;
-};
-
-Pile settlePile(int k, const DatasetConfig& cfg, const JobAssets& a) {
-  Pile p;
-  Rng countRng(deriveSeed(cfg.seed, k, "count"));
-  p.asked = drawPartCounts(countRng, cfg);
-  p.placed.assign(cfg.parts.size(), 0);
-  DropSpec spec = cfg.drop;
-  spec.seed = deriveSeed(cfg.seed, k, "drop");
-  Rng distractorRng(deriveSeed(cfg.seed, k, "distractors"));
-  p.distractors = drawDistractors(distractorRng, cfg.distractors, a.distractorPresets);
-  std::vector<DropKind> kinds;
-  for (size_t t = 0; t < cfg.parts.size(); ++t) {
-    kinds.push_back({a.typePhys[t], p.asked[t]});
-    p.kinds.push_back({BodyKind::Role::Part, static_cast<int>(t)});
-    p.partsAsked += p.asked[t];
-  }
-  spec.count = p.partsAsked;
-  for (size_t j = 0; j < p.distractors.size(); ++j) {
-    kinds.push_back({p.distractors[j].physics, 1});
-    p.kinds.push_back({BodyKind::Role::Distractor, static_cast<int>(j)});
-  }
-  p.drop = dropMixed(kinds, cfg.bin, spec);
-  for (size_t i = 0; i < p.drop.worldFromModel.size(); ++i) {
-    const BodyKind& b = p.kinds[p.drop.kind[i]];
-    if (b.role == BodyKind::Role::Part) p.parts.push_back({b.index, p.drop.worldFromModel[i]}), ++p.placed[b.index];
-  }
-  if (!p.drop.removed.empty())
-    spdlog::warn("scene {}: {} of {} bodies removed after settling: {}", k, p.drop.removed.size(), p.drop.asked, removalSummary(p.drop.removed));
-  // A scene without parts would be written with full, empty labels: an error, not a warning.
-  if (p.partsAsked > 0 && p.parts.empty())
-    throw std::runtime_error(fmt::format("scene {}: none of the {} parts asked for was placed in the bin{}{}", k, p.partsAsked,
-                                         p.drop.warnings.empty() ? "" : ": ", p.drop.warnings.empty() ? "" : p.drop.warnings[0]));
-  return p;
-}
-
-// What the drop did, for scene_physics.json: `binsynth validate` re-measures the overlaps from
-// scene_gt and the models against it.
-json scenePhysicsRecord(const Pile& pile, const DatasetConfig& cfg) {
-  const DropResult& drop = pile.drop;
-  json removed = json::array();
-  for (const auto& r : drop.removed) removed.push_back({{"spawn_index", r.spawnIndex}, {"reason", r.reason}});
-  json rec = {{"bodies_asked", drop.asked},
-          {"bodies_placed", drop.worldFromModel.size()},
-          {"parts_asked", pile.partsAsked},
-          {"parts_placed", pile.parts.size()},
-          {"removed", removed},
-          {"penetration_measured_on", "posed render meshes"},
-          {"max_penetration_limit_mm", cfg.drop.sim.maxPenetration},
-          {"max_penetration_part_part_mm", drop.maxPenetrationParts},
-          {"p99_penetration_part_part_mm", drop.p99PenetrationParts},
-          {"max_penetration_part_bin_mm", drop.maxPenetrationBin},
-          {"pile_top_mm", drop.pileTop},
-          {"bin", {{"inner_size_mm", {cfg.bin.innerSize.x(), cfg.bin.innerSize.y(), cfg.bin.innerSize.z()}},
-                   {"wall_mm", cfg.bin.wall},
-                   {"mesh", bool(cfg.bin.mesh)},
-                   {"frame", "world: floor top at z = 0, centred on the origin; scene_camera's cam_R_w2c / cam_t_w2c map it to the camera"}}},
-          {"warnings", drop.warnings},
-          {"settled", drop.settled},
-          {"simulated_seconds", drop.simulatedSeconds}};
-  if (cfg.parts.size() > 1) {
-    json perType = json::array();
-    for (size_t t = 0; t < cfg.parts.size(); ++t)
-      perType.push_back({{"obj_id", cfg.parts[t].part.objId}, {"asked", pile.asked[t]}, {"placed", pile.placed[t]}});
-    rec["parts_per_type"] = perType;
-  }
-  return rec;
-}
-
-
-// The pile, bin and floor appearance, distractors, jittered part materials and lights.
-Scene dressScene(int k, const DatasetConfig& cfg, const JobAssets& a, const Pile& pile) {
-  Rng binRng(deriveSeed(cfg.seed, k, "bin-appearance"));
-  const Material binMat = drawBinMaterial(binRng, a.binPresets, cfg.binLook.hueJitterDeg, cfg.binLook.valueJitter);
-  Rng floorRng(deriveSeed(cfg.seed, k, "floor"));
-  const Material floor = drawFloorMaterial(floorRng, a.floorMat, cfg, floorPlaneSize(cfg.bin));
-  std::vector<PileModel> types;
-  for (size_t t = 0; t < cfg.parts.size(); ++t) types.push_back({cfg.parts[t].part.model, cfg.parts[t].part.objId, a.typeMats[t]});
-  Scene scene = buildPileScene(types, pile.parts, cfg.bin, binMat, floor, PinholeCamera{cfg.camera.intrinsics, Rigid3d::Identity()});
-  for (size_t i = 0; i < pile.drop.worldFromModel.size(); ++i) {
-    const BodyKind& b = pile.kinds[pile.drop.kind[i]];
-    if (b.role != BodyKind::Role::Distractor) continue;
-    const int j = b.index;
-    const Distractor& d = pile.distractors[j];
-    scene.models.push_back(d.model);
-    const int mat = scene.addMaterial(d.material);
-    scene.addInstance("distractor" + std::to_string(j), static_cast<int>(scene.models.size()) - 1, pile.drop.worldFromModel[i], mat).annotated = false;
-  }
-  // Each part's material: its type's preset, jittered.
-  Rng matRng(deriveSeed(cfg.seed, k, "materials"));
-  for (Instance& inst : scene.instances)
-    if (inst.annotated)
-      for (int& m : inst.partMaterials) {
-        const Material base = scene.materials[m];
-        m = scene.addMaterial(jitterMaterial(matRng, base, cfg.albedoJitter, cfg.roughnessJitter));
-      }
-  Rng lightRng(deriveSeed(cfg.seed, k, "lights"));
-  scene.lights = sampleLights(lightRng, cfg);
-  return scene;
-}
-
 BopWriteOptions writeOptions(const DatasetConfig& cfg) {
   BopWriteOptions wo;
   wo.rgbFormat = cfg.output.rgbFormat;
@@ -278,58 +120,35 @@ BopWriteOptions writeOptions(const DatasetConfig& cfg) {
   return wo;
 }
 
-// Scene k: physics, scene, then per view ground truth, RGB and files; the JSON files last.
-void makeScene(int k, const DatasetConfig& cfg, const JobAssets& a, const fs::path& sceneDir, StageSeconds& st, Progress& progress) {
-  auto t0 = Clock::now();
-  const Pile pile = settlePile(k, cfg, a);
-  st.physics += since(t0);
-  countPile(pile.drop, st);
-  Scene scene = dressScene(k, cfg, a, pile);
-  t0 = Clock::now();
-  EmbreeDevice device;
-  const EmbreeScene es(device, scene);  // watertight: ground truth
-  const EmbreeScene shadingBvh(device, scene, BvhPrecision::Fast);
-  const LightSet lights(scene.lights);  // the pile scene is centred on the bin floor (the origin)
-  const TextureCache textures(scene);
-  st.bvh += since(t0);
-  BopSceneWriter writer(sceneDir, k, writeOptions(cfg));
-  writer.addSceneFile("scene_physics.json", scenePhysicsRecord(pile, cfg));
-  GroundTruthOptions gto;
-  gto.amodalDepth = cfg.output.visibility.mode == VisibleMaskMode::Bop19;
-  Rng camRng(deriveSeed(cfg.seed, k, "camera"));
+// A produced scene's files: scene_physics.json, then each view's images and labels as it
+// arrives; the JSON files last.
+void writeScene(const SceneProducer& producer, ProducedScene& s, const FrameSource& frameOf, const fs::path& sceneDir, StageSeconds& st,
+                Progress& progress) {
+  const DatasetConfig& cfg = producer.config();
+  BopSceneWriter writer(sceneDir, s.id, writeOptions(cfg));
+  writer.addSceneFile("scene_physics.json", s.physicsRecord);
   for (int v = 0; v < cfg.views; ++v) {
-    scene.camera.worldFromCam = sampleCamera(camRng, cfg);
-    t0 = Clock::now();
-    const GroundTruth gt = renderGroundTruth(es, gto);
-    st.groundTruth += since(t0);
-    t0 = Clock::now();
-    PathTracerSettings pts = cfg.render;
-    pts.seed = deriveSeed(cfg.seed, static_cast<uint64_t>(k) * 1000 + v, "render");
-    ImageF rgb = renderRgb(shadingBvh, lights, textures, pts, gt);
-    st.render += since(t0);
-    t0 = Clock::now();
-    // The sensor changes only the images written (docs/sensors.md); labels stay exact.
-    Rng sensorRng(deriveSeed(cfg.seed, static_cast<uint64_t>(k) * 1000 + v, "sensor"));
-    applyRgbSensor(cfg.sensor.rgb, rgb, sensorRng);
-    const ImageF depth = cfg.output.depth == "clean" ? cleanDepth(gt) : sensorDepth(cfg.sensor.depth, scene, gt, &es, sensorRng);
-    st.sensor += since(t0);
-    t0 = Clock::now();
-    writer.addView(v, scene, gt, toSrgb8(rgb), &depth);
-    st.encodeWrite += since(t0);
+    const std::shared_ptr<const SensorFrame> f = frameOf(v);
+    st.groundTruth += f->groundTruthSeconds;
+    st.render += f->renderSeconds;
+    st.sensor += f->sensorSeconds;
+    const auto t0 = Clock::now();
+    writer.addFrame(s.scene, *f);
+    st.encodeWrite += since(t0) + f->labelSeconds;
     ++st.images;
     progress.imageDone();
   }
-  t0 = Clock::now();
+  const auto t0 = Clock::now();
   writer.finish();
   st.encodeWrite += since(t0);
   ++st.scenes;
-  progress.sceneDone(k, static_cast<int>(pile.parts.size()));
+  progress.sceneDone(s.id, static_cast<int>(s.pile.parts.size()));
 }
 
-// Claims scene k (its lock), then makes it unless it is complete by now. Leftovers of a maker
-// that died are removed first: no live process writes into a scene folder it does not hold.
-// A scene that fails is removed whole.
-void claimAndMake(int k, const DatasetConfig& cfg, const JobAssets& a, const BopDatasetWriter& out, StageSeconds& st, Progress& progress) {
+// Claims scene k (its lock), then makes it with `make` unless it is complete by now. Leftovers
+// of a maker that died are removed first: no live process writes into a scene folder it does
+// not hold. A scene that fails is removed whole.
+void claimAndMake(int k, const BopDatasetWriter& out, StageSeconds& st, Progress& progress, const std::function<void(const fs::path&)>& make) {
   const fs::path dir = out.sceneDir(k);
   std::optional<FileLock> lock = out.claimScene(k);
   if (!lock) {
@@ -341,9 +160,9 @@ void claimAndMake(int k, const DatasetConfig& cfg, const JobAssets& a, const Bop
     ++st.skipped;
     progress.sceneSkipped();
   } else {
-    for (const char* sub : {"", "rgb", "depth", "mask", "mask_visib"}) removeStalePartials(dir / sub, true);
+    for (const char* sub : {"", "rgb", "depth", "depth_gt", "mask", "mask_visib"}) removeStalePartials(dir / sub, true);
     try {
-      makeScene(k, cfg, a, dir, st, progress);
+      make(dir);
     } catch (...) {
       // A failed scene (disk full, an I/O error) leaves nothing under a final name: its images
       // alone would look like part of a dataset. Still under the lock.
@@ -352,6 +171,27 @@ void claimAndMake(int k, const DatasetConfig& cfg, const JobAssets& a, const Bop
       throw;
     }
   }
+}
+
+// Physics and dressing of scene k, then its frames rendered one by one as they are written.
+void makeScene(int k, const SceneProducer& producer, const fs::path& dir, StageSeconds& st, Progress& progress) {
+  const std::unique_ptr<ProducedScene> s = producer.scene(k);
+  st.physics += s->physicsSeconds;
+  st.bvh += s->bvhSeconds;
+  countPile(s->pile.drop, st);
+  writeScene(producer, *s, [&](int v) { return std::make_shared<const SensorFrame>(producer.frame(*s, v)); }, dir, st, progress);
+}
+
+// The dataset folder's root files, written (or compared with what is there) after every input
+// check and a free-space check for the scenes still to make.
+BopDatasetWriter openDataset(const DatasetConfig& cfg, const fs::path& outDir, const std::vector<int>& ids, bool overwrite, StageSeconds& st) {
+  bool anyMissing = false;
+  for (const int id : ids) anyMissing = anyMissing || !BopSceneWriter::complete(outDir / "train_pbr" / fmt::format("{:06d}", id));
+  if (anyMissing || overwrite) checkFreeSpace(cfg, outDir);
+  const auto t0 = Clock::now();
+  BopDatasetWriter out(outDir, datasetContent(cfg), overwrite);
+  st.datasetRoot = since(t0);
+  return out;
 }
 
 // The job's scene ids (first_scene + k) in this shard, or the one --only-scene names.
@@ -366,12 +206,13 @@ std::vector<int> shardScenes(const DatasetConfig& cfg, const GenerateOptions& op
 
 }  // namespace
 
+ProducerOptions producerOptions(const GenerateOptions& opts) { return {opts.materialDirs, opts.cacheDir}; }
+
 Scene datasetViewScene(const DatasetConfig& cfg, int k, int v, const GenerateOptions& opts) {
-  double collisionSeconds = 0;
-  const JobAssets assets = prepareAssets(cfg, opts, collisionSeconds);
-  Scene scene = dressScene(k, cfg, assets, settlePile(k, cfg, assets));
-  Rng camRng(deriveSeed(cfg.seed, k, "camera"));
-  for (int i = 0; i <= v; ++i) scene.camera.worldFromCam = sampleCamera(camRng, cfg);  // makeScene's draws, in order
+  const SceneProducer producer(cfg, producerOptions(opts));
+  const std::unique_ptr<ProducedScene> s = producer.scene(k);
+  Scene scene = s->scene;
+  scene.camera = s->camera(v);
   return scene;
 }
 
@@ -380,15 +221,16 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
     throw InputError(fmt::format("--shard {}/{}: the index must be in [0, N)", opts.shardIndex, opts.shardCount));
   if (opts.onlyScene && (*opts.onlyScene < cfg.firstScene || *opts.onlyScene >= cfg.firstScene + cfg.scenes))
     throw InputError(fmt::format("--only-scene {}: the job has scenes {}..{}", *opts.onlyScene, cfg.firstScene, cfg.firstScene + cfg.scenes - 1));
+  const SceneProducer producer(cfg, producerOptions(opts));
+  return runGenerate(producer, outDir, opts);
+}
+
+StageSeconds runGenerate(const SceneProducer& producer, const fs::path& outDir, const GenerateOptions& opts) {
+  const DatasetConfig& cfg = producer.config();
   StageSeconds st;
-  const JobAssets assets = prepareAssets(cfg, opts, st.collision);
+  st.collision = producer.assets().collisionSeconds;
   const std::vector<int> ids = shardScenes(cfg, opts);
-  bool anyMissing = false;
-  for (const int id : ids) anyMissing = anyMissing || !BopSceneWriter::complete(outDir / "train_pbr" / fmt::format("{:06d}", id));
-  if (anyMissing || opts.overwrite) checkFreeSpace(cfg, outDir);
-  const auto t0 = Clock::now();
-  const BopDatasetWriter out(outDir, datasetContent(cfg), opts.overwrite);  // after every input check: nothing is written before
-  st.datasetRoot = since(t0);
+  const BopDatasetWriter out = openDataset(cfg, outDir, ids, opts.overwrite, st);  // after every input check: nothing is written before
   std::vector<int> todo;
   for (const int id : ids) {
     if (BopSceneWriter::complete(out.sceneDir(id))) ++st.skipped;
@@ -396,8 +238,19 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
   }
   if (st.skipped > 0) spdlog::info("{} scenes already complete in {}: skipped", st.skipped, outDir.string());
   Progress progress(static_cast<int>(todo.size()), cfg.views, opts.progressBar);
-  for (const int k : todo) claimAndMake(k, cfg, assets, out, st, progress);
+  for (const int k : todo) claimAndMake(k, out, st, progress, [&](const fs::path& dir) { makeScene(k, producer, dir, st, progress); });
   if (st.claimedElsewhere > 0) spdlog::info("{} scenes were being made by another process: left to it", st.claimedElsewhere);
+  const FinalizeResult fin = out.finalize();
+  st.cocoWritten = fin.written;
+  st.incomplete = fin.incomplete;
+  return st;
+}
+
+StageSeconds writeProducedScene(const SceneProducer& producer, ProducedScene& scene, const fs::path& outDir, const FrameSource& frameOf, bool overwrite) {
+  StageSeconds st;
+  const BopDatasetWriter out = openDataset(producer.config(), outDir, {scene.id}, overwrite, st);
+  Progress progress(1, producer.config().views, false);
+  claimAndMake(scene.id, out, st, progress, [&](const fs::path& dir) { writeScene(producer, scene, frameOf, dir, st, progress); });
   const FinalizeResult fin = out.finalize();
   st.cocoWritten = fin.written;
   st.incomplete = fin.incomplete;

@@ -6,12 +6,15 @@
 // claimed with a lock (train_pbr/.NNNNNN.lock) that its maker holds while making it, and the
 // dataset-level COCO is written by whichever process sees every scene complete.
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "config/dataset_config.h"
+#include "jobs/scene_producer.h"
 #include "scene/scene.h"
 
 namespace binsynth {
@@ -42,6 +45,16 @@ struct StageSeconds {
 };
 
 StageSeconds runGenerate(const DatasetConfig& cfg, const std::filesystem::path& outDir, const GenerateOptions& opts);
+// The same with a producer already made (its config and assets; opts' material and cache dirs unused).
+StageSeconds runGenerate(const SceneProducer& producer, const std::filesystem::path& outDir, const GenerateOptions& opts);
+
+// Writes one produced scene into a dataset folder exactly as `generate --only-scene` writes it
+// (root files, the scene, the dataset COCO once every scene is complete), taking view v from
+// frameOf(v) (frames already rendered, or rendered on demand). Skips a scene already complete.
+using FrameSource = std::function<std::shared_ptr<const SensorFrame>(int view)>;
+StageSeconds writeProducedScene(const SceneProducer& producer, ProducedScene& scene, const std::filesystem::path& outDir,
+                                const FrameSource& frameOf, bool overwrite = false);
+ProducerOptions producerOptions(const GenerateOptions& opts);
 
 // Scene id k (first_scene + its index) seen by view v, exactly as runGenerate renders it (pile,
 // materials, lights, camera), without writing anything: for benchmarks on a dataset's own views.

@@ -56,6 +56,18 @@ set(BINSYNTH_SHARE_DIR "${CMAKE_SOURCE_DIR}" CACHE PATH
 
 add_subdirectory(src)
 
+# The Python bindings (src/python/, docs/python.md): Debian's pybind11 for Debian's python3.
+option(BINSYNTH_BUILD_PYTHON "Build the Python module" ON)
+if(BINSYNTH_BUILD_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)  # not a pyenv or venv python first on PATH
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+  add_subdirectory(src/python)
+endif()
+
 option(BINSYNTH_BUILD_TESTS "Build the tests" ON)
 if(BINSYNTH_BUILD_TESTS)
   enable_testing()

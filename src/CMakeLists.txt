@@ -1,9 +1,14 @@
-# One static library per build (binsynth_core) holding every layer; the executable is a thin CLI.
+# One static library per build (binsynth_core) holding every layer; the executable is a thin CLI
+# and the Python module (src/python/) a thin binding over the same library.
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS
   core/*.cpp config/*.cpp assets/*.cpp scene/*.cpp render/*.cpp image/*.cpp
   physics/*.cpp sensor/*.cpp dataset/*.cpp codebook/*.cpp jobs/*.cpp)
 
 add_library(binsynth_core STATIC ${CORE_SOURCES})
+# Position-independent, so that the Python module (a shared object) links the same library. No
+# semantic interposition: calls between the library's own functions stay direct and inlinable.
+set_target_properties(binsynth_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(binsynth_core PRIVATE -fno-semantic-interposition)
 # The denoiser's row loops are written branch-free for the vectoriser; with the default
 # -ftrapping-math GCC keeps some of their selects as branches (a select may skip an operation
 # that could raise a floating-point exception). Nothing reads those exceptions, and the flag

@@ -50,8 +50,6 @@ void parseShard(const std::string& text, int& index, int& count);
 // the file when it is missing, not JSON or empty.
 std::vector<int> bopModelIds(const std::filesystem::path& modelsDir);
 
-// Where convex decompositions are cached by default ($XDG_CACHE_HOME or ~/.cache, /binsynth).
-std::filesystem::path defaultCacheDir();
 
 Command addRenderCommand(CLI::App& app, const GlobalOptions& global);
 Command addDiffCommand(CLI::App& app, const GlobalOptions& global);
@@ -63,5 +61,6 @@ Command addReportCommand(CLI::App& app, const GlobalOptions& global);
 Command addGenerateCommand(CLI::App& app, const GlobalOptions& global);
 Command addValidateCommand(CLI::App& app, const GlobalOptions& global);
 Command addFinalizeCommand(CLI::App& app, const GlobalOptions& global);
+Command addScoreCommand(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace binsynth

@@ -23,12 +23,6 @@ namespace binsynth {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-fs::path defaultCacheDir() {
-  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return fs::path(x) / "binsynth";
-  if (const char* h = std::getenv("HOME"); h && *h) return fs::path(h) / ".cache" / "binsynth";
-  return fs::temp_directory_path() / "binsynth-cache";
-}
-
 Command addDropCommand(CLI::App& app, const GlobalOptions& global) {
   struct Args {
     std::string config, out, cache;

@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   };
   addGlobalOptions(app);
 
-  const std::vector<Command> commands = {addRenderCommand(app, global), addDiffCommand(app, global), addDropCommand(app, global), addCodebookCommand(app, global), addAaeTrainCommand(app, global), addNaiveCommand(app, global), addGenerateCommand(app, global), addValidateCommand(app, global), addReportCommand(app, global), addFinalizeCommand(app, global)};
+  const std::vector<Command> commands = {addRenderCommand(app, global), addDiffCommand(app, global), addDropCommand(app, global), addCodebookCommand(app, global), addAaeTrainCommand(app, global), addNaiveCommand(app, global), addGenerateCommand(app, global), addValidateCommand(app, global), addReportCommand(app, global), addFinalizeCommand(app, global), addScoreCommand(app, global)};
   for (const Command& c : commands) addGlobalOptions(*c.app);
 
   try {

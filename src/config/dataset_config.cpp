@@ -344,7 +344,10 @@ static OutputConfig parseOutput(const YamlNode& n, const CameraSampling& camera,
 }
 
 DatasetConfig parseDatasetConfig(const std::string& file, const std::vector<fs::path>& materialDirs) {
-  const YamlNode root = YamlNode::loadFile(file);
+  return parseDatasetConfig(YamlNode::loadFile(file), materialDirs);
+}
+
+DatasetConfig parseDatasetConfig(const YamlNode& root, const std::vector<fs::path>& materialDirs) {
   root.allowOnly({"seed", "scenes", "views", "name", "first_scene", "part", "parts", "parts_from", "count", "bin", "bin_appearance", "floor_material", "floor", "distractors", "drop", "simulation",
                   "decomposition", "camera", "lights", "materials", "render", "output", "sensor"});
   DatasetConfig c;

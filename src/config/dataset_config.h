@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "assets/symmetry.h"
+#include "config/yaml_node.h"
 #include "config/physics_config.h"
 #include "dataset/visibility.h"
 #include "render/path_tracer.h"
@@ -116,6 +117,7 @@ struct DatasetConfig {
 // Material preset names are looked up in `materialDirs` now, so that an unknown one is reported
 // at its place in the file.
 DatasetConfig parseDatasetConfig(const std::string& file, const std::vector<std::filesystem::path>& materialDirs);
+DatasetConfig parseDatasetConfig(const YamlNode& root, const std::vector<std::filesystem::path>& materialDirs);
 
 // Known sensors, for `camera: {preset: NAME}`.
 bool intrinsicsPreset(const std::string& name, PinholeIntrinsics& k);

@@ -82,6 +82,13 @@ YamlNode YamlNode::loadFile(const std::filesystem::path& file) {
 
 YamlNode YamlNode::loadString(const std::string& text, const std::string& name) { return parseOrThrow(text, name); }
 
+YamlNode YamlNode::fromTree(const YAML::Node& tree, const std::string& name) {
+  if (!tree.IsDefined() || tree.IsNull()) throw InputError(name + ": the config is empty; expected a mapping");
+  size_t visited = 0;
+  checkKeys(tree, name, visited);
+  return YamlNode(tree, std::make_shared<const std::string>(name), "");
+}
+
 std::string YamlNode::where() const {
   std::string s = *file_;
   if (line_ > 0) s += ":" + std::to_string(line_) + ":" + std::to_string(col_);

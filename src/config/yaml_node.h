@@ -23,6 +23,9 @@ class YamlNode {
   // Parses a file; syntax errors become InputError with file:line:column.
   static YamlNode loadFile(const std::filesystem::path& file);
   static YamlNode loadString(const std::string& text, const std::string& name);
+  // A tree built in memory (the Python API's edited configs): no line positions, so errors name
+  // `name` and the field path. Relative paths resolve against name's folder, as for a file.
+  static YamlNode fromTree(const YAML::Node& tree, const std::string& name);
 
   const std::string& file() const { return *file_; }
   const std::string& path() const { return path_; }

@@ -2,6 +2,12 @@
 
 namespace binsynth {
 
+std::filesystem::path defaultCacheDir() {
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::filesystem::path(x) / "binsynth";
+  if (const char* h = std::getenv("HOME"); h && *h) return std::filesystem::path(h) / ".cache" / "binsynth";
+  return std::filesystem::temp_directory_path() / "binsynth-cache";
+}
+
 PartPhysics makePartPhysics(const PartConfig& part, const DecompositionParams& params, const std::filesystem::path& cacheDir) {
   PartPhysics phys;
   phys.surface = makePartSurface(*part.model);

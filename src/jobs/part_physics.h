@@ -8,6 +8,9 @@
 
 namespace binsynth {
 
+// Where convex decompositions are cached by default ($XDG_CACHE_HOME or ~/.cache, /binsynth).
+std::filesystem::path defaultCacheDir();
+
 PartPhysics makePartPhysics(const PartConfig& part, const DecompositionParams& params, const std::filesystem::path& cacheDir);
 
 }  // namespace binsynth

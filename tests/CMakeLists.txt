@@ -38,3 +38,16 @@ set_tests_properties(cli.report PROPERTIES SKIP_RETURN_CODE 77)
 # packages' installation on a fresh machine).
 add_test(NAME cli.slurm_array COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/test_slurm ${CMAKE_BINARY_DIR})
 set_tests_properties(cli.slurm_array PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# Python API tests: pytest (Debian's python3-pytest) on the module in BUILD/python/, one CTest
+# entry per file. The torch test skips (77) where python3-torch is missing.
+if(BINSYNTH_BUILD_PYTHON)
+  file(GLOB PY_TESTS CONFIGURE_DEPENDS python/test_*.py)
+  foreach(script ${PY_TESTS})
+    get_filename_component(name ${script} NAME_WE)
+    add_test(NAME python.${name}
+      COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/work/pytest_${name} ${script})
+    set_tests_properties(python.${name} PROPERTIES TIMEOUT 900
+      ENVIRONMENT "BINSYNTH=$<TARGET_FILE:binsynth>;SRC=${CMAKE_SOURCE_DIR};PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  endforeach()
+endif()

@@ -57,7 +57,13 @@ PinholeIntrinsics intrinsicsArg(const pyb::object& K, const pyb::object& size) {
   const pyb::sequence s = size;
   for (int i = 0; i < 2; ++i)
     if (!pyb::isinstance<pyb::int_>(s[i]) && !PyIndex_Check(pyb::object(s[i]).ptr())) throw pyb::type_error("size: width and height must be ints");
-  in.width = pyb::int_(pyb::object(s[0])).cast<int>(), in.height = pyb::int_(pyb::object(s[1])).cast<int>();
+  int64_t wh[2];
+  for (int i = 0; i < 2; ++i) {
+    int overflow = 0;
+    wh[i] = PyLong_AsLongLongAndOverflow(pyb::int_(pyb::object(s[i])).ptr(), &overflow);
+    if (overflow || wh[i] < 1 || wh[i] > 16384) throw pyb::value_error("size: width and height must be in [1, 16384]");
+  }
+  in.width = static_cast<int>(wh[0]), in.height = static_cast<int>(wh[1]);
   const std::string problem = intrinsicsProblem(in);
   if (!problem.empty()) throw pyb::value_error("K/size: " + problem);
   return in;

@@ -126,3 +126,20 @@ def test_bad_scene_and_generator_arguments(tiny):
             binsynth.Generator(tiny["config"], **kw)
     with pytest.raises(TypeError):
         binsynth.write_bop("not a scene", "/tmp/x")
+
+
+def test_a_fuzz_over_the_scene_layer_arguments_never_crashes(tiny, tmp_path):
+    rng = np.random.default_rng(3)
+    values = [None, 0, 1, -1, 2**64, 1.5, np.nan, "x", "1/0", (0, 1), (1, 1), [], {}, object(), np.int64(1), True,
+              str(tiny["config"]), {"scenes": 1}, {"part": None}, {"views": [1]}, tmp_path / "f"]
+    g = binsynth.Generator(tiny["config"], seed=11, threads=1)
+    allowed = (TypeError, ValueError, IndexError, OverflowError)
+    for _ in range(150):
+        a, b, c = (values[rng.integers(len(values))] for _ in range(3))
+        for call in (lambda: binsynth.Generator(a, seed=b, threads=c), lambda: g.scene(a),
+                     lambda: binsynth.generate(tiny["config"], tmp_path / "gen", seed=a, shard=b, only_scene=c, threads=1),
+                     lambda: binsynth.load_config(a), lambda: binsynth.write_bop(a, tmp_path / "w")):
+            try:
+                call()
+            except allowed:  # ConfigError is a ValueError
+                pass

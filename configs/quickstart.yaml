@@ -10,4 +10,4 @@ count: [90, 110]
 bin: {inner_size: [200, 150, 80], wall: 6, material: blue_bin}
 camera: {preset: realsense_d435_640x480, cap_angle_deg: 20, height_mm: [270, 330]}
 lights: {count: [1, 2], intensity: [4, 10], temperature_k: [4000, 6500], environment: [0.1, 0.3]}
-render: {spp: 16, max_bounces: 3}
+render: {spp: 3, denoise: true, max_bounces: 3, glossy_bounces: 0}   # the presets' settings (docs/rendering.md)

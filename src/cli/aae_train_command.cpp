@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "config/render_config.h"
+#include "core/threads.h"
 #include "config/aae_train_config.h"
 #include "config/material_library.h"
 #include "config/mesh_config.h"
@@ -40,10 +42,10 @@ void runOne(const YamlNode& root, const fs::path& out, const Args& a, const Glob
   cfg["count"] = job.spec.count;  // what the command line changed
   cfg["model_source"] = job.spec.modelSource;
   run.configJson = cfg.dump();
-  spdlog::info("aae-train: {} pairs of {} ({} occluders, {}), {}x{} crops -> {}{}", job.spec.count, job.spec.modelSource, job.spec.occluders,
-               job.spec.render.pathTraced ? fmt::format("path tracer {} spp", job.spec.render.pathTracer.spp) : std::string("phong"),
+  spdlog::info("aae-train: {} pairs of {} ({} occluders, {}), {}x{} crops -> {}{}, {}", job.spec.count, job.spec.modelSource, job.spec.occluders,
+               job.spec.render.pathTraced ? "path tracer " + renderSummary(job.spec.render.pathTracer) : std::string("phong"),
                job.spec.render.cropSize, job.spec.render.cropSize, out.string(),
-               run.shardCount > 1 ? fmt::format(", shard {}/{}", run.shardIndex, run.shardCount) : "");
+               run.shardCount > 1 ? fmt::format(", shard {}/{}", run.shardIndex, run.shardCount) : "", threadsText());
   const AaeTrainStats st = buildTrainingSet(job.models, job.spec, out, run);
   if (st.pairsMade)
     spdlog::info("aae-train: {} pairs in {:.2f} s ({:.0f} pairs per minute, {:.1f} Mrays)", st.pairsMade, st.seconds, st.pairsMade / st.seconds * 60,

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "core/threads.h"
 #include "config/codebook_config.h"
 #include "config/material_library.h"
 #include "core/error.h"
@@ -34,8 +35,8 @@ void runOne(const YamlNode& root, const fs::path& out, const GlobalOptions& glob
   CodebookJob job = parseCodebookConfig(root, {fs::path(root.file()).parent_path() / "materials", defaultMaterialsDir()});
   if (global.seedGiven) job.spec.seed = global.seed;
   const CodebookStats st = buildCodebook(job.model, job.spec, out);
-  spdlog::info("codebook: {} crops in {:.2f} s ({:.3f} ms per crop, {:.1f} Mrays), measured covering radius {:.2f} deg (predicted {:.2f})",
-               st.entries, st.seconds, 1e3 * st.seconds / std::max<size_t>(1, st.entries), st.rays / 1e6, st.coveringDeg,
+  spdlog::info("codebook: {} crops in {:.2f} s on {} ({:.3f} ms per crop, {:.1f} Mrays), measured covering radius {:.2f} deg (predicted {:.2f})",
+               st.entries, st.seconds, threadsText(), 1e3 * st.seconds / std::max<size_t>(1, st.entries), st.rays / 1e6, st.coveringDeg,
                job.spec.grid.predictedCoveringDeg);
   if (st.emptyEntries) spdlog::warn("{} entries show nothing (the object is outside the view at that rotation?)", st.emptyEntries);
 }

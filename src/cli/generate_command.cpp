@@ -12,6 +12,8 @@
 #include "dataset/dataset_coco.h"
 #include "jobs/generate_job.h"
 #include "core/progress.h"
+#include "core/threads.h"
+#include "config/render_config.h"
 
 namespace binsynth {
 namespace fs = std::filesystem;
@@ -50,9 +52,10 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
     opts.materialDirs = materialDirs;
     opts.cacheDir = args->cache.empty() ? defaultCacheDir() : fs::path(args->cache);
     opts.progressBar = args->progress == "bar" || (args->progress == "auto" && stderrIsTerminal());
-    spdlog::info("generate {} -> {}: {} scenes x {} views{}{}, {} threads; config and meshes loaded in {:.2f} s", args->config, args->out, cfg.scenes, cfg.views,
-                 opts.shardCount > 1 ? fmt::format(", shard {}/{}", opts.shardIndex, opts.shardCount) : "",
-                 opts.onlyScene ? fmt::format(", only scene {}", *opts.onlyScene) : "", tbb::this_task_arena::max_concurrency(), loadSeconds);
+    spdlog::info("generate {} -> {}: {} scenes x {} views{}{}, {}x{}, {}, sensor {}, {}; config and meshes loaded in {:.2f} s", args->config,
+                 args->out, cfg.scenes, cfg.views, opts.shardCount > 1 ? fmt::format(", shard {}/{}", opts.shardIndex, opts.shardCount) : "",
+                 opts.onlyScene ? fmt::format(", only scene {}", *opts.onlyScene) : "", cfg.camera.intrinsics.width, cfg.camera.intrinsics.height,
+                 renderSummary(cfg.render), cfg.sensor.name, threadsText(), loadSeconds);
     const StageSeconds st = runGenerate(cfg, args->out, opts);
     const double total = st.physics + st.bvh + st.groundTruth + st.render + st.sensor + st.encodeWrite;
     spdlog::info("generated {} scenes / {} images ({} complete scenes skipped) in {:.1f} s: physics {:.2f} s, bvh {:.2f} s, ground truth {:.2f} s, "

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "cli/commands.h"
+#include "core/threads.h"
 #include "config/material_library.h"
 #include "config/naive_config.h"
 #include "core/error.h"
@@ -40,9 +41,9 @@ Command addNaiveCommand(CLI::App& app, const GlobalOptions& global) {
     if (!args->shard.empty()) parseShard(args->shard, opts.shardIndex, opts.shardCount);
     opts.overwrite = args->overwrite;
     opts.progressBar = args->progress == "bar" || (args->progress == "auto" && stderrIsTerminal());
-    spdlog::info("naive: {} -> {}: {} images in {} chunks of {}, {}-{} instances of {} objects, {}x{}{}", args->config, args->out, cfg.images,
+    spdlog::info("naive: {} -> {}: {} images in {} chunks of {}, {}-{} instances of {} objects, {}x{}{}, {}", args->config, args->out, cfg.images,
                  cfg.images / cfg.imagesPerChunk, cfg.imagesPerChunk, cfg.minInstances, cfg.maxInstances, cfg.objects.size(), cfg.k.width, cfg.k.height,
-                 opts.shardCount > 1 ? fmt::format(", shard {}/{}", opts.shardIndex, opts.shardCount) : "");
+                 opts.shardCount > 1 ? fmt::format(", shard {}/{}", opts.shardIndex, opts.shardCount) : "", threadsText());
     const NaiveStats st = runNaive(cfg, args->out, opts);
     if (st.images)
       spdlog::info("naive: {} images ({} instances) in {:.1f} s: {:.0f} images per hour", st.images, st.instances, st.seconds, st.images / st.seconds * 3600);

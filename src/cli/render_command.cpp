@@ -6,6 +6,8 @@
 #include <filesystem>
 
 #include "cli/commands.h"
+#include "config/render_config.h"
+#include "core/threads.h"
 #include "config/material_library.h"
 #include "config/scene_file.h"
 #include "config/sensor_config.h"
@@ -82,10 +84,10 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
       spdlog::info("ground truth and preview {}x{}, {} instances, {} triangles in {:.3f} s", gt.width, gt.height, scene.instances.size(),
                    es.stats().triangles, gtSeconds);
     else
-      spdlog::info("ground truth in {:.3f} s; path traced {}x{} at {} spp ({:.1f} samples per pixel on average) in {:.3f} s "
-                   "({:.2f} Mrays/s)",
-                   gtSeconds, gt.width, gt.height, pts.spp, double(stats.samples) / std::max(1, gt.width * gt.height), stats.seconds,
-                   stats.rays / std::max(1e-9, stats.seconds) / 1e6);
+      spdlog::info("ground truth in {:.3f} s; path traced {}x{} at {} ({:.1f} samples per pixel on average) in {:.3f} s "
+                   "({:.2f} Mrays/s) on {}",
+                   gtSeconds, gt.width, gt.height, renderSummary(pts), double(stats.samples) / std::max(1, gt.width * gt.height), stats.seconds,
+                   stats.rays / std::max(1e-9, stats.seconds) / 1e6, threadsText());
     writeRenderOutput(args->out, scene, gt, rgb, args->depthScale, !args->noAmodal, sensorOut);
     spdlog::info("wrote {}", args->out);
     return 0;

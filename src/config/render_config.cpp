@@ -1,5 +1,7 @@
 #include "config/render_config.h"
 
+#include <fmt/format.h>
+
 namespace binsynth {
 
 static int boundedInt(const YamlNode& n, int lo, int hi) { return static_cast<int>(n.asIntIn(lo, hi)); }
@@ -72,6 +74,15 @@ PathTracerSettings parseRenderSettings(const YamlNode& node, PathTracerSettings 
   }
   if (s.apertureMm > 0 && !(s.focusDistanceMm > 0)) node["aperture_mm"].fail("aperture_mm needs focus_distance_mm (the depth in focus)");
   return s;
+}
+
+std::string renderSummary(const PathTracerSettings& s) {
+  std::string t = std::to_string(s.spp) + " spp";
+  if (s.denoise.enabled && s.denoise.edgeSamples > 1)
+    t += " (instance edges" + std::string(s.denoise.poolShare > 0 ? " and thin rims" : "") + " x" + std::to_string(s.denoise.edgeSamples) + ")";
+  if (s.noiseThreshold > 0) t += ", adaptive to noise " + fmt::format("{:g}", s.noiseThreshold);
+  t += s.denoise.enabled ? ", denoiser on" : ", denoiser off";
+  return t + ", " + std::to_string(s.maxBounces) + " bounces";
 }
 
 nlohmann::json renderRecord(const PathTracerSettings& s) {

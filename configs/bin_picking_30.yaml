@@ -1,4 +1,10 @@
 # 30 parts per scene, like the reference study's realistic training set (BOP-style 25 views per scene).
+# Makes 1,000 images (40 scenes x 25 views), about 1.36 s per image on 2 cores (measured
+# 2026-12-24, docs/dataset.md):
+#   binsynth generate configs/bin_picking_30.yaml --out out/bin_picking_30
+# The study's 20,000 images are 800 scenes: 20 jobs of 40 into one dataset, about 7.5 h on 2 cores
+# (or a Slurm array, docs/cluster.md):
+#   for i in $(seq 0 19); do binsynth generate configs/bin_picking_30.yaml --out out/bin_picking_30 --first-scene $((40 * i)); done
 seed: 30
 scenes: 40
 views: 25

@@ -1,4 +1,10 @@
 # 300 parts per scene (dense piles), like the reference study's realistic training set (BOP-style 25 views per scene).
+# Makes 1,000 images (40 scenes x 25 views), about 3.8 s per image on 2 cores (measured
+# 2026-12-24, docs/dataset.md):
+#   binsynth generate configs/bin_picking_300.yaml --out out/bin_picking_300
+# The study's 5,000 images are 200 scenes: 5 jobs of 40 into one dataset, about 5.3 h on 2 cores
+# (or a Slurm array, docs/cluster.md):
+#   for i in $(seq 0 4); do binsynth generate configs/bin_picking_300.yaml --out out/bin_picking_300 --first-scene $((40 * i)); done
 seed: 300
 scenes: 40
 views: 25

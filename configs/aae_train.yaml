@@ -1,4 +1,5 @@
-# AAE training pairs with the reference settings (docs/aae.md):
+# AAE training pairs with the reference settings (docs/aae.md): the reference's 20,000 pairs per
+# object (NOOF_TRAINING_IMGS), about 16 s on 2 cores (73,000 pairs per minute, Phong, measured):
 #   binsynth aae-train configs/aae_train.yaml --out out/aae_plate
 #   binsynth aae-train configs/aae_train.yaml --models out/dataset/models --out out/aae   # one per obj_id
 model: {mesh: ../scenes/models/plate.ply, units: mm}

@@ -1,6 +1,8 @@
 # The "naive" detector set of the reference study (docs/naive.md): 5-19 instances per image on
 # random backgrounds, augmented. The study used 60,000 images per object on Pascal VOC photographs:
-#   binsynth naive configs/naive_detector.yaml --out out/naive
+#   binsynth naive configs/naive_detector.yaml --out out/naive        # 200 images, about 15 s
+# For the study's count set `images: 60000` (about 1.1 h on 2 cores at the measured 54,000
+# images per hour, docs/aae.md) and set `backgrounds.folder` to a folder of photographs.
 name: naive_plate
 objects:
   - {name: plate, mesh: ../scenes/models/plate.ply, units: mm, obj_id: 1, color: [223, 214, 205]}

@@ -28,6 +28,7 @@
 #include "assets/model_loader.h"
 #include "core/heap_reuse.h"
 #include "image/image_io.h"
+#include "assets/appearance.h"
 #include "jobs/pile_scene.h"
 #include "physics/bin_drop.h"
 #include "physics/collision_geometry.h"
@@ -197,7 +198,7 @@ BenchScene makeBenchScene(const std::string& name, const PartConfig& part, const
   } else {
     throw std::runtime_error("unknown scene " + name);
   }
-  b.scene = buildPileScene({part.model, part.objId, partM}, poses, bin, binM, floorM, overheadCamera(bin, 640, 480, 300));
+  b.scene = buildPileScene({part.model, part.objId, partM, partMaterials(*part.model, partM, FileAppearance::Use)}, poses, bin, binM, floorM, overheadCamera(bin, 640, 480, 300));
   b.scene.lights = lights;
   b.window[0] = 240, b.window[1] = 180, b.window[2] = 160, b.window[3] = 120;
   return b;

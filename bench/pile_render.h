@@ -17,7 +17,7 @@ inline const char* pileRenderDescription() { return "BVH + ground truth + path t
 
 inline double timePileRender(const PartConfig& part, const BinSpec& bin, const std::vector<Rigid3d>& poses) {
   Material m;
-  Scene scene = buildPileScene({part.model, part.objId, m}, poses, bin, m, m, overheadCamera(bin, 640, 480, 300));
+  Scene scene = buildPileScene({part.model, part.objId, m, {}}, poses, bin, m, m, overheadCamera(bin, 640, 480, 300));
   const Light rect = downwardRectLight(Vec3d(50, -50, 700), Vec2d(200, 200), 8);
   Light env;
   env.type = LightType::Environment;

@@ -7,6 +7,7 @@
 #include <assimp/Importer.hpp>
 
 #include <algorithm>
+#include <cctype>
 
 #include "core/error.h"
 
@@ -21,8 +22,8 @@ static Material convertMaterial(const aiMaterial* m, const fs::path& dir, int in
   if (m->Get(AI_MATKEY_BASE_COLOR, c) == AI_SUCCESS || m->Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS)
     out.baseColor = Vec3f(c.r, c.g, c.b);
   float f;
-  if (m->Get(AI_MATKEY_ROUGHNESS_FACTOR, f) == AI_SUCCESS) out.roughness = f;
-  if (m->Get(AI_MATKEY_METALLIC_FACTOR, f) == AI_SUCCESS) out.metallic = f;
+  if (m->Get(AI_MATKEY_ROUGHNESS_FACTOR, f) == AI_SUCCESS) out.roughness = f, out.fileRoughness = true;
+  if (m->Get(AI_MATKEY_METALLIC_FACTOR, f) == AI_SUCCESS) out.metallic = f, out.fileMetallic = true;
   aiString tex;
   if (m->GetTexture(aiTextureType_BASE_COLOR, 0, &tex) == AI_SUCCESS || m->GetTexture(aiTextureType_DIFFUSE, 0, &tex) == AI_SUCCESS)
     if (tex.length && tex.C_Str()[0] != '*') out.baseColorTexture = (dir / tex.C_Str()).lexically_normal().string();
@@ -64,8 +65,7 @@ static void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4&
       mesh.colors.reserve(am->mNumVertices);
       for (unsigned i = 0; i < am->mNumVertices; ++i) {
         const aiColor4D& c = am->mColors[0][i];
-        auto unit = [](float v) { return v > 0 ? std::min(v, 1.0f) : 0.0f; };  // NaN -> 0
-        mesh.colors.emplace_back(unit(c.r), unit(c.g), unit(c.b));
+        mesh.colors.emplace_back(c.r, c.g, c.b);  // checked (finite, in [0, 1]) by validateModel
       }
     }
     model.parts.push_back(std::move(part));
@@ -88,8 +88,24 @@ Model loadWithAssimp(const fs::path& file) {
   for (unsigned i = 0; i < scene->mNumMaterials; ++i)
     model.materials.push_back(convertMaterial(scene->mMaterials[i], file.parent_path(), static_cast<int>(i)));
   collect(scene, scene->mRootNode, aiMatrix4x4(), model);
+  // A PLY states no material, only an optional texture (comment TextureFile): assimp's material
+  // for it is meaningful only with that texture, and its colour factor is 1.
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".ply") {
+    bool textured = false;
+    for (Material& m : model.materials) {
+      textured = textured || !m.baseColorTexture.empty();
+      m.baseColor = Vec3f::Ones();
+      m.fileRoughness = m.fileMetallic = false;
+    }
+    if (!textured) {
+      model.materials.clear();
+      for (auto& p : model.parts) p.materialSlot = -1;
+    }
+  }
   // Assimp always adds a default material; a slot is meaningful only if the file defined one.
-  if (scene->mNumMaterials == 1 && model.materials[0].name == AI_DEFAULT_MATERIAL_NAME) {
+  if (scene->mNumMaterials == 1 && !model.materials.empty() && model.materials[0].name == AI_DEFAULT_MATERIAL_NAME) {
     model.materials.clear();
     for (auto& p : model.parts) p.materialSlot = -1;
   }

@@ -9,6 +9,7 @@
 #define TINYGLTF_NO_STB_IMAGE_WRITE
 #include <tiny_gltf.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "core/error.h"
@@ -17,6 +18,9 @@ namespace binsynth {
 namespace fs = std::filesystem;
 
 namespace {
+
+// Linear -> sRGB-encoded, in [0, 1] for inputs in [0, 1] (NaN stays NaN for validateModel).
+float srgbEncode(float v) { return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f; }
 
 // Textures are not decoded here: keeping only the file reference lets OpenImageIO read them
 // (EXR, 16-bit PNG, ...) and keeps loading fast.
@@ -134,10 +138,16 @@ void collect(const Reader& rd, int nodeIndex, const Eigen::Matrix4d& parent, Mod
       for (const Vec3f& p : rd.vec3(pos->second)) mesh.positions.push_back((xf * Vec4d(p.x(), p.y(), p.z(), 1.0)).head<3>().cast<float>());
       if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end())
         for (const Vec3f& n : rd.vec3(it->second)) mesh.normals.push_back((nxf * n.cast<double>()).normalized().cast<float>());
-      if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end()) mesh.uvs = rd.vec2(it->second);
-      if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) mesh.colors = rd.colors(it->second);
+      // glTF's UV origin is the image's top-left corner; binsynth's (OBJ's, PLY's) the bottom-left.
+      if (auto it = prim.attributes.find("TEXCOORD_0"); it != prim.attributes.end())
+        for (const Vec2f& uv : rd.vec2(it->second)) mesh.uvs.emplace_back(uv.x(), 1.0f - uv.y());
+      // COLOR_0 is linear (the spec's "linear multiplier"); `colors` keeps the sRGB-encoded values.
+      if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) {
+        mesh.linearColors = rd.colors(it->second);
+        for (const Vec3f& c : mesh.linearColors) mesh.colors.emplace_back(srgbEncode(c.x()), srgbEncode(c.y()), srgbEncode(c.z()));
+      }
       if (!mesh.uvs.empty() && mesh.uvs.size() != mesh.positions.size()) mesh.uvs.clear();
-      if (!mesh.colors.empty() && mesh.colors.size() != mesh.positions.size()) mesh.colors.clear();
+      if (!mesh.colors.empty() && mesh.colors.size() != mesh.positions.size()) mesh.colors.clear(), mesh.linearColors.clear();
       if (!mesh.colors.empty()) model.vertexColors = true;
       if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size()) mesh.normals.clear();
       std::vector<uint32_t> idx;
@@ -174,6 +184,9 @@ Model loadGltf(const fs::path& file) {
     if (pbr.baseColorFactor.size() >= 3) m.baseColor = Vec3f(float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2]));
     m.metallic = static_cast<float>(pbr.metallicFactor);
     m.roughness = static_cast<float>(pbr.roughnessFactor);
+    m.fileMetallic = m.fileRoughness = true;  // glTF's defaults (1, 1) hold when the file omits them
+    m.roughnessTexture = m.metallicTexture = rd.texturePath(pbr.metallicRoughnessTexture.index);
+    m.roughnessChannel = 1, m.metallicChannel = 2;  // G and B
     m.baseColorTexture = rd.texturePath(pbr.baseColorTexture.index);
     m.normalTexture = rd.texturePath(gmat.normalTexture.index);
     m.normalScale = static_cast<float>(gmat.normalTexture.scale);

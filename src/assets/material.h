@@ -19,8 +19,19 @@ struct Material {
   // In-memory linear RGB base colour texture (procedural floors), used when no file is named.
   std::shared_ptr<const ImageF> baseColorImage;
   Vec2f uvScale{1.0f, 1.0f};     // texture repeats: uv is multiplied by this before lookups
-  std::string normalTexture;     // absolute path or empty
+  std::string normalTexture;     // absolute path or empty (tangent space, OpenGL: green = +v)
   float normalScale = 1.0f;
+  // Roughness and metallic maps (linear), multiplying the factors above: one channel of a file
+  // (glTF's metallicRoughness texture: roughness in G = 1, metallic in B = 2; a PBR set's
+  // separate maps: R = 0).
+  std::string roughnessTexture, metallicTexture;
+  int roughnessChannel = 0, metallicChannel = 0;
+  // The base colour is multiplied by the mesh's interpolated vertex colours (sRGB in the file,
+  // linear when interpolated), where the mesh has them.
+  bool vertexColors = false;
+  // Which factors the file itself stated (glTF always does; an MTL may), for mixing a file's
+  // material with a preset (assets/appearance.h).
+  bool fileRoughness = false, fileMetallic = false;
 };
 
 }  // namespace binsynth

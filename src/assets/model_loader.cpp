@@ -1,5 +1,7 @@
 #include "assets/model_loader.h"
 
+#include <fmt/format.h>
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -8,6 +10,7 @@
 #include "assets/assimp_loader.h"
 #include "assets/gltf_loader.h"
 #include "assets/mesh_check.h"
+#include "image/image_io.h"
 #include "core/error.h"
 
 namespace binsynth {
@@ -55,6 +58,17 @@ void validateModel(Model& model, const std::string& what, bool dropDegenerate) {
       throw InputError(what + ": broken mesh: " + r.describe() + hint);
     }
     if (part.mesh.normals.size() != part.mesh.positions.size() || r.badNormals) computeVertexNormals(part.mesh);
+    TriangleMesh& m = part.mesh;
+    if (!m.colors.empty() && m.colors.size() != m.positions.size()) throw InputError(what + ": vertex colours are not one per vertex");
+    for (const Vec3f& c : m.colors)
+      if (!c.allFinite() || (c.array() < 0).any() || (c.array() > 1).any())
+        throw InputError(fmt::format("{}: vertex {} has colour ({}, {}, {}), outside [0, 1]", what, &c - m.colors.data(), c.x(), c.y(), c.z()));
+    // Files store sRGB-encoded colours (PLY, OBJ); a loader whose format stores linear ones
+    // (glTF) fills linearColors itself.
+    if (m.linearColors.size() != m.colors.size()) {
+      m.linearColors.clear();
+      for (const Vec3f& c : m.colors) m.linearColors.emplace_back(srgbToLinear(c.x()), srgbToLinear(c.y()), srgbToLinear(c.z()));
+    }
   }
   if (dropped) spdlog::warn("{}: dropped {} degenerate triangles", what, dropped);
 }

@@ -15,6 +15,7 @@ struct TriangleMesh {
   std::vector<Vec3f> normals;  // per vertex, unit length, or empty
   std::vector<Vec2f> uvs;      // per vertex, or empty
   std::vector<Vec3f> colors;   // per vertex RGB in [0, 1] as the file stores it (not linearised), or empty
+  std::vector<Vec3f> linearColors;  // the same, sRGB-decoded to linear (validateModel fills it), or empty
   std::vector<std::array<uint32_t, 3>> triangles;
 
   size_t vertexCount() const { return positions.size(); }

@@ -14,6 +14,7 @@
 #include "core/rng.h"
 #include "dataset/render_output.h"
 #include "jobs/part_physics.h"
+#include "assets/appearance.h"
 #include "jobs/pile_scene.h"
 #include "render/embree_scene.h"
 #include "render/ground_truth.h"
@@ -101,7 +102,7 @@ Command addDropCommand(CLI::App& app, const GlobalOptions& global) {
                   {"collision_method", phys.geometry.method}, {"collision_pieces", phys.geometry.pieces.size()},
                   {"collision_coverage_worst_mm", phys.geometry.coverage.worst}, {"warnings", res.warnings}};
     if (!args->noRender) {
-      const Scene scene = buildPileScene({part.model, part.objId, partMat}, res.worldFromModel, bin, binMat, floorMat, camera);
+      const Scene scene = buildPileScene({part.model, part.objId, partMat, partMaterials(*part.model, partMat, FileAppearance::Use)}, res.worldFromModel, bin, binMat, floorMat, camera);
       EmbreeDevice device;
       EmbreeScene es(device, scene);
       const GroundTruth gt = renderGroundTruth(es);

@@ -37,6 +37,15 @@ static std::pair<double, double> range(const YamlNode& n, double lo, double hi) 
 }
 
 
+// file_colors: use (default: the file's vertex colours, textures and material, the preset filling
+// in the rest) | ignore (the preset alone).
+static FileAppearance parseFileColors(const YamlNode& n) {
+  const std::string v = n.getString("file_colors", "use");
+  if (v == "use") return FileAppearance::Use;
+  if (v == "ignore") return FileAppearance::Ignore;
+  n["file_colors"].fail("file_colors must be use (the model's own colours and textures, the preset filling in the rest) or ignore (the preset alone)");
+}
+
 // parts_from: {bop_models: DIR, obj_ids: [...], sample: k, material, file_colors, + physics keys}:
 // every chosen model of a BOP models folder (models_info.json and obj_XXXXXX.ply, mm) becomes a
 // part type with weight 1, its models_info symmetries and the shared settings.
@@ -71,8 +80,7 @@ static void parsePartsFrom(const YamlNode& n, DatasetConfig& c) {
     std::sort(ids.begin(), ids.end());
   }
   if (ids.empty()) n.fail("no models to use");
-  const std::string colors = n.getString("file_colors", "reject");
-  if (colors != "reject" && colors != "ignore") n["file_colors"].fail("file_colors must be reject or ignore (render with the material preset)");
+  const FileAppearance appearance = parseFileColors(n);
   for (const int id : ids) {
     const std::string key = std::to_string(id);
     YAML::Node spec;  // the same keys as a part: entry, so that one parser checks them
@@ -87,12 +95,7 @@ static void parsePartsFrom(const YamlNode& n, DatasetConfig& c) {
     } catch (const InputError& e) {
       dirNode.fail(fmt::format("obj_id {}: {}", id, e.what()));
     }
-    bool textured = false;
-    for (const Material& m : t.part.model->materials) textured = textured || !m.baseColorTexture.empty();
-    if ((t.part.model->vertexColors || textured) && colors == "reject")
-      dirNode.fail(fmt::format("obj_{:06d}.ply has {}, which dataset part types do not render (they use a material preset); set file_colors: ignore "
-                               "to render it with the preset",
-                               id, t.part.model->vertexColors ? "vertex colours" : "a texture"));
+    t.appearance = appearance;
     t.name = fmt::format("obj_{:06d}", id);
     try {
       t.symmetry = symmetriesFromJson(info[key], infoFile.string() + " obj_id " + key);
@@ -130,11 +133,12 @@ static void parsePartTypes(const YamlNode& root, DatasetConfig& c) {
   const bool isList = root.has("parts");
   for (size_t i = 0; i < nodes.size(); ++i) {
     const YamlNode& n = nodes[i];
-    std::vector<std::string> extra{"name", "symmetry"};
+    std::vector<std::string> extra{"name", "symmetry", "file_colors"};
     if (isList) extra.insert(extra.end(), {"weight", "count"});
     PartType t;
     t.part = parsePartConfig(n, extra);
     if (!n.has("obj_id")) t.part.objId = static_cast<int>(i) + 1;
+    t.appearance = parseFileColors(n);
     for (size_t j = 0; j < i; ++j)
       if (c.parts[j].part.objId == t.part.objId)
         (n.has("obj_id") ? n["obj_id"] : n).fail(fmt::format("obj_id {} is already used by part type {} (each type needs its own)", t.part.objId, j + 1));

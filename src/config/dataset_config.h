@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "assets/appearance.h"
 #include "assets/symmetry.h"
 #include "config/yaml_node.h"
 #include "config/physics_config.h"
@@ -33,6 +34,7 @@ struct DistractorConfig {
 // weight, of the scene's `count`.
 struct PartType {
   PartConfig part;
+  FileAppearance appearance = FileAppearance::Use;  // file_colors: use (the file's colours and textures) | ignore (the preset only)
   std::string name;  // COCO category name; default: the obj_id
   SymmetrySpec symmetry;
   double weight = 1;

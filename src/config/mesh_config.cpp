@@ -1,5 +1,8 @@
 #include "config/mesh_config.h"
 
+#include "assets/appearance.h"
+#include "image/image_io.h"
+
 #include <fmt/format.h>
 
 namespace binsynth {
@@ -23,6 +26,11 @@ ModelLoadOptions parseModelLoadOptions(const YamlNode& node, const fs::path& pat
   return opts;
 }
 
+void checkModelTextures(const Model& model, const YamlNode& meshNode, const fs::path& path) {
+  for (const std::string& tex : modelTextureFiles(model))
+    if (const std::string why = imageDecodeProblem(tex); !why.empty()) meshNode.fail(path.filename().string() + " names texture " + why);
+}
+
 std::shared_ptr<const Model> loadMeshNode(const YamlNode& node, const char* meshKey) {
   const fs::path path = meshPath(node, meshKey);
   const ModelLoadOptions opts = parseModelLoadOptions(node, path);
@@ -36,6 +44,7 @@ std::shared_ptr<const Model> loadMeshNode(const YamlNode& node, const char* mesh
   const double across = m->bounds().size().norm();
   if (!(across >= 0.01 && across <= 1e5))
     node[meshKey].fail(fmt::format("the mesh is {:.3g} mm across (after units); binsynth takes parts of 0.01 mm to 100 m: check units", across));
+  checkModelTextures(*m, node[meshKey], path);
   return m;
 }
 

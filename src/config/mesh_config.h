@@ -13,7 +13,10 @@ namespace binsynth {
 std::filesystem::path meshPath(const YamlNode& node, const char* meshKey = "mesh");
 // units (default: by file type) and repair, from node.
 ModelLoadOptions parseModelLoadOptions(const YamlNode& node, const std::filesystem::path& path);
-// Loads node[meshKey]; mesh errors are reported at that key.
+// Decodes every texture the model's file names (before anything is written); a missing or broken
+// one is reported at meshNode.
+void checkModelTextures(const Model& model, const YamlNode& meshNode, const std::filesystem::path& path);
+// Loads node[meshKey] and checks its textures; mesh errors are reported at that key.
 std::shared_ptr<const Model> loadMeshNode(const YamlNode& node, const char* meshKey = "mesh");
 
 }  // namespace binsynth

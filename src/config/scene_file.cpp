@@ -1,5 +1,7 @@
 #include "config/scene_file.h"
 
+#include "assets/appearance.h"
+
 #include "assets/model_loader.h"
 #include "assets/primitives.h"
 #include "config/camera_config.h"
@@ -86,6 +88,7 @@ int ObjectLoader::loadModel(const YamlNode& obj) {
   } catch (const InputError& e) {
     meshNode.fail(e.what());
   }
+  checkModelTextures(m, meshNode, path);
   scene_.models.push_back(std::make_shared<const Model>(std::move(m)));
   const int index = static_cast<int>(scene_.models.size()) - 1;
   modelByKey_[key] = index;
@@ -93,7 +96,7 @@ int ObjectLoader::loadModel(const YamlNode& obj) {
 }
 
 void ObjectLoader::addObject(const YamlNode& obj) {
-  obj.allowOnly({"name", "mesh", "primitive", "units", "repair", "material", "obj_id", "annotate", "pose"}, " for an object");
+  obj.allowOnly({"name", "mesh", "primitive", "units", "repair", "material", "file_colors", "obj_id", "annotate", "pose"}, " for an object");
   const int modelIndex = loadModel(obj);
   const Model& model = *scene_.models[modelIndex];
   const Rigid3d worldFromModel = obj.has("pose") ? parsePose(obj["pose"]) : Rigid3d::Identity();
@@ -106,22 +109,25 @@ void ObjectLoader::addObject(const YamlNode& obj) {
   // Planes and bins are background by default; everything else gets masks.
   const bool background = obj.has("primitive") && obj["primitive"]["type"].asString() != "box";
   inst.annotated = obj.getBool("annotate", !background);
-  if (auto m = obj.optional("material")) {
-    const int mi = materialIndex(m->asString(), *m);
-    for (auto& pm : inst.partMaterials) pm = mi;
-  } else {
-    // The file's own materials, else the default one.
-    std::map<int, int> slotToScene;
-    for (size_t p = 0; p < model.parts.size(); ++p) {
-      const int slot = model.parts[p].materialSlot;
-      if (slot >= 0 && slot < static_cast<int>(model.materials.size())) {
-        auto it = slotToScene.find(slot);
-        if (it == slotToScene.end()) it = slotToScene.emplace(slot, scene_.addMaterial(model.materials[slot])).first;
-        inst.partMaterials[p] = it->second;
-      } else {
-        inst.partMaterials[p] = materialIndex("default", obj);
-      }
+  // The file's own colours, textures and materials (assets/appearance.h) over the named preset
+  // (or the default one), which fills in what the file lacks; file_colors: ignore = the preset alone.
+  const std::optional<YamlNode> m = obj.optional("material");
+  const int preset = m ? materialIndex(m->asString(), *m) : materialIndex("default", obj);
+  const std::string fc = obj.getString("file_colors", "use");
+  if (fc != "use" && fc != "ignore") obj["file_colors"].fail("file_colors must be use (the model's own colours and textures) or ignore (the preset alone)");
+  const std::vector<Material> mats = partMaterials(model, scene_.materials[preset], fc == "use" ? FileAppearance::Use : FileAppearance::Ignore);
+  std::map<int, int> slotToScene;  // parts that share a file slot share a scene material
+  for (size_t p = 0; p < model.parts.size(); ++p) {
+    const int slot = model.parts[p].materialSlot;
+    const bool own = fc == "use" && ((slot >= 0 && slot < static_cast<int>(model.materials.size())) || !model.parts[p].mesh.colors.empty());
+    if (!own) {
+      inst.partMaterials[p] = preset;
+      continue;
     }
+    const int key = model.parts[p].mesh.colors.empty() ? slot : -2 - static_cast<int>(p);
+    auto it = slotToScene.find(key);
+    if (it == slotToScene.end()) it = slotToScene.emplace(key, scene_.addMaterial(mats[p])).first;
+    inst.partMaterials[p] = it->second;
   }
 }
 

@@ -112,6 +112,13 @@ bool fileAbsentOrHolds(const fs::path& finalPath, const std::string& bytes) {
   return ok && have == bytes;
 }
 
+std::string readFileBytes(const fs::path& file) {
+  bool ok = false;
+  std::string bytes = readAll(file, ok);
+  if (!ok) throw InputError(file.string() + ": cannot read the file");
+  return bytes;
+}
+
 static void requireSame(const fs::path& finalPath, const std::string& bytes) {
   if (!fileAbsentOrHolds(finalPath, bytes))
     throw InputError(finalPath.string() + " already exists with other content: the folder holds the output of another config or version; "

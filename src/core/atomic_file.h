@@ -33,6 +33,9 @@ bool writeFileOnce(const std::filesystem::path& finalPath, const std::string& by
 // The check alone: true when `finalPath` is absent or holds exactly `bytes`.
 bool fileAbsentOrHolds(const std::filesystem::path& finalPath, const std::string& bytes);
 
+// A whole file's bytes; InputError naming the file when it cannot be read.
+std::string readFileBytes(const std::filesystem::path& file);
+
 // Creates the folder (and parents) or throws an error naming it.
 void ensureDirectory(const std::filesystem::path& dir);
 

@@ -131,7 +131,8 @@ BopDatasetWriter::BopDatasetWriter(fs::path root, const DatasetJobContent& c, bo
   for (const DatasetModelFile& m : c.models) {
     const fs::path ply = root_ / "models" / fmt::format("obj_{:06d}.ply", m.objId);
     const std::string key = std::to_string(m.objId);
-    if (!(overwrite && alone) && (!fileAbsentOrHolds(ply, m.ply) || (info.contains(key) && info[key] != m.info)))
+    const bool textureDiffers = !m.textureName.empty() && !fileAbsentOrHolds(root_ / "models" / m.textureName, m.textureBytes);
+    if (!(overwrite && alone) && (!fileAbsentOrHolds(ply, m.ply) || textureDiffers || (info.contains(key) && info[key] != m.info)))
       throw InputError(fmt::format("{}: obj_id {} is already another part (mesh or models_info entry differ); give this part another obj_id{}",
                                    ply.string(), m.objId, alone ? ", or --overwrite" : ""));
     info[key] = m.info;
@@ -155,7 +156,10 @@ BopDatasetWriter::BopDatasetWriter(fs::path root, const DatasetJobContent& c, bo
   removeStalePartials(root_, false);
   removeStalePartials(root_ / "models", false);
   writeFileOnce(root_ / "camera.json", c.cameraJson);
-  for (const DatasetModelFile& m : c.models) writeFileOnce(root_ / "models" / fmt::format("obj_{:06d}.ply", m.objId), m.ply);
+  for (const DatasetModelFile& m : c.models) {
+    if (!m.textureName.empty()) writeFileOnce(root_ / "models" / m.textureName, m.textureBytes);  // before the PLY that names it
+    writeFileOnce(root_ / "models" / fmt::format("obj_{:06d}.ply", m.objId), m.ply);
+  }
   const std::string infoText = info.dump(2) + "\n";
   writeIfChanged(infoFile, infoText);
   kept.push_back(c.job);

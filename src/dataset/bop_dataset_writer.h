@@ -24,6 +24,8 @@ struct DatasetModelFile {
   int objId = 0;
   std::string ply;             // models/obj_XXXXXX.ply
   nlohmann::json info;         // its models_info.json entry
+  std::string textureName;     // models/obj_XXXXXX.EXT beside it (the PLY's TextureFile), or empty
+  std::string textureBytes;    // its content
 };
 
 struct DatasetJobContent {

@@ -10,30 +10,67 @@
 #include <cmath>
 #include <tuple>
 #include <sstream>
+#include <filesystem>
+#include <algorithm>
 
 #include "physics/collision_geometry.h"
 
 namespace binsynth {
 
-std::string bopPlyText(const Model& model) {
+std::string bopPlyText(const Model& model) { return bopPly(model, FileAppearance::Ignore, 0).text; }
+
+BopPly bopPly(const Model& model, FileAppearance appearance, int objId) {
+  BopPly out;
   size_t nv = 0, nf = 0;
-  for (const auto& p : model.parts) nv += p.mesh.positions.size(), nf += p.mesh.triangles.size();
-  std::ostringstream out;
-  out << "ply\nformat ascii 1.0\ncomment written by binsynth, units mm\nelement vertex " << nv
-      << "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\nelement face " << nf
-      << "\nproperty list uchar int vertex_indices\nend_header\n";
-  for (const auto& p : model.parts)
+  bool colours = false;
+  for (const auto& p : model.parts) nv += p.mesh.positions.size(), nf += p.mesh.triangles.size(), colours = colours || !p.mesh.colors.empty();
+  // The base-colour texture of the textured parts, if they share one and have UVs.
+  std::string texture;
+  for (const auto& p : model.parts) {
+    const bool slot = p.materialSlot >= 0 && p.materialSlot < static_cast<int>(model.materials.size());
+    const std::string t = slot ? model.materials[p.materialSlot].baseColorTexture : "";
+    if (t.empty() || p.mesh.uvs.size() != p.mesh.positions.size()) continue;
+    if (texture.empty()) texture = t;
+    else if (t != texture) out.warning = "parts with different textures: models/ keeps " + texture + " only";
+  }
+  if (appearance == FileAppearance::Ignore) colours = false, texture.clear(), out.warning.clear();
+  if (!texture.empty()) {
+    out.textureSource = texture;
+    out.textureName = fmt::format("obj_{:06d}{}", objId, std::filesystem::path(texture).extension().string());
+  }
+  std::ostringstream o;
+  o << "ply\nformat ascii 1.0\ncomment written by binsynth, units mm\n";
+  if (!texture.empty()) o << "comment TextureFile " << out.textureName << "\n";
+  o << "element vertex " << nv << "\nproperty float x\nproperty float y\nproperty float z\nproperty float nx\nproperty float ny\nproperty float nz\n";
+  if (colours) o << "property uchar red\nproperty uchar green\nproperty uchar blue\n";
+  if (!texture.empty()) o << "property float texture_u\nproperty float texture_v\n";
+  o << "element face " << nf << "\nproperty list uchar int vertex_indices\nend_header\n";
+  auto byte = [](float c) { return static_cast<int>(std::lround(std::clamp(c, 0.0f, 1.0f) * 255.0f)); };
+  for (const auto& p : model.parts) {
+    const bool slot = p.materialSlot >= 0 && p.materialSlot < static_cast<int>(model.materials.size());
+    const bool own = slot && model.materials[p.materialSlot].baseColorTexture == texture && p.mesh.uvs.size() == p.mesh.positions.size();
     for (size_t i = 0; i < p.mesh.positions.size(); ++i) {
       const Vec3f& v = p.mesh.positions[i];
       const Vec3f& n = p.mesh.normals[i];
-      out << fmt::format("{:.9g} {:.9g} {:.9g} {:.7g} {:.7g} {:.7g}\n", v.x(), v.y(), v.z(), n.x(), n.y(), n.z());
+      o << fmt::format("{:.9g} {:.9g} {:.9g} {:.7g} {:.7g} {:.7g}", v.x(), v.y(), v.z(), n.x(), n.y(), n.z());
+      if (colours) {
+        const Vec3f c = p.mesh.colors.empty() ? Vec3f::Ones() : p.mesh.colors[i];
+        o << fmt::format(" {} {} {}", byte(c.x()), byte(c.y()), byte(c.z()));
+      }
+      if (!texture.empty()) {
+        const Vec2f uv = own ? p.mesh.uvs[i] : Vec2f(0, 0);
+        o << fmt::format(" {:.9g} {:.9g}", uv.x(), uv.y());
+      }
+      o << "\n";
     }
+  }
   size_t base = 0;
   for (const auto& p : model.parts) {
-    for (const auto& t : p.mesh.triangles) out << "3 " << t[0] + base << " " << t[1] + base << " " << t[2] + base << "\n";
+    for (const auto& t : p.mesh.triangles) o << "3 " << t[0] + base << " " << t[1] + base << " " << t[2] + base << "\n";
     base += p.mesh.positions.size();
   }
-  return out.str();
+  out.text = o.str();
+  return out;
 }
 
 namespace {

@@ -66,7 +66,9 @@ DatasetJobContent datasetContent(const DatasetConfig& cfg) {
   for (const PartType& t : cfg.parts) {
     json entry = modelInfo(*t.part.model);
     addSymmetryFields(t.symmetry, entry);
-    c.models.push_back({t.part.objId, bopPlyText(*t.part.model), entry});
+    const BopPly ply = bopPly(*t.part.model, t.appearance, t.part.objId);
+    if (!ply.warning.empty()) spdlog::warn("{}: {}", t.part.model->source, ply.warning);
+    c.models.push_back({t.part.objId, ply.text, entry, ply.textureName, ply.textureSource.empty() ? "" : readFileBytes(ply.textureSource)});
   }
   c.datasetFields = {{"name", cfg.name}, {"split", "train_pbr"}, {"visible_mask_mode", visibleMaskModeName(cfg.output.visibility.mode)},
                      {"visible_mask_rule", visibleMaskRuleText(cfg.output.visibility)}, {"depth_scale", cfg.output.depthScale}};

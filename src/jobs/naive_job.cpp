@@ -167,7 +167,7 @@ DatasetJobContent naiveContent(const NaiveConfig& c, int chunks) {
   d.cameraJson = json{{"cx", K.cx}, {"cy", K.cy}, {"depth_scale", c.depthScale}, {"fx", K.fx}, {"fy", K.fy}, {"height", K.height}, {"width", K.width}}.dump(2) + "\n";
   json meshes = json::object();
   for (const NaiveObject& o : c.objects) {
-    d.models.push_back({o.objId, bopPlyText(*o.model), modelInfo(*o.model)});
+    d.models.push_back({o.objId, bopPlyText(*o.model), modelInfo(*o.model), "", ""});
     meshes[o.model->source] = fmt::format("{:016x}", modelContentHash(*o.model));
   }
   d.datasetFields = {{"name", c.name}, {"split", "train_naive"}, {"visible_mask_mode", visibleMaskModeName(c.visibility.mode)},

@@ -8,8 +8,13 @@ Scene buildPileScene(const std::vector<PileModel>& types, const std::vector<Plac
                      const Material& binMaterial, const Material& floorMaterial, const PinholeCamera& camera) {
   Scene s;
   s.camera = camera;
-  std::vector<int> typeMat;
-  for (const PileModel& t : types) typeMat.push_back(s.addMaterial(t.material));
+  std::vector<std::vector<int>> typeMat;  // per type, the material of each model part
+  for (const PileModel& t : types) {
+    std::vector<int> mats;
+    if (t.partMaterials.empty()) mats.assign(t.model->parts.size(), s.addMaterial(t.material));
+    else for (const Material& m : t.partMaterials) mats.push_back(s.addMaterial(m));
+    typeMat.push_back(mats);
+  }
   const int binMat = s.addMaterial(binMaterial);
   const int floorMat = s.addMaterial(floorMaterial);
   auto primitive = [](TriangleMesh mesh, const char* name) {
@@ -28,7 +33,7 @@ Scene buildPileScene(const std::vector<PileModel>& types, const std::vector<Plac
   s.addInstance("floor", 1, floorPose, floorMat).annotated = false;
   for (size_t i = 0; i < parts.size(); ++i) {
     const int t = parts[i].type;
-    s.addInstance("part" + std::to_string(i), 2 + t, parts[i].worldFromModel, typeMat[t], types[t].objId);
+    s.addInstance("part" + std::to_string(i), 2 + t, parts[i].worldFromModel, typeMat[t][0], types[t].objId).partMaterials = typeMat[t];
   }
   return s;
 }

@@ -12,15 +12,16 @@ namespace binsynth {
 struct PileModel {
   std::shared_ptr<const Model> model;
   int objId = 0;
-  Material material;
+  Material material;                   // every part of the model, unless:
+  std::vector<Material> partMaterials;  // one per model part (assets/appearance.h), or empty
 };
 struct PlacedPart {
   int type = 0;  // index into the PileModel list
   Rigid3d worldFromModel = Rigid3d::Identity();
 };
 
-// Models: the bin, the floor plane, then one per type; materials: one per type, then bin and
-// floor; instances: bin, floor, then the parts in the given order (annotated, with their obj_id).
+// Models: the bin, the floor plane, then one per type; materials: one per type (or one per part
+// of a type with partMaterials), then bin and floor; instances: bin, floor, then the parts in the given order (annotated, with their obj_id).
 Scene buildPileScene(const std::vector<PileModel>& types, const std::vector<PlacedPart>& parts, const BinSpec& bin,
                      const Material& binMaterial, const Material& floorMaterial, const PinholeCamera& camera);
 

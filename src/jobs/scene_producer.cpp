@@ -133,7 +133,8 @@ Scene dressScene(int k, const DatasetConfig& cfg, const JobAssets& a, const Pile
   Rng floorRng(deriveSeed(cfg.seed, k, "floor"));
   const Material floor = drawFloorMaterial(floorRng, a.floorMat, cfg, floorPlaneSize(cfg.bin));
   std::vector<PileModel> types;
-  for (size_t t = 0; t < cfg.parts.size(); ++t) types.push_back({cfg.parts[t].part.model, cfg.parts[t].part.objId, a.typeMats[t]});
+  for (size_t t = 0; t < cfg.parts.size(); ++t)
+    types.push_back({cfg.parts[t].part.model, cfg.parts[t].part.objId, a.typeMats[t], partMaterials(*cfg.parts[t].part.model, a.typeMats[t], cfg.parts[t].appearance)});
   Scene scene = buildPileScene(types, pile.parts, cfg.bin, binMat, floor, PinholeCamera{cfg.camera.intrinsics, Rigid3d::Identity()});
   for (size_t i = 0; i < pile.drop.worldFromModel.size(); ++i) {
     const BodyKind& b = pile.kinds[pile.drop.kind[i]];

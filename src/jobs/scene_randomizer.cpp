@@ -95,7 +95,10 @@ std::vector<Light> sampleLights(Rng& rng, const DatasetConfig& c) {
 Material jitterMaterial(Rng& rng, const Material& base, double albedo, double roughness) {
   Material m = base;
   const double a = rng.uniform(-albedo, albedo);
-  for (int k = 0; k < 3; ++k) m.baseColor[k] = static_cast<float>(std::clamp(base.baseColor[k] + a, 0.0, 1.0));
+  // A vertex-coloured part's base colour multiplies its colours: jittered as a factor 1 + a
+  // (the product is clamped to 1 where it is shaded), so that brightening is not clipped away.
+  for (int k = 0; k < 3; ++k)
+    m.baseColor[k] = static_cast<float>(base.vertexColors ? std::max(0.0, base.baseColor[k] * (1 + a)) : std::clamp(base.baseColor[k] + a, 0.0, 1.0));
   m.roughness = static_cast<float>(std::clamp(base.roughness + rng.uniform(-roughness, roughness), 0.02, 1.0));
   return m;
 }

@@ -27,6 +27,7 @@ struct SurfaceHit {
   Vec3d p, ng, ns;  // world position, geometric and shading normals (unit, ns on the side of wo)
   Vec2d uv{0, 0};
   int material = 0;
+  Vec3d vertexColor{1, 1, 1};  // the mesh's interpolated linear vertex colour, where its material uses them
 };
 
 // Origin offset off a surface along its geometric normal, scaled with the coordinates' size:
@@ -79,6 +80,8 @@ SurfaceHit surfaceOf(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, cons
   const Vec3d nInterp = w * mesh.normals[tri[0]].cast<double>() + u * mesh.normals[tri[1]].cast<double>() + v * mesh.normals[tri[2]].cast<double>();
   s.ns = nInterp.squaredNorm() > 1e-20 ? unit(rot * nInterp) : s.ng;
   s.material = inst.partMaterials[rh.hit.geomID];
+  if (!mesh.linearColors.empty() && scene.materials[s.material].vertexColors)
+    s.vertexColor = w * mesh.linearColors[tri[0]].cast<double>() + u * mesh.linearColors[tri[1]].cast<double>() + v * mesh.linearColors[tri[2]].cast<double>();
   if (!mesh.uvs.empty())
     s.uv = (w * mesh.uvs[tri[0]].cast<double>() + u * mesh.uvs[tri[1]].cast<double>() + v * mesh.uvs[tri[2]].cast<double>())
                .cwiseProduct(scene.materials[s.material].uvScale.cast<double>());
@@ -107,9 +110,13 @@ SurfaceHit surfaceOf(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, cons
 
 PrincipledBsdf bsdfAt(const Scene& scene, const TextureCache& tex, const SurfaceHit& s) {
   const Material& m = scene.materials[s.material];
-  Vec3d base = m.baseColor.cast<double>();
+  Vec3d base = m.baseColor.cast<double>().cwiseProduct(s.vertexColor);
   if (const Texture* t = tex.baseColor(s.material)) base = base.cwiseProduct(t->lookup(s.uv));
-  return PrincipledBsdf(base, m.roughness, m.metallic, m.ior, m.specular);
+  if (m.vertexColors) base = base.cwiseMin(1.0);  // a jittered factor over vertex colours may pass 1
+  double roughness = m.roughness, metallic = m.metallic;
+  if (const Texture* t = tex.roughness(s.material)) roughness = std::clamp(roughness * t->lookup(s.uv)[m.roughnessChannel], 0.0, 1.0);
+  if (const Texture* t = tex.metallic(s.material)) metallic = std::clamp(metallic * t->lookup(s.uv)[m.metallicChannel], 0.0, 1.0);
+  return PrincipledBsdf(base, roughness, metallic, m.ior, m.specular);
 }
 
 // Filter importance sampling: a pixel offset drawn from the filter, weight 1. The filter's

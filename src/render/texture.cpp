@@ -47,6 +47,8 @@ TextureCache::TextureCache(const Scene& scene) {
     }
     baseColor_.push_back(base);
     normal_.push_back(load(m.normalTexture, false));
+    roughness_.push_back(load(m.roughnessTexture, false));
+    metallic_.push_back(load(m.metallicTexture, false));
   }
 }
 

@@ -26,11 +26,13 @@ class TextureCache {
   explicit TextureCache(const Scene& scene);  // loads every texture the materials name
   const Texture* baseColor(int material) const { return baseColor_[static_cast<size_t>(material)]; }
   const Texture* normalMap(int material) const { return normal_[static_cast<size_t>(material)]; }
+  const Texture* roughness(int material) const { return roughness_[static_cast<size_t>(material)]; }
+  const Texture* metallic(int material) const { return metallic_[static_cast<size_t>(material)]; }
 
  private:
   std::map<std::string, std::shared_ptr<Texture>> byFile_;
   std::map<const ImageF*, std::shared_ptr<Texture>> inMemory_;
-  std::vector<const Texture*> baseColor_, normal_;
+  std::vector<const Texture*> baseColor_, normal_, roughness_, metallic_;
 };
 
 }  // namespace binsynth

@@ -1,0 +1,258 @@
+# Parts as their files describe them (issue: model appearance): vertex colours (furnace-style
+# check and in a dataset through parts_from), UV orientation per format (PLY, OBJ + MTL, glTF)
+# against an independent projection, and the models/ folder keeping colours and textures.
+import base64
+import json
+import os
+import struct
+
+os.environ.setdefault("OPENCV_IO_ENABLE_OPENEXR", "1")
+import cv2  # noqa: E402
+import numpy as np  # noqa: E402
+import png  # noqa: E402
+import pytest  # noqa: E402
+
+import binsynth  # noqa: E402
+from conftest import run_cli  # noqa: E402
+
+
+def srgb_to_linear(c):
+    c = np.asarray(c, float)
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def banded_sphere_ply(path, radius=10.0, bands_deg=20, colours=((200, 40, 30), (40, 180, 60)), segments=48, rings=36):
+    """A UV sphere whose latitude bands alternate between two vertex colours (faces split per band)."""
+    verts, faces = [], []
+    for r in range(rings):
+        lat0, lat1 = -90 + 180 * r / rings, -90 + 180 * (r + 1) / rings
+        col = colours[int(np.floor((0.5 * (lat0 + lat1) + 90) / bands_deg)) % 2]
+        base = len(verts)
+        for lat in (lat0, lat1):
+            for s in range(segments + 1):
+                lon = 2 * np.pi * s / segments
+                p = radius * np.array([np.cos(np.radians(lat)) * np.cos(lon), np.cos(np.radians(lat)) * np.sin(lon), np.sin(np.radians(lat))])
+                verts.append((*p, *(p / radius), *col))
+        for s in range(segments):
+            a, b, c, d = base + s, base + s + 1, base + segments + 1 + s + 1, base + segments + 1 + s
+            if r > 0:
+                faces.append((a, b, c))
+            if r < rings - 1:
+                faces.append((a, c, d))
+    with open(path, "w") as f:
+        f.write("ply\nformat ascii 1.0\nelement vertex %d\n" % len(verts))
+        f.write("".join("property float %s\n" % k for k in ("x", "y", "z", "nx", "ny", "nz")))
+        f.write("property uchar red\nproperty uchar green\nproperty uchar blue\nelement face %d\nproperty list uchar int vertex_indices\nend_header\n" % len(faces))
+        for v in verts:
+            f.write("%.6f %.6f %.6f %.6f %.6f %.6f %d %d %d\n" % v)
+        for t in faces:
+            f.write("3 %d %d %d\n" % t)
+    return colours
+
+
+def lambert_preset(folder):
+    (folder / "materials").mkdir(exist_ok=True)
+    (folder / "materials" / "lambert.yaml").write_text("base_color: [0.5, 0.5, 0.5]\nroughness: 1.0\nmetallic: 0.0\nspecular: 0.0\n")
+
+
+def test_vertex_colours_under_a_white_environment_are_the_albedo(tmp_path):
+    colours = banded_sphere_ply(tmp_path / "sphere.ply")
+    lambert_preset(tmp_path)
+    (tmp_path / "scene.yaml").write_text("""\
+camera:
+  resolution: [96, 96]
+  intrinsics: {fx: 300, fy: 300, cx: 47.5, cy: 47.5}
+  pose: {cam_R_w2c: [1, 0, 0, 0, 0, -1, 0, 1, 0], cam_t_w2c: [0, 0, 120]}
+objects:
+  - {name: sphere, mesh: sphere.ply, units: mm, material: lambert, obj_id: 1}
+lights:
+  - {type: environment, color: [1, 1, 1], intensity: 1}
+render: {spp: 256, max_bounces: 4}
+""")
+    run_cli("render", tmp_path / "scene.yaml", "--out", tmp_path / "out")
+    rgb = cv2.imread(str(tmp_path / "out" / "rgb.exr"), cv2.IMREAD_UNCHANGED)[:, :, ::-1]
+    depth = cv2.imread(str(tmp_path / "out" / "depth.exr"), cv2.IMREAD_UNCHANGED)
+    normals = cv2.imread(str(tmp_path / "out" / "normals.exr"), cv2.IMREAD_UNCHANGED)[:, :, ::-1]
+    # A convex Lambertian surface under a constant unit sky reflects its albedo (furnace test):
+    # away from the silhouette, each pixel is the linear value of one of the two vertex colours.
+    inner = (depth > 0) & (np.abs(normals[:, :, 2]) > 0.5)
+    inner &= cv2.erode(inner.astype(np.uint8), np.ones((5, 5), np.uint8)).astype(bool)
+    albedo = srgb_to_linear(np.array(colours) / 255.0)
+    d = np.stack([np.abs(rgb[inner] - a).max(axis=1) for a in albedo])
+    nearest = d.min(axis=0)
+    assert np.median(nearest) < 0.02  # band edges blur within a pixel
+    assert np.mean(nearest < 0.04) > 0.85
+    share = np.bincount(d.argmin(axis=0), minlength=2) / inner.sum()
+    assert share.min() > 0.2  # both colours are there
+
+
+def bop_models_folder(folder):
+    folder.mkdir(parents=True)
+    colours = banded_sphere_ply(folder / "obj_000001.ply")
+    (folder / "models_info.json").write_text(json.dumps({"1": {"diameter": 20.0}}))
+    return colours
+
+
+def test_parts_from_renders_the_vertex_colours_of_every_visible_instance(tmp_path):
+    colours = bop_models_folder(tmp_path / "models")
+    (tmp_path / "cfg.yaml").write_text("""\
+seed: 2
+scenes: 1
+views: 1
+parts_from: {bop_models: models}
+count: 12
+bin: {inner_size: [90, 70, 50], wall: 5, material: grey_bin}
+camera: {resolution: [320, 240], intrinsics: {fx: 500, fy: 500, cx: 159.5, cy: 119.5}, height_mm: [250, 250], cap_angle_deg: 0}
+lights: {count: [2, 2], environment: [0.3, 0.3]}
+materials: {albedo_jitter: 0, roughness_jitter: 0}
+render: {spp: 16, max_bounces: 3}
+output: {rgb_format: png}
+""")
+    view = binsynth.Generator(str(tmp_path / "cfg.yaml"), seed=2).scene(0).views[0]
+    rgb = view.rgb.astype(float)
+    checked = 0
+    for g, info in enumerate(view.gt):
+        mask = view.masks_visib[g]
+        if info["px_count_visib"] < 300:
+            continue
+        px = rgb[mask]
+        redder = (px[:, 0] > 1.4 * px[:, 1]).mean()
+        greener = (px[:, 1] > 1.4 * px[:, 0]).mean()
+        assert redder > 0.1 and greener > 0.1, (g, redder, greener)
+        checked += 1
+    assert checked >= 3
+    # The dataset's models/ keeps the colours (BOP's PLY layout: uchar red, green, blue).
+    binsynth.generate(str(tmp_path / "cfg.yaml"), tmp_path / "ds", seed=2)
+    text = (tmp_path / "ds" / "models" / "obj_000001.ply").read_text()
+    assert "property uchar red" in text
+    rows = [line.split() for line in text.split("end_header\n")[1].splitlines() if len(line.split()) == 9]
+    seen = {tuple(int(v) for v in r[6:9]) for r in rows}
+    assert seen == set(colours)
+    # file_colors: ignore renders the preset instead.
+    cfg = binsynth.load_config(tmp_path / "cfg.yaml")
+    cfg["parts_from"]["file_colors"] = "ignore"
+    grey = binsynth.Generator(cfg, seed=2).scene(0).views[0]
+    px = grey.rgb[grey.instance_ids >= 0].astype(float)
+    assert np.mean(np.abs(px[:, 0] - px[:, 1]) < 12) > 0.9
+
+
+# --- UV orientation: a 40 x 40 mm quad textured with a marker at a known (u, v) -------------
+
+MARK_UV = (0.8, 0.25)  # right of centre, low in v (v up: towards the quad's -y edge)
+
+
+def marker_texture(path, size=64):
+    img = np.full((size, size, 3), 230, np.uint8)
+    # Image row 0 is the top of the texture (v = 1 in the PLY/OBJ convention).
+    cx, cy = int(MARK_UV[0] * size), int((1 - MARK_UV[1]) * size)
+    img[cy - 4:cy + 4, cx - 4:cx + 4] = (20, 20, 200)
+    png.from_array(img.reshape(size, size * 3), "RGB").save(str(path))
+
+
+QUAD = [(-20, -20, 0), (20, -20, 0), (20, 20, 0), (-20, 20, 0)]
+QUAD_UV = [(0, 0), (1, 0), (1, 1), (0, 1)]  # OBJ/PLY convention: v up
+
+
+def write_ply(folder):
+    marker_texture(folder / "tex.png")
+    rows = "".join("%g %g %g %g %g\n" % (*p, *uv) for p, uv in zip(QUAD, QUAD_UV))
+    (folder / "quad.ply").write_text("ply\nformat ascii 1.0\ncomment TextureFile tex.png\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                     "property float z\nproperty float texture_u\nproperty float texture_v\nelement face 2\n"
+                                     "property list uchar int vertex_indices\nend_header\n" + rows + "3 0 1 2\n3 0 2 3\n")
+    return "quad.ply"
+
+
+def write_obj(folder):
+    marker_texture(folder / "tex.png")
+    (folder / "quad.mtl").write_text("newmtl m\nKd 1 1 1\nmap_Kd tex.png\n")
+    lines = ["mtllib quad.mtl", "usemtl m"] + ["v %g %g %g" % p for p in QUAD] + ["vt %g %g" % uv for uv in QUAD_UV]
+    lines += ["vn 0 0 1"] * 0 + ["f 1/1 2/2 3/3", "f 1/1 3/3 4/4"]
+    (folder / "quad.obj").write_text("\n".join(lines) + "\n")
+    return "quad.obj"
+
+
+def write_gltf(folder):
+    marker_texture(folder / "tex.png")
+    pos = np.array(QUAD, np.float32) / 1000.0  # glTF is in metres
+    uv = np.array([(u, 1 - v) for u, v in QUAD_UV], np.float32)  # glTF: v down from the image's top
+    idx = np.array([0, 1, 2, 0, 2, 3], np.uint16)
+    blob = pos.tobytes() + uv.tobytes() + idx.tobytes()
+    doc = {
+        "asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}],
+        "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "metallicFactor": 0, "roughnessFactor": 1}}],
+        "textures": [{"source": 0}], "images": [{"uri": "tex.png"}],
+        "buffers": [{"byteLength": len(blob), "uri": "data:application/octet-stream;base64," + base64.b64encode(blob).decode()}],
+        "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 32},
+                        {"buffer": 0, "byteOffset": 80, "byteLength": 12}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-0.02, -0.02, 0], "max": [0.02, 0.02, 0]},
+                      {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+                      {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}],
+    }
+    (folder / "quad.gltf").write_text(json.dumps(doc))
+    return "quad.gltf"
+
+
+@pytest.mark.parametrize("writer", [write_ply, write_obj, write_gltf], ids=["ply", "obj_mtl", "gltf"])
+def test_a_texture_marker_lands_where_its_uv_projects(tmp_path, writer):
+    mesh = writer(tmp_path)
+    units = "m" if mesh.endswith(".gltf") else "mm"
+    lambert_preset(tmp_path)
+    (tmp_path / "scene.yaml").write_text(f"""\
+camera:
+  resolution: [160, 120]
+  intrinsics: {{fx: 250, fy: 250, cx: 79.5, cy: 59.5}}
+  pose: {{cam_R_w2c: [1, 0, 0, 0, -1, 0, 0, 0, -1], cam_t_w2c: [0, 0, 150]}}
+objects:
+  - {{name: quad, mesh: {mesh}, units: {units}, material: lambert, obj_id: 1}}
+lights:
+  - {{type: environment, color: [1, 1, 1], intensity: 1}}
+render: {{spp: 16, max_bounces: 1}}
+""")
+    run_cli("render", tmp_path / "scene.yaml", "--out", tmp_path / "out")
+    rgb = cv2.imread(str(tmp_path / "out" / "rgb.png"))  # BGR
+    marker = (rgb[:, :, 0].astype(int) - rgb[:, :, 2] > 60)  # the blue square (BGR: blue high, red low)
+    assert marker.sum() > 10, mesh
+    ys, xs = np.nonzero(marker)
+    # Independently: the surface point of (u, v) on the quad (bilinear in the corners), then the
+    # pinhole projection with the scene's camera (world -> camera: x, -y, -z + 150).
+    u, v = MARK_UV
+    p = np.array([-20 + 40 * u, -20 + 40 * v, 0.0])
+    cam = np.array([p[0], -p[1], 150 - p[2]])
+    expect = (250 * cam[0] / cam[2] + 79.5, 250 * cam[1] / cam[2] + 59.5)
+    assert abs(xs.mean() - expect[0]) < 1.5 and abs(ys.mean() - expect[1]) < 1.5, (mesh, xs.mean(), ys.mean(), expect)
+
+
+def test_the_three_formats_render_the_same_quad(tmp_path):
+    images = []
+    for writer in (write_ply, write_obj, write_gltf):
+        d = tmp_path / writer.__name__
+        d.mkdir()
+        test_a_texture_marker_lands_where_its_uv_projects(d, writer)
+        images.append(cv2.imread(str(d / "out" / "rgb.png")).astype(int))
+    assert np.mean(np.abs(images[0] - images[1])) < 1.0 and np.mean(np.abs(images[0] - images[2])) < 1.0
+
+
+def test_bad_appearance_input_is_refused_with_the_file(tmp_path):
+    write_ply(tmp_path)
+    (tmp_path / "tex.png").write_bytes(b"\x89PNG\r\n\x1a\n broken")
+    lambert_preset(tmp_path)
+    (tmp_path / "scene.yaml").write_text("""\
+camera: {resolution: [32, 24], intrinsics: {fx: 50, fy: 50, cx: 15.5, cy: 11.5}, pose: {cam_R_w2c: [1, 0, 0, 0, -1, 0, 0, 0, -1], cam_t_w2c: [0, 0, 150]}}
+objects:
+  - {name: quad, mesh: quad.ply, units: mm, material: lambert}
+lights: [{type: environment, color: [1, 1, 1], intensity: 1}]
+""")
+    r = run_cli("render", tmp_path / "scene.yaml", "--out", tmp_path / "out", check=False)
+    assert r.returncode == 2 and "scene.yaml:3:" in r.stderr and "tex.png" in r.stderr and len(r.stderr.splitlines()) == 1, r.stderr
+    assert not (tmp_path / "out").exists()
+    (tmp_path / "tex.png").unlink()
+    r = run_cli("render", tmp_path / "scene.yaml", "--out", tmp_path / "out", check=False)
+    assert r.returncode == 2 and "tex.png" in r.stderr, r.stderr
+    # NaN vertex colours
+    (tmp_path / "nan.ply").write_text("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                                      "property float red\nproperty float green\nproperty float blue\nelement face 1\n"
+                                      "property list uchar int vertex_indices\nend_header\n0 0 0 nan 0 0\n10 0 0 0 0 0\n0 10 0 0 0 0\n3 0 1 2\n")
+    (tmp_path / "scene.yaml").write_text((tmp_path / "scene.yaml").read_text().replace("quad.ply", "nan.ply"))
+    r = run_cli("render", tmp_path / "scene.yaml", "--out", tmp_path / "out", check=False)
+    assert r.returncode == 2 and "colour" in r.stderr, r.stderr

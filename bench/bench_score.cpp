@@ -16,20 +16,11 @@
 #include "render/object_trace.h"
 #include "render/pose_render.h"
 
+#include "bench_timing.h"
+
 using namespace binsynth;
 
 namespace {
-
-double medianSeconds(int repeat, const std::function<void()>& f) {
-  std::vector<double> t;
-  for (int i = 0; i < repeat; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
-}
 
 // The baseline: every pixel of the image traced for every pose (as a rasteriser draws the whole
 // frame per hypothesis), then the same sums.

@@ -17,20 +17,11 @@
 #include "render/texture.h"
 #include "sensor/sensor_model.h"
 
+#include "bench_timing.h"
+
 using namespace binsynth;
 
 namespace {
-
-double medianSeconds(int repeat, const std::function<void()>& f) {
-  std::vector<double> t;
-  for (int i = 0; i < repeat; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t.size() % 2 ? t[t.size() / 2] : 0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]);
-}
 
 Scene litPile(const std::shared_ptr<const Model>& part, int parts, const LensDistortion& lens) {
   bench::BinPileSpec spec;

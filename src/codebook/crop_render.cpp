@@ -58,8 +58,14 @@ std::vector<Vec3d> pathTraceWindow(const EmbreeScene& es, const std::vector<Plac
   scene.camera.intrinsics = k;
   scene.camera.worldFromCam = Rigid3d::Identity();
   scene.models = es.scene().models;
-  const int mat = scene.addMaterial(sh.material);
-  for (const PlacedObject& o : objects) scene.addInstance("object", o.model, o.camFromModel, mat);
+  // Each model with its own colours and textures over the crop material (assets/appearance.h).
+  std::vector<std::vector<int>> modelMats(scene.models.size());
+  for (const PlacedObject& o : objects) {
+    std::vector<int>& mats = modelMats[o.model];
+    if (mats.empty())
+      for (const Material& m : partMaterials(*scene.models[o.model], sh.material, sh.fileAppearance)) mats.push_back(scene.addMaterial(m));
+    scene.addInstance("object", o.model, o.camFromModel, mats[0]).partMaterials = mats;
+  }
   // The Phong weights carried over: a point light giving a white Lambertian surface facing it at
   // the first object's origin the radiance `diffuse`, and a constant environment of radiance
   // `ambient` (occluded where the part shadows itself). The background stays black (the crop

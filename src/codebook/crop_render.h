@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "assets/appearance.h"
 #include "assets/material.h"
 #include "render/embree_scene.h"
 #include "render/object_trace.h"
@@ -71,7 +72,8 @@ struct CropShading {
   Vec3d color{160 / 255.0, 160 / 255.0, 160 / 255.0};  // Reconst: where a mesh has no vertex colours; Cad: every pixel
   PhongLight light;
   bool pathTraced = false;  // path tracer with `material` and a point light at light.positionCam
-  Material material;
+  Material material;        // with the model's own vertex colours and textures over it (Use), or alone
+  FileAppearance fileAppearance = FileAppearance::Use;
   PathTracerSettings pathTracer;
 };
 

@@ -1,6 +1,7 @@
 # parts_from: a BOP models folder (written here: models_info.json with a symmetry, three PLY
 # models in mm, one of them with vertex colours) as the part types. sample: 2 draws two types
-# per scene; the symmetries reach models_info.json; vertex colours are refused unless ignored.
+# per scene; the symmetries reach models_info.json; vertex colours render and reach models/
+# (file_colors: ignore drops them).
 source "$(dirname "$0")/common.sh"
 M="$T/bop/models"
 mkdir -p "$M"
@@ -58,10 +59,14 @@ assert cats == ["obj_000001", "obj_000003", "obj_000005"], cats
 print("parts_from: ok")
 PYEOF
 cfg colours "{bop_models: bop/models, obj_ids: [9]}"
-expect_error 2 "obj_000009.ply has vertex colours, which dataset part types do not render" -- "$BINSYNTH" generate "$T/colours.yaml" --out "$T/out_c" --cache "$T/cache"
-[ ! -e "$T/out_c" ] || fail "output written for a rejected config"
+"$BINSYNTH" generate "$T/colours.yaml" --out "$T/out_c" --cache "$T/cache" 2>/dev/null || fail "a vertex-coloured model"
+grep -q "property uchar red" "$T/out_c/models/obj_000009.ply" || fail "models/ lost the vertex colours"
 cfg colours_ignored "{bop_models: bop/models, obj_ids: [9], file_colors: ignore}"
 "$BINSYNTH" generate "$T/colours_ignored.yaml" --out "$T/out_ci" --cache "$T/cache" 2>/dev/null || fail "file_colors: ignore"
+grep -q "property uchar red" "$T/out_ci/models/obj_000009.ply" && fail "file_colors: ignore kept the colours in models/"
+cfg colours_bad "{bop_models: bop/models, obj_ids: [9], file_colors: reject}"
+expect_error 2 "parts_from.file_colors: file_colors must be use" -- "$BINSYNTH" generate "$T/colours_bad.yaml" --out "$T/out_cb" --cache "$T/cache"
+[ ! -e "$T/out_cb" ] || fail "output written for a rejected config"
 cfg missing_id "{bop_models: bop/models, obj_ids: [1, 4]}"
 expect_error 2 "obj_id 4 is not in" -- "$BINSYNTH" generate "$T/missing_id.yaml" --out "$T/out_m" --cache "$T/cache"
 cfg no_folder "{bop_models: nowhere/models}"

@@ -256,3 +256,64 @@ lights: [{type: environment, color: [1, 1, 1], intensity: 1}]
     (tmp_path / "scene.yaml").write_text((tmp_path / "scene.yaml").read_text().replace("quad.ply", "nan.ply"))
     r = run_cli("render", tmp_path / "scene.yaml", "--out", tmp_path / "out", check=False)
     assert r.returncode == 2 and "colour" in r.stderr, r.stderr
+
+
+def textured_cube_ply(folder, half=8.0):
+    marker_texture(folder / "tex.png")
+    verts, faces = [], []
+    for axis in range(3):
+        for sign in (-1, 1):
+            base = len(verts)
+            for (a, b) in ((-1, -1), (1, -1), (1, 1), (-1, 1)):
+                p = [0.0, 0.0, 0.0]
+                p[axis] = sign * half
+                p[(axis + 1) % 3] = a * half
+                p[(axis + 2) % 3] = b * half
+                verts.append((*p, (a + 1) / 2, (b + 1) / 2))
+            faces += [(base, base + 1, base + 2), (base, base + 2, base + 3)] if sign > 0 else [(base, base + 2, base + 1), (base, base + 3, base + 2)]
+    with open(folder / "cube.ply", "w") as f:
+        f.write("ply\nformat ascii 1.0\ncomment TextureFile tex.png\nelement vertex %d\nproperty float x\nproperty float y\nproperty float z\n"
+                "property float texture_u\nproperty float texture_v\nelement face %d\nproperty list uchar int vertex_indices\nend_header\n" % (len(verts), len(faces)))
+        f.writelines("%g %g %g %g %g\n" % v for v in verts)
+        f.writelines("3 %d %d %d\n" % t for t in faces)
+
+
+def test_models_folder_keeps_the_texture_and_validate_reads_it(tmp_path):
+    textured_cube_ply(tmp_path)
+    (tmp_path / "cfg.yaml").write_text("""\
+scenes: 1
+views: 1
+part: {mesh: cube.ply, units: mm, material: grey_abs, obj_id: 3}
+count: 5
+bin: {inner_size: [80, 60, 40], wall: 5}
+camera: {resolution: [160, 120], intrinsics: {fx: 250, fy: 250, cx: 79.5, cy: 59.5}, height_mm: [250, 250], cap_angle_deg: 0}
+render: {spp: 4}
+""")
+    run_cli("generate", tmp_path / "cfg.yaml", "--out", tmp_path / "ds")
+    models = tmp_path / "ds" / "models"
+    assert (models / "obj_000003.png").read_bytes() == (tmp_path / "tex.png").read_bytes()
+    text = (models / "obj_000003.ply").read_text()
+    assert "comment TextureFile obj_000003.png" in text and "property float texture_u" in text
+    r = run_cli("validate", tmp_path / "ds", check=False)
+    assert r.returncode == 0, r.stdout + r.stderr
+
+
+@pytest.mark.parametrize("shading", ["phong", "path"])
+def test_aae_crops_of_a_vertex_coloured_model_carry_its_colours(tmp_path, shading):
+    banded_sphere_ply(tmp_path / "sphere.ply")
+    (tmp_path / "aae.yaml").write_text(f"""\
+model: {{mesh: sphere.ply, units: mm}}
+render: {{resolution: [320, 240], intrinsics: {{fx: 500, fy: 500, cx: 160, cy: 120}}, distance_mm: 150, crop_size: 64, shading: {shading},
+          path_tracer: {{spp: 4}}}}
+train: {{count: 12, chunk_size: 12}}
+seed: 1
+""".replace(", path_tracer: {spp: 4}" if shading == "phong" else "@@", ""))
+    run_cli("aae-train", tmp_path / "aae.yaml", "--out", tmp_path / "out")
+    data = np.load(tmp_path / "out" / "train.npz")
+    for key in ("train_x", "train_y"):
+        crops = data[key].astype(float)  # N x S x S x 3, BGR as the reference's cv2 images
+        assert crops.shape[0] == 12
+        for c in crops:
+            b, g, r = c[..., 0], c[..., 1], c[..., 2]
+            lit = c.max(axis=2) > 30
+            assert (r[lit] > 1.4 * g[lit]).mean() > 0.1 and (g[lit] > 1.4 * r[lit]).mean() > 0.1, key

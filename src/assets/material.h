@@ -29,6 +29,12 @@ struct Material {
   // The base colour is multiplied by the mesh's interpolated vertex colours (sRGB in the file,
   // linear when interpolated), where the mesh has them.
   bool vertexColors = false;
+  // Box projection (texture sets on bins, floors, parts): uv from the object-space position on
+  // the two axes across the face's dominant normal axis, one repeat per projectionTileMm, turned
+  // by uvRotationDeg; 0 = the mesh's own UVs.
+  float projectionTileMm = 0;
+  float uvRotationDeg = 0;
+  bool normalGreenDown = false;  // a DirectX normal map (green = -v)
   // Which factors the file itself stated (glTF always does; an MTL may), for mixing a file's
   // material with a preset (assets/appearance.h).
   bool fileRoughness = false, fileMetallic = false;

@@ -187,8 +187,24 @@ static void checkMaterialNames(const YamlNode& root, const std::vector<fs::path>
   if (auto d = root.optional("distractors"); d && d->has("materials")) checkList((*d)["materials"]);
 }
 
+// A folder of PBR texture sets (assets/texture_sets.h), relative to the config; every image is
+// decoded now.
+static std::vector<TextureSet> parseTextureSetFolder(const YamlNode& n) {
+  const fs::path dir = (fs::path(n.file()).parent_path() / n.asString()).lexically_normal();
+  std::vector<TextureSet> sets;
+  if (const std::string why = scanTextureSets(dir, sets); !why.empty()) n.fail(why);
+  return sets;
+}
+
+static void parseTextureSetDraw(const YamlNode& n, TextureSetDraw& d) {
+  d.sets = parseTextureSetFolder(n["textures"]);
+  if (auto v = n.optional("tile_mm")) std::tie(d.tileMm.first, d.tileMm.second) = range(*v, 1, 1e5);
+}
+
 static void parseBinAppearance(const YamlNode& n, BinAppearance& look) {
-  n.allowOnly({"materials", "hue_jitter_deg", "value_jitter"}, " for bin_appearance");
+  n.allowOnly({"materials", "hue_jitter_deg", "value_jitter", "textures", "tile_mm"}, " for bin_appearance");
+  if (n.has("textures")) look.textures = parseTextureSetFolder(n["textures"]);
+  if (auto v = n.optional("tile_mm")) std::tie(look.tileMm.first, look.tileMm.second) = range(*v, 1, 1e5);
   if (auto m = n.optional("materials")) {
     m->expectSequence();
     if (m->size() == 0) m->fail("materials needs at least one preset name");
@@ -205,8 +221,9 @@ static void parseBinAppearance(const YamlNode& n, BinAppearance& look) {
 }
 
 static DistractorConfig parseDistractors(const YamlNode& n) {
-  n.allowOnly({"count", "shapes", "size_mm", "meshes", "materials"}, " for distractors");
+  n.allowOnly({"count", "shapes", "size_mm", "meshes", "materials", "textures", "tile_mm"}, " for distractors");
   DistractorConfig dc;
+  if (n.has("textures")) parseTextureSetDraw(n, dc.textures);
   if (auto v = n.optional("count")) {
     const auto r = v->isScalar() ? std::pair<double, double>{v->asDouble(), v->asDouble()} : range(*v, 0, 1000);
     if (r.first < 0 || r.second > 1000) v->fail("count must be in [0, 1000]");
@@ -254,6 +271,16 @@ static void parseFloor(const YamlNode& n, const YamlNode& root, FloorConfig& flo
     else {
       const fs::path dir = fs::path(v).is_absolute() ? fs::path(v) : fs::path(root.file()).parent_path() / v;
       if (!fs::is_directory(dir)) t->fail("textures must be none, procedural or a folder of images; '" + dir.string() + "' is not a folder");
+      // A folder of PBR texture sets (NAME/NAME_Color.png ...), else of plain images.
+      std::vector<TextureSet> sets;
+      const std::string setProblem = scanTextureSets(dir, sets);
+      if (setProblem.empty()) {
+        floor.sets = sets;
+        floor.textures = FloorConfig::Textures::Sets;
+        if (auto tm = n.optional("tile_mm")) std::tie(floor.tileMm.first, floor.tileMm.second) = range(*tm, 1, 1e5);
+        return;
+      }
+      if (setProblem.find("holds no texture set") == std::string::npos) t->fail(setProblem);
       for (const auto& e : fs::directory_iterator(dir)) {
         std::string ext = e.path().extension().string();
         std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
@@ -296,7 +323,21 @@ static CameraSampling parseCameraSampling(const YamlNode& n) {
 
 static LightSampling parseLightSampling(const YamlNode& n) {
   LightSampling lights;
-  n.allowOnly({"count", "intensity", "temperature_k", "height_mm", "spread_mm", "size_mm", "environment"}, " for lights");
+  n.allowOnly({"count", "intensity", "temperature_k", "height_mm", "spread_mm", "size_mm", "environment", "environment_maps"}, " for lights");
+  if (auto v = n.optional("environment_maps")) {
+    const fs::path dir = (fs::path(v->file()).parent_path() / v->asString()).lexically_normal();
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) v->fail("'" + dir.string() + "' is not a folder of environment maps");
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      std::string ext = e.path().extension().string();
+      std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+      if (e.is_regular_file() && (ext == ".exr" || ext == ".hdr")) lights.environmentMaps.push_back(fs::absolute(e.path()).lexically_normal().string());
+    }
+    if (lights.environmentMaps.empty()) v->fail("'" + dir.string() + "' holds no environment maps (.exr, .hdr)");
+    std::sort(lights.environmentMaps.begin(), lights.environmentMaps.end());
+    for (const std::string& f : lights.environmentMaps)
+      if (const std::string why = imageDecodeProblem(f); !why.empty()) v->fail(why + " (fix or remove it from the folder)");
+  }
   if (auto v = n.optional("count")) {
     lights.count = parseCountRange(*v);
     if (lights.count.second > 16) v->fail("at most 16 lights");
@@ -381,7 +422,13 @@ DatasetConfig parseDatasetConfig(const YamlNode& root, const std::vector<fs::pat
   if (auto cam = root.optional("camera")) c.camera = parseCameraSampling(*cam);
   if (auto l = root.optional("lights")) c.lights = parseLightSampling(*l);
   if (auto m = root.optional("materials")) {
-    m->allowOnly({"albedo_jitter", "roughness_jitter"}, " for materials");
+    m->allowOnly({"albedo_jitter", "roughness_jitter", "textures", "tile_mm", "share"}, " for materials");
+    if (m->has("textures")) {
+      parseTextureSetDraw(*m, c.partTextures);
+      c.partTextures.share = m->getDoubleIn("share", 1.0, 0, 1);
+    } else if (m->has("share") || m->has("tile_mm")) {
+      m->fail("share and tile_mm go with textures (a folder of PBR texture sets for the parts)");
+    }
     c.albedoJitter = m->getDouble("albedo_jitter", c.albedoJitter);
     c.roughnessJitter = m->getDouble("roughness_jitter", c.roughnessJitter);
   }

@@ -8,6 +8,7 @@
 
 #include "assets/appearance.h"
 #include "assets/symmetry.h"
+#include "assets/texture_sets.h"
 #include "config/yaml_node.h"
 #include "config/physics_config.h"
 #include "dataset/visibility.h"
@@ -16,6 +17,16 @@
 #include "sensor/sensor_model.h"
 
 namespace binsynth {
+
+// PBR texture sets for some objects (bin_appearance, distractors, materials.textures for parts):
+// a set per scene (per object), box-projected, one repeat per tile drawn from tileMm, turned by
+// a uniform angle.
+struct TextureSetDraw {
+  std::vector<TextureSet> sets;
+  std::pair<double, double> tileMm{50, 200};
+  double share = 1;  // parts: the chance that a part type wears a set in a scene
+  bool any() const { return !sets.empty(); }
+};
 
 // Objects that are not the part, dropped into the bin with it (not annotated). Each scene draws
 // a count, then per object a primitive (random proportions, largest side in sizeMm) or one of
@@ -26,6 +37,7 @@ struct DistractorConfig {
   std::pair<double, double> sizeMm{10, 40};
   std::vector<std::shared_ptr<const Model>> meshes;
   std::vector<std::string> materials{"cardboard", "brushed_steel", "grey_bin", "black_bin", "matte_floor"};
+  TextureSetDraw textures;  // textures: DIR, tile_mm
   bool any() const { return count.second > 0; }
 };
 
@@ -53,6 +65,9 @@ struct LightSampling {
   double intensityMin = 3, intensityMax = 12, temperatureMin = 3500, temperatureMax = 6500;
   double heightMin = 500, heightMax = 1200, spread = 400, size = 200;
   double envMin = 0.1, envMax = 0.4;
+  // environment_maps: DIR of equirectangular HDR/EXR maps, one drawn per scene, turned about the
+  // vertical by a uniform angle, its intensity drawn from [envMin, envMax] (empty: a constant sky).
+  std::vector<std::string> environmentMaps;
 };
 
 // bin.material and bin_appearance: one draw per scene, a preset from `materials` (empty = the
@@ -62,14 +77,17 @@ struct BinAppearance {
   std::string material = "blue_bin";
   std::vector<std::string> materials;
   double hueJitterDeg = 0, valueJitter = 0;
+  std::vector<TextureSet> textures;  // textures: DIR of PBR sets, one drawn per scene (empty: none)
+  std::pair<double, double> tileMm{100, 400};  // one repeat of the set spans this many mm (drawn per scene)
 };
 
 // floor: its material, and a texture per scene: none, procedural, or an image drawn from a
 // folder (textureFiles, sorted); one texture tile spans tileMm.
 struct FloorConfig {
   std::string material = "matte_floor";
-  enum class Textures { None, Procedural, Folder } textures = Textures::None;
+  enum class Textures { None, Procedural, Folder, Sets } textures = Textures::None;
   std::vector<std::string> textureFiles;
+  std::vector<TextureSet> sets;  // Sets: a folder of PBR texture sets
   std::pair<double, double> tileMm{200, 600};
 };
 
@@ -111,6 +129,7 @@ struct DatasetConfig {
   LightSampling lights;
   // Material jitter around each part type's preset.
   double albedoJitter = 0.05, roughnessJitter = 0.1;
+  TextureSetDraw partTextures;  // materials.textures: PBR sets worn by the parts (by option)
   PathTracerSettings render;
   OutputConfig output;
   SensorModel sensor;                 // docs/sensors.md; "ideal" = exact images

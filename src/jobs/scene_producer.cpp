@@ -129,20 +129,34 @@ nlohmann::json scenePhysicsRecord(const Pile& pile, const DatasetConfig& cfg) {
 // The pile, bin and floor appearance, distractors, jittered part materials and lights.
 Scene dressScene(int k, const DatasetConfig& cfg, const JobAssets& a, const Pile& pile) {
   Rng binRng(deriveSeed(cfg.seed, k, "bin-appearance"));
-  const Material binMat = drawBinMaterial(binRng, a.binPresets, cfg.binLook.hueJitterDeg, cfg.binLook.valueJitter);
+  Material binMat = drawBinMaterial(binRng, a.binPresets, cfg.binLook.hueJitterDeg, cfg.binLook.valueJitter);
+  // Texture sets draw from streams of their own: configs without them keep their bytes.
+  if (!cfg.binLook.textures.empty()) {
+    Rng r(deriveSeed(cfg.seed, k, "bin-texture"));
+    binMat = drawTextureSet(r, binMat, cfg.binLook.textures, cfg.binLook.tileMm);
+  }
   Rng floorRng(deriveSeed(cfg.seed, k, "floor"));
   const Material floor = drawFloorMaterial(floorRng, a.floorMat, cfg, floorPlaneSize(cfg.bin));
   std::vector<PileModel> types;
-  for (size_t t = 0; t < cfg.parts.size(); ++t)
-    types.push_back({cfg.parts[t].part.model, cfg.parts[t].part.objId, a.typeMats[t], partMaterials(*cfg.parts[t].part.model, a.typeMats[t], cfg.parts[t].appearance)});
+  Rng partTexRng(deriveSeed(cfg.seed, k, "part-texture"));
+  for (size_t t = 0; t < cfg.parts.size(); ++t) {
+    const Model& model = *cfg.parts[t].part.model;
+    std::vector<Material> mats = partMaterials(model, a.typeMats[t], cfg.parts[t].appearance);
+    if (cfg.partTextures.any() && partTexRng.uniform() < cfg.partTextures.share)
+      mats.assign(model.parts.size(), drawTextureSet(partTexRng, a.typeMats[t], cfg.partTextures.sets, cfg.partTextures.tileMm));
+    types.push_back({cfg.parts[t].part.model, cfg.parts[t].part.objId, a.typeMats[t], mats});
+  }
   Scene scene = buildPileScene(types, pile.parts, cfg.bin, binMat, floor, PinholeCamera{cfg.camera.intrinsics, Rigid3d::Identity()});
+  Rng distractorTexRng(deriveSeed(cfg.seed, k, "distractor-texture"));
   for (size_t i = 0; i < pile.drop.worldFromModel.size(); ++i) {
     const BodyKind& b = pile.kinds[pile.drop.kind[i]];
     if (b.role != BodyKind::Role::Distractor) continue;
     const int j = b.index;
     const Distractor& d = pile.distractors[j];
     scene.models.push_back(d.model);
-    const int mat = scene.addMaterial(d.material);
+    const int mat = scene.addMaterial(cfg.distractors.textures.any() ? drawTextureSet(distractorTexRng, d.material, cfg.distractors.textures.sets,
+                                                                                      cfg.distractors.textures.tileMm)
+                                                                   : d.material);
     scene.addInstance("distractor" + std::to_string(j), static_cast<int>(scene.models.size()) - 1, pile.drop.worldFromModel[i], mat).annotated = false;
   }
   // Each part's material: its type's preset, jittered.
@@ -155,6 +169,8 @@ Scene dressScene(int k, const DatasetConfig& cfg, const JobAssets& a, const Pile
       }
   Rng lightRng(deriveSeed(cfg.seed, k, "lights"));
   scene.lights = sampleLights(lightRng, cfg);
+  Rng envRng(deriveSeed(cfg.seed, k, "environment"));
+  drawEnvironmentMap(envRng, cfg, scene.lights);
   return scene;
 }
 

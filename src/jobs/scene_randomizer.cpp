@@ -103,6 +103,20 @@ Material jitterMaterial(Rng& rng, const Material& base, double albedo, double ro
   return m;
 }
 
+Material drawTextureSet(Rng& rng, const Material& base, const std::vector<TextureSet>& sets, std::pair<double, double> tileMm) {
+  const TextureSet& set = sets.at(static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(sets.size()) - 1)));
+  const double tile = rng.uniform(tileMm.first, tileMm.second);
+  return applyTextureSet(base, set, tile, rng.uniform(0, 360));
+}
+
+void drawEnvironmentMap(Rng& rng, const DatasetConfig& c, std::vector<Light>& lights) {
+  if (c.lights.environmentMaps.empty()) return;
+  const std::string& map = c.lights.environmentMaps.at(static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(c.lights.environmentMaps.size()) - 1)));
+  const double turn = rng.uniform(0, 360);
+  for (Light& l : lights)
+    if (l.type == LightType::Environment) l.envMap = map, l.envRotationDeg = turn, l.color = Vec3f::Ones();
+}
+
 Material drawBinMaterial(Rng& rng, const std::vector<Material>& presets, double hueJitterDeg, double valueJitter) {
   Material m = presets.at(static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(presets.size()) - 1)));
   if (hueJitterDeg > 0 || valueJitter > 0) {
@@ -120,6 +134,10 @@ Material drawFloorMaterial(Rng& rng, const Material& base, const DatasetConfig& 
   const double tile = rng.uniform(c.floor.tileMm.first, c.floor.tileMm.second);
   m.uvScale = Vec2f(static_cast<float>(planeSize.x() / tile), static_cast<float>(planeSize.y() / tile));
   m.baseColor = Vec3f::Ones();  // the texture is the colour
+  if (c.floor.textures == FloorConfig::Textures::Sets) {
+    const TextureSet& set = c.floor.sets.at(static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(c.floor.sets.size()) - 1)));
+    return applyTextureSet(base, set, tile, rng.uniform(0, 360));
+  }
   if (c.floor.textures == FloorConfig::Textures::Folder) {
     m.baseColorTexture = c.floor.textureFiles.at(static_cast<size_t>(rng.uniformInt(0, static_cast<int64_t>(c.floor.textureFiles.size()) - 1)));
   } else {

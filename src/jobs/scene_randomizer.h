@@ -27,6 +27,13 @@ std::vector<Light> sampleLights(Rng& rng, const DatasetConfig& c);
 // Base colour shifted by +-albedo (all channels alike), roughness by +-roughness.
 Material jitterMaterial(Rng& rng, const Material& base, double albedo, double roughness);
 
+// `base` wearing a texture set drawn from `sets`, its repeat from tileMm and a uniform turn.
+Material drawTextureSet(Rng& rng, const Material& base, const std::vector<TextureSet>& sets, std::pair<double, double> tileMm);
+
+// With lights.environment_maps: the scene's environment light takes a map drawn from the folder,
+// turned about the vertical by a uniform angle (its intensity stays the drawn one).
+void drawEnvironmentMap(Rng& rng, const DatasetConfig& c, std::vector<Light>& lights);
+
 // One of the presets, its hue rotated by up to +-hueJitterDeg and its value scaled by
 // 1 +- valueJitter (HSV on the linear colour; saturation kept).
 Material drawBinMaterial(Rng& rng, const std::vector<Material>& presets, double hueJitterDeg, double valueJitter);

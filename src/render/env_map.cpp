@@ -4,48 +4,66 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/shared_cache.h"
 #include "image/image_io.h"
 #include "render/sampling.h"
 
 namespace binsynth {
 
-EnvironmentMap::EnvironmentMap(const std::string& file, double rotationDeg) : rotation_(rotationDeg * kPi / 180) {
-  img_ = readImageFloat(file);
-  if (img_.width < 2 || img_.height < 1) throw InputError(file + ": environment map is empty");
-  if (img_.channels < 3) {
-    ImageF rgb(img_.width, img_.height, 3);
-    for (int y = 0; y < img_.height; ++y)
-      for (int x = 0; x < img_.width; ++x)
-        for (int c = 0; c < 3; ++c) rgb.at(x, y, c) = img_.at(x, y, 0);
-    img_ = std::move(rgb);
+namespace {
+
+ImageF readEnvironmentImage(const std::string& file) {
+  ImageF img = readImageFloat(file);
+  if (img.width < 2 || img.height < 1) throw InputError(file + ": environment map is empty");
+  if (img.channels < 3) {
+    ImageF rgb(img.width, img.height, 3);
+    for (int y = 0; y < img.height; ++y)
+      for (int x = 0; x < img.width; ++x)
+        for (int c = 0; c < 3; ++c) rgb.at(x, y, c) = img.at(x, y, 0);
+    img = std::move(rgb);
   }
-  for (float v : img_.pixels)
+  for (float v : img.pixels)
     if (!std::isfinite(v) || v < 0) throw InputError(file + ": environment map has negative or non-finite values");
-  build();
+  return img;
 }
 
-EnvironmentMap::EnvironmentMap(ImageF image, double rotationDeg) : img_(std::move(image)), rotation_(rotationDeg * kPi / 180) { build(); }
+}  // namespace
 
-void EnvironmentMap::build() {
-  const int W = img_.width, H = img_.height;
-  conditional_.assign(H, std::vector<double>(W + 1, 0.0));
-  marginal_.assign(H + 1, 0.0);
-  rowWeight_.assign(H, 0.0);
+size_t EnvironmentMap::Data::bytes() const {
+  return img.pixels.size() * sizeof(float) + (marginal.size() + rowWeight.size() + conditional.size() * (img.width + 1)) * sizeof(double);
+}
+
+EnvironmentMap::EnvironmentMap(const std::string& file, double rotationDeg) : rotation_(rotationDeg * kPi / 180) {
+  static SharedCache<Data> cache(kEnvironmentCacheBytes);
+  d_ = cache.get(file, [&] { return build(readEnvironmentImage(file)); });
+}
+
+EnvironmentMap::EnvironmentMap(ImageF image, double rotationDeg) : d_(build(std::move(image))), rotation_(rotationDeg * kPi / 180) {}
+
+std::shared_ptr<const EnvironmentMap::Data> EnvironmentMap::build(ImageF image) {
+  auto out = std::make_shared<Data>();
+  Data& D = *out;
+  D.img = std::move(image);
+  const int W = D.img.width, H = D.img.height;
+  D.conditional.assign(H, std::vector<double>(W + 1, 0.0));
+  D.marginal.assign(H + 1, 0.0);
+  D.rowWeight.assign(H, 0.0);
   double solidAngleWeight = 0, upward = 0;
   for (int y = 0; y < H; ++y) {
     const double theta = kPi * (y + 0.5) / H, sinTheta = std::sin(theta), cosTheta = std::cos(theta);
     solidAngleWeight += W * sinTheta;
     for (int x = 0; x < W; ++x) {
-      const Vec3d c(img_.at(x, y, 0), img_.at(x, y, 1), img_.at(x, y, 2));
-      conditional_[y][x + 1] = conditional_[y][x] + luminance(c) * sinTheta + 1e-12;
+      const Vec3d c(D.img.at(x, y, 0), D.img.at(x, y, 1), D.img.at(x, y, 2));
+      D.conditional[y][x + 1] = D.conditional[y][x] + luminance(c) * sinTheta + 1e-12;
       if (cosTheta > 0) upward += luminance(c) * sinTheta * cosTheta;
     }
-    rowWeight_[y] = conditional_[y][W];
-    marginal_[y + 1] = marginal_[y] + rowWeight_[y];
+    D.rowWeight[y] = D.conditional[y][W];
+    D.marginal[y + 1] = D.marginal[y] + D.rowWeight[y];
   }
-  total_ = marginal_[H];
-  averageLuminance_ = solidAngleWeight > 0 ? total_ / solidAngleWeight : 0;
-  upwardIrradiance_ = upward * (kPi / H) * (2 * kPi / W);  // texel solid angle = sin(theta) dtheta dphi
+  D.total = D.marginal[H];
+  D.averageLuminance = solidAngleWeight > 0 ? D.total / solidAngleWeight : 0;
+  D.upwardIrradiance = upward * (kPi / H) * (2 * kPi / W);  // texel solid angle = sin(theta) dtheta dphi
+  return out;
 }
 
 Vec2d EnvironmentMap::toUv(const Vec3d& d) const {
@@ -62,9 +80,9 @@ Vec3d EnvironmentMap::fromUv(double u, double v) const {
 
 Vec3d EnvironmentMap::radiance(const Vec3d& d) const {
   const Vec2d uv = toUv(d);
-  const int x = std::min(img_.width - 1, static_cast<int>(uv.x() * img_.width));
-  const int y = std::min(img_.height - 1, static_cast<int>(uv.y() * img_.height));
-  return {img_.at(x, y, 0), img_.at(x, y, 1), img_.at(x, y, 2)};
+  const int x = std::min(d_->img.width - 1, static_cast<int>(uv.x() * d_->img.width));
+  const int y = std::min(d_->img.height - 1, static_cast<int>(uv.y() * d_->img.height));
+  return {d_->img.at(x, y, 0), d_->img.at(x, y, 1), d_->img.at(x, y, 2)};
 }
 
 static int findInterval(const std::vector<double>& cdf, double value) {
@@ -73,11 +91,11 @@ static int findInterval(const std::vector<double>& cdf, double value) {
 }
 
 Vec3d EnvironmentMap::sample(const Vec2d& u, double& pdf) const {
-  const int W = img_.width, H = img_.height;
-  const int y = findInterval(marginal_, u.y() * total_);
-  const double ry = (u.y() * total_ - marginal_[y]) / std::max(1e-300, rowWeight_[y]);
-  const int x = findInterval(conditional_[y], u.x() * rowWeight_[y]);
-  const double rx = (u.x() * rowWeight_[y] - conditional_[y][x]) / std::max(1e-300, conditional_[y][x + 1] - conditional_[y][x]);
+  const int W = d_->img.width, H = d_->img.height;
+  const int y = findInterval(d_->marginal, u.y() * d_->total);
+  const double ry = (u.y() * d_->total - d_->marginal[y]) / std::max(1e-300, d_->rowWeight[y]);
+  const int x = findInterval(d_->conditional[y], u.x() * d_->rowWeight[y]);
+  const double rx = (u.x() * d_->rowWeight[y] - d_->conditional[y][x]) / std::max(1e-300, d_->conditional[y][x + 1] - d_->conditional[y][x]);
   const double uu = (x + std::clamp(rx, 0.0, 1.0)) / W, vv = (y + std::clamp(ry, 0.0, 1.0)) / H;
   const Vec3d d = fromUv(uu, vv);
   pdf = this->pdf(d);
@@ -85,12 +103,12 @@ Vec3d EnvironmentMap::sample(const Vec2d& u, double& pdf) const {
 }
 
 double EnvironmentMap::pdf(const Vec3d& d) const {
-  const int W = img_.width, H = img_.height;
+  const int W = d_->img.width, H = d_->img.height;
   const Vec2d uv = toUv(d);
   const int x = std::min(W - 1, static_cast<int>(uv.x() * W)), y = std::min(H - 1, static_cast<int>(uv.y() * H));
   const double sinTheta = std::sqrt(std::max(0.0, 1 - d.z() * d.z()));
-  if (sinTheta <= 1e-9 || total_ <= 0) return 0;
-  const double p = (conditional_[y][x + 1] - conditional_[y][x]) / total_;  // probability of the texel
+  if (sinTheta <= 1e-9 || d_->total <= 0) return 0;
+  const double p = (d_->conditional[y][x + 1] - d_->conditional[y][x]) / d_->total;  // probability of the texel
   return p * W * H / (2 * kPi * kPi * sinTheta);
 }
 

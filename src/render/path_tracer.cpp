@@ -82,25 +82,38 @@ SurfaceHit surfaceOf(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, cons
   s.material = inst.partMaterials[rh.hit.geomID];
   if (!mesh.linearColors.empty() && scene.materials[s.material].vertexColors)
     s.vertexColor = w * mesh.linearColors[tri[0]].cast<double>() + u * mesh.linearColors[tri[1]].cast<double>() + v * mesh.linearColors[tri[2]].cast<double>();
-  if (!mesh.uvs.empty())
+  // Texture coordinates and the direction of increasing u (model frame), for normal maps.
+  const Material& mat = scene.materials[s.material];
+  Vec3d tangentModel = Vec3d::Zero();
+  if (mat.projectionTileMm > 0) {
+    const Vec3d pm = inst.worldFromModel.inverse(Eigen::Isometry) * s.p;
+    const Vec3d nm(std::abs(rh.hit.Ng_x), std::abs(rh.hit.Ng_y), std::abs(rh.hit.Ng_z));
+    const int axis = nm.x() >= nm.y() && nm.x() >= nm.z() ? 0 : (nm.y() >= nm.z() ? 1 : 2);
+    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    const double th = mat.uvRotationDeg * (3.14159265358979323846 / 180), c = std::cos(th), sn = std::sin(th);
+    const double x = pm[a1] / mat.projectionTileMm, y = pm[a2] / mat.projectionTileMm;
+    s.uv = Vec2d(c * x - sn * y, sn * x + c * y);
+    tangentModel[a1] = c, tangentModel[a2] = -sn;
+  } else if (!mesh.uvs.empty()) {
     s.uv = (w * mesh.uvs[tri[0]].cast<double>() + u * mesh.uvs[tri[1]].cast<double>() + v * mesh.uvs[tri[2]].cast<double>())
-               .cwiseProduct(scene.materials[s.material].uvScale.cast<double>());
-  if (const Texture* nm = tex.normalMap(s.material); nm && !mesh.uvs.empty()) {
-    // Tangent frame from the triangle's UV parameterisation.
+               .cwiseProduct(mat.uvScale.cast<double>());
+    // Tangent from the triangle's UV parameterisation.
     const Vec3d p0 = mesh.positions[tri[0]].cast<double>(), p1 = mesh.positions[tri[1]].cast<double>(), p2 = mesh.positions[tri[2]].cast<double>();
     const Vec2d t0 = mesh.uvs[tri[0]].cast<double>(), t1 = mesh.uvs[tri[1]].cast<double>(), t2 = mesh.uvs[tri[2]].cast<double>();
     const Vec3d e1 = p1 - p0, e2 = p2 - p0;
     const Vec2d d1 = t1 - t0, d2 = t2 - t0;
     const double det = d1.x() * d2.y() - d1.y() * d2.x();
-    if (std::abs(det) > 1e-20) {
-      Vec3d tangent = rot * ((e1 * d2.y() - e2 * d1.y()) / det);
-      tangent = (tangent - s.ns * s.ns.dot(tangent)).normalized();
-      const Vec3d bitangent = s.ns.cross(tangent);
-      const Vec3d m = 2 * nm->lookup(s.uv) - Vec3d::Ones();
-      const double scale = scene.materials[s.material].normalScale;
-      const Vec3d n = (scale * m.x() * tangent + scale * m.y() * bitangent + m.z() * s.ns).normalized();
-      if (n.allFinite()) s.ns = n;
-    }
+    if (std::abs(det) > 1e-20) tangentModel = (e1 * d2.y() - e2 * d1.y()) / det;
+  }
+  if (const Texture* nmap = tex.normalMap(s.material); nmap && tangentModel.squaredNorm() > 0) {
+    Vec3d tangent = rot * tangentModel;
+    tangent = (tangent - s.ns * s.ns.dot(tangent)).normalized();
+    const Vec3d bitangent = s.ns.cross(tangent);
+    Vec3d m = 2 * nmap->lookup(s.uv) - Vec3d::Ones();
+    if (mat.normalGreenDown) m.y() = -m.y();
+    const double scale = mat.normalScale;
+    const Vec3d n = (scale * m.x() * tangent + scale * m.y() * bitangent + m.z() * s.ns).normalized();
+    if (n.allFinite()) s.ns = n;
   }
   // Both normals on the side the ray came from.
   if (s.ng.dot(d) > 0) s.ng = -s.ng;

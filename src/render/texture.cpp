@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/shared_cache.h"
 #include "image/image_io.h"
 
 namespace binsynth {
@@ -34,8 +35,9 @@ TextureCache::TextureCache(const Scene& scene) {
   auto load = [&](const std::string& file, bool colour) -> const Texture* {
     if (file.empty()) return nullptr;
     const std::string key = file + (colour ? "|c" : "|n");
+    static SharedCache<Texture> shared(kTextureCacheBytes);
     auto it = byFile_.find(key);
-    if (it == byFile_.end()) it = byFile_.emplace(key, std::make_shared<Texture>(file, colour)).first;
+    if (it == byFile_.end()) it = byFile_.emplace(key, shared.get(key, [&] { return std::make_shared<const Texture>(file, colour); })).first;
     return it->second.get();
   };
   for (const Material& m : scene.materials) {

@@ -16,21 +16,26 @@ class Texture {
   Texture(const std::string& file, bool colour);
   explicit Texture(ImageF linear) : img_(std::move(linear)) {}
   Vec3d lookup(const Vec2d& uv) const;
+  size_t bytes() const { return img_.pixels.size() * sizeof(float); }
 
  private:
   ImageF img_;
 };
 
+// Texture files are decoded once per process and shared by every scene that uses them (a cache
+// of at most this many bytes; older, unused textures are dropped first).
+constexpr size_t kTextureCacheBytes = size_t(2) << 30;
+
 class TextureCache {
  public:
-  explicit TextureCache(const Scene& scene);  // loads every texture the materials name
+  explicit TextureCache(const Scene& scene);  // every texture the materials name (from the process-wide cache)
   const Texture* baseColor(int material) const { return baseColor_[static_cast<size_t>(material)]; }
   const Texture* normalMap(int material) const { return normal_[static_cast<size_t>(material)]; }
   const Texture* roughness(int material) const { return roughness_[static_cast<size_t>(material)]; }
   const Texture* metallic(int material) const { return metallic_[static_cast<size_t>(material)]; }
 
  private:
-  std::map<std::string, std::shared_ptr<Texture>> byFile_;
+  std::map<std::string, std::shared_ptr<const Texture>> byFile_;
   std::map<const ImageF*, std::shared_ptr<Texture>> inMemory_;
   std::vector<const Texture*> baseColor_, normal_, roughness_, metallic_;
 };

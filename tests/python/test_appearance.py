@@ -317,3 +317,124 @@ seed: 1
             b, g, r = c[..., 0], c[..., 1], c[..., 2]
             lit = c.max(axis=2) > 30
             assert (r[lit] > 1.4 * g[lit]).mean() > 0.1 and (g[lit] > 1.4 * r[lit]).mean() > 0.1, key
+
+
+# --- PBR texture sets (ambientCG layout) and environment-map folders -----------------------
+
+def make_texture_sets(root, dx=False):
+    """Two small sets: an orange/white checker (roughness and a bumpy normal map) and striped planks."""
+    n = 64
+    y, x = np.mgrid[0:n, 0:n]
+    chk = ((x // 8 + y // 8) % 2).astype(bool)
+    d = root / "sets" / "Checker"
+    d.mkdir(parents=True)
+    cv2.imwrite(str(d / "Checker_Color.png"), np.where(chk[..., None], [40, 120, 230], [235, 235, 235]).astype(np.uint8))
+    cv2.imwrite(str(d / "Checker_Roughness.png"), np.where(chk, 60, 200).astype(np.uint8))
+    nx = -0.5 * np.cos(x / n * 2 * np.pi * 4)
+    ny = 0.4 * np.sin(y / n * 2 * np.pi * 3)
+    nz = np.sqrt(1 - nx ** 2 - ny ** 2)
+    green = -ny if dx else ny  # DirectX maps store -y
+    cv2.imwrite(str(d / ("Checker_NormalDX.png" if dx else "Checker_NormalGL.png")),
+                (np.stack([nz, green, nx], -1) * 127.5 + 127.5).round().astype(np.uint8))
+    d = root / "sets" / "Planks"
+    d.mkdir(parents=True)
+    s = np.sin(y / 3.0)
+    cv2.imwrite(str(d / "Planks_Color.jpg"), np.stack([30 + 20 * s, 80 + 30 * s, 140 + 40 * s], -1).clip(0, 255).astype(np.uint8))
+    cv2.imwrite(str(d / "Planks_Displacement.png"), np.zeros((n, n), np.uint8))  # ignored
+    (root / "sets" / "notes").mkdir()  # a folder without a set is skipped
+    h = root / "hdri"
+    h.mkdir()
+    for i, (sky, ground) in enumerate([((1.0, 0.9, 0.8), (0.2, 0.2, 0.2)), ((0.5, 0.7, 1.0), (0.3, 0.25, 0.2))]):
+        img = np.zeros((32, 64, 3), np.float32)
+        img[:16], img[16:] = sky[::-1], ground[::-1]
+        img[4:8, 10:14] = 30
+        cv2.imwrite(str(h / ("sky%d.hdr" % i)), img)
+
+
+SETS_CFG = """\
+seed: 4
+scenes: 2
+views: 1
+part: {mesh: %s, units: mm, material: grey_abs}
+count: 12
+bin: {inner_size: [160, 120, 60], wall: 6, material: blue_bin}
+bin_appearance: {textures: sets, tile_mm: [60, 120]}
+floor: {textures: sets, tile_mm: [100, 200]}
+distractors: {count: [2, 3], textures: sets}
+materials: {textures: sets, share: 0.5, tile_mm: [20, 40]}
+lights: {count: [1, 2], environment: [0.5, 1.0], environment_maps: hdri}
+camera: {resolution: [200, 150], intrinsics: {fx: 190, fy: 190, cx: 99.5, cy: 74.5}, height_mm: [300, 300], cap_angle_deg: 0}
+render: {spp: 4, max_bounces: 2}
+output: {rgb_format: png}
+"""
+
+
+def test_texture_sets_dress_bin_floor_distractors_and_parts_deterministically(tmp_path):
+    from conftest import MODELS, tree_bytes
+    make_texture_sets(tmp_path)
+    (tmp_path / "cfg.yaml").write_text(SETS_CFG % (MODELS / "plate.ply"))
+    run_cli("--threads", 1, "generate", tmp_path / "cfg.yaml", "--out", tmp_path / "a")
+    run_cli("--threads", 2, "generate", tmp_path / "cfg.yaml", "--out", tmp_path / "b")
+    assert tree_bytes(tmp_path / "a") == tree_bytes(tmp_path / "b")
+    view = binsynth.Generator(str(tmp_path / "cfg.yaml")).scene(0).views[0]
+    rgb = view.rgb.astype(int)
+    assert np.array_equal(rgb, read_png_rgb(tmp_path / "a" / "train_pbr" / "000000" / "rgb" / "000000.png"))
+    background = view.instance_ids < 0  # bin and floor
+    px = rgb[background]
+    orange = (px[:, 0] > px[:, 2] + 60).mean()
+    light = (px.min(axis=1) > 150).mean()
+    assert orange > 0.05 and light > 0.05, (orange, light)  # the checker (or planks) cover the background, not one flat colour
+    # An edited config without the sets renders the preset again (a flat blue bin).
+    cfg = binsynth.load_config(tmp_path / "cfg.yaml")
+    for key in ("bin_appearance", "floor", "distractors", "materials"):
+        del cfg[key]
+    cfg["lights"] = {"count": [1, 2], "environment": [0.5, 1.0]}
+    plain = binsynth.Generator(cfg).scene(0).views[0].rgb.astype(int)
+    assert (plain[:, :, 2] > plain[:, :, 0] + 20).mean() > 0.3  # blue dominates
+
+
+def read_png_rgb(path):
+    return cv2.imread(str(path))[:, :, ::-1].astype(int)
+
+
+def test_directx_and_opengl_normal_maps_render_alike(tmp_path):
+    from conftest import MODELS
+    images = []
+    for name, dx, stored_as_dx in (("gl", False, False), ("dx", True, True), ("dx_unflipped", True, False)):
+        d = tmp_path / name
+        d.mkdir()
+        make_texture_sets(d, dx=stored_as_dx)
+        if dx and not stored_as_dx:  # a GL map under a DX name: what a missing flip would render
+            nd = d / "sets" / "Checker"
+            (nd / "Checker_NormalGL.png").rename(nd / "Checker_NormalDX.png")
+        (d / "cfg.yaml").write_text(SETS_CFG % (MODELS / "plate.ply"))
+        images.append(binsynth.Generator(str(d / "cfg.yaml")).scene(0).views[0].rgb.astype(float))
+    # Same surfaces (the DX map's green is the GL map's negated, to 8-bit rounding): only the
+    # path tracer's noise differs, where a slightly different normal changes a sample.
+    same = np.mean(np.abs(images[0] - images[1]))
+    flipped = np.mean(np.abs(images[0] - images[2]))
+    assert same < 0.5 and flipped > 4 * same, (same, flipped)
+
+
+def test_bad_texture_folders_are_refused_at_their_key(tmp_path):
+    from conftest import MODELS
+    make_texture_sets(tmp_path)
+    base = SETS_CFG % (MODELS / "plate.ply")
+    (tmp_path / "empty").mkdir()
+    cases = [
+        (base.replace("bin_appearance: {textures: sets", "bin_appearance: {textures: empty"), "bin_appearance.textures", "holds no texture set"),
+        (base.replace("environment_maps: hdri", "environment_maps: empty"), "lights.environment_maps", "holds no environment maps"),
+        (base.replace("materials: {textures: sets, share: 0.5", "materials: {textures: sets, share: 1.5"), "materials.share", ""),
+        (base.replace("distractors: {count: [2, 3], textures: sets}", "distractors: {count: [2, 3], textures: nowhere}"), "distractors.textures", "not a folder"),
+    ]
+    for i, (text, field, what) in enumerate(cases):
+        p = tmp_path / ("bad%d.yaml" % i)
+        p.write_text(text)
+        r = run_cli("generate", p, "--out", tmp_path / ("out%d" % i), check=False)
+        assert r.returncode == 2 and field in r.stderr and what in r.stderr and len(r.stderr.splitlines()) == 1, r.stderr
+        assert not (tmp_path / ("out%d" % i)).exists()
+    (tmp_path / "sets" / "Planks" / "Planks_Color.jpg").write_bytes(b"\xff\xd8\xff broken")
+    p = tmp_path / "broken.yaml"
+    p.write_text(base)
+    r = run_cli("generate", p, "--out", tmp_path / "outb", check=False)
+    assert r.returncode == 2 and "Planks_Color.jpg" in r.stderr and "broken.yaml:" in r.stderr, r.stderr

@@ -34,6 +34,7 @@ struct Material {
   // by uvRotationDeg; 0 = the mesh's own UVs.
   float projectionTileMm = 0;
   float uvRotationDeg = 0;
+  double uvRotationCos = 1, uvRotationSin = 0;  // of uvRotationDeg (set with it)
   bool normalGreenDown = false;  // a DirectX normal map (green = -v)
   // Which factors the file itself stated (glTF always does; an MTL may), for mixing a file's
   // material with a preset (assets/appearance.h).

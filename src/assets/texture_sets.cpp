@@ -1,6 +1,7 @@
 #include "assets/texture_sets.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "image/image_io.h"
 
@@ -61,6 +62,8 @@ Material applyTextureSet(const Material& base, const TextureSet& set, double til
   m.normalGreenDown = set.normalDirectX;
   m.projectionTileMm = static_cast<float>(tileMm);
   m.uvRotationDeg = static_cast<float>(rotationDeg);
+  m.uvRotationCos = std::cos(rotationDeg * (3.14159265358979323846 / 180));
+  m.uvRotationSin = std::sin(rotationDeg * (3.14159265358979323846 / 180));
   m.uvScale = Vec2f::Ones();
   return m;
 }

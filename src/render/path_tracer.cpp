@@ -90,7 +90,7 @@ SurfaceHit surfaceOf(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, cons
     const Vec3d nm(std::abs(rh.hit.Ng_x), std::abs(rh.hit.Ng_y), std::abs(rh.hit.Ng_z));
     const int axis = nm.x() >= nm.y() && nm.x() >= nm.z() ? 0 : (nm.y() >= nm.z() ? 1 : 2);
     const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-    const double th = mat.uvRotationDeg * (3.14159265358979323846 / 180), c = std::cos(th), sn = std::sin(th);
+    const double c = mat.uvRotationCos, sn = mat.uvRotationSin;
     const double x = pm[a1] / mat.projectionTileMm, y = pm[a2] / mat.projectionTileMm;
     s.uv = Vec2d(c * x - sn * y, sn * x + c * y);
     tangentModel[a1] = c, tangentModel[a2] = -sn;
@@ -127,8 +127,8 @@ PrincipledBsdf bsdfAt(const Scene& scene, const TextureCache& tex, const Surface
   if (const Texture* t = tex.baseColor(s.material)) base = base.cwiseProduct(t->lookup(s.uv));
   if (m.vertexColors) base = base.cwiseMin(1.0);  // a jittered factor over vertex colours may pass 1
   double roughness = m.roughness, metallic = m.metallic;
-  if (const Texture* t = tex.roughness(s.material)) roughness = std::clamp(roughness * t->lookup(s.uv)[m.roughnessChannel], 0.0, 1.0);
-  if (const Texture* t = tex.metallic(s.material)) metallic = std::clamp(metallic * t->lookup(s.uv)[m.metallicChannel], 0.0, 1.0);
+  if (const Texture* t = tex.roughness(s.material)) roughness = std::clamp(roughness * t->lookupChannel(s.uv, m.roughnessChannel), 0.0, 1.0);
+  if (const Texture* t = tex.metallic(s.material)) metallic = std::clamp(metallic * t->lookupChannel(s.uv, m.metallicChannel), 0.0, 1.0);
   return PrincipledBsdf(base, roughness, metallic, m.ior, m.specular);
 }
 

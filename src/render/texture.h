@@ -16,10 +16,15 @@ class Texture {
   Texture(const std::string& file, bool colour);
   explicit Texture(ImageF linear) : img_(std::move(linear)) {}
   Vec3d lookup(const Vec2d& uv) const;
-  size_t bytes() const { return img_.pixels.size() * sizeof(float); }
+  double lookupChannel(const Vec2d& uv, int channel) const;  // one channel (the last one if the image has fewer)
+  size_t bytes() const { return img_.pixels.size() * sizeof(float) + bytes_.pixels.size(); }
 
  private:
+  // 8-bit files stay 8-bit (a quarter of the memory, and of the cache misses of incoherent
+  // lookups), decoded through a table of the values a float image would hold; others are float.
   ImageF img_;
+  ImageU8 bytes_;
+  float table_[256] = {};
 };
 
 // Texture files are decoded once per process and shared by every scene that uses them (a cache

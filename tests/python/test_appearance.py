@@ -193,22 +193,29 @@ def write_gltf(folder):
     return "quad.gltf"
 
 
+def overhead_scene(path, mesh, units, size, f, distance, lights, render):
+    """A scene file: one object under a camera looking straight down from `distance` mm."""
+    w, h = size
+    path.write_text(f"""\
+camera:
+  resolution: [{w}, {h}]
+  intrinsics: {{fx: {f}, fy: {f}, cx: {(w - 1) / 2}, cy: {(h - 1) / 2}}}
+  pose: {{cam_R_w2c: [1, 0, 0, 0, -1, 0, 0, 0, -1], cam_t_w2c: [0, 0, {distance}]}}
+objects:
+  - {{name: quad, mesh: {mesh}, units: {units}, material: lambert, obj_id: 1}}
+lights:
+{lights}
+render: {render}
+""")
+
+
 @pytest.mark.parametrize("writer", [write_ply, write_obj, write_gltf], ids=["ply", "obj_mtl", "gltf"])
 def test_a_texture_marker_lands_where_its_uv_projects(tmp_path, writer):
     mesh = writer(tmp_path)
     units = "m" if mesh.endswith(".gltf") else "mm"
     lambert_preset(tmp_path)
-    (tmp_path / "scene.yaml").write_text(f"""\
-camera:
-  resolution: [160, 120]
-  intrinsics: {{fx: 250, fy: 250, cx: 79.5, cy: 59.5}}
-  pose: {{cam_R_w2c: [1, 0, 0, 0, -1, 0, 0, 0, -1], cam_t_w2c: [0, 0, 150]}}
-objects:
-  - {{name: quad, mesh: {mesh}, units: {units}, material: lambert, obj_id: 1}}
-lights:
-  - {{type: environment, color: [1, 1, 1], intensity: 1}}
-render: {{spp: 16, max_bounces: 1}}
-""")
+    overhead_scene(tmp_path / "scene.yaml", mesh, units, (160, 120), 250, 150, "  - {type: environment, color: [1, 1, 1], intensity: 1}",
+                   "{spp: 16, max_bounces: 1}")
     run_cli("render", tmp_path / "scene.yaml", "--out", tmp_path / "out")
     rgb = cv2.imread(str(tmp_path / "out" / "rgb.png"))  # BGR
     marker = (rgb[:, :, 0].astype(int) - rgb[:, :, 2] > 60)  # the blue square (BGR: blue high, red low)
@@ -441,32 +448,20 @@ def test_bad_texture_folders_are_refused_at_their_key(tmp_path):
 
 
 def test_the_denoiser_keeps_a_checker_texture(tmp_path):
-    """A checker-textured quad under a small light: denoised 16 spp is at least as close to the
-    4096-spp reference as raw 128 spp, and the checker's edge contrast survives."""
+    """A checker-textured quad under a small light: the denoiser keeps the checker's contrast and
+    beats its own 16 raw samples against a 4096-spp reference."""
     n = 64
     y, x = np.mgrid[0:n, 0:n]
     chk = ((x // 4 + y // 4) % 2).astype(bool)  # 4-texel squares: high frequency on screen
-    cv2.imwrite(str(tmp_path / "tex.png"), np.where(chk[..., None], 230, 25).astype(np.uint8).repeat(3, axis=2))
-    rows = "".join("%g %g %g %g %g\n" % (*p, *uv) for p, uv in zip(QUAD, QUAD_UV))
-    (tmp_path / "quad.ply").write_text("ply\nformat ascii 1.0\ncomment TextureFile tex.png\nelement vertex 4\nproperty float x\nproperty float y\n"
-                                       "property float z\nproperty float texture_u\nproperty float texture_v\nelement face 2\n"
-                                       "property list uchar int vertex_indices\nend_header\n" + rows + "3 0 1 2\n3 0 2 3\n")
+    write_ply(tmp_path)
+    cv2.imwrite(str(tmp_path / "tex.png"), np.where(chk[..., None], 230, 25).astype(np.uint8).repeat(3, axis=2))  # the checker instead
     lambert_preset(tmp_path)
 
     def render(spp, denoise):
         out = tmp_path / ("r%d%s" % (spp, "d" if denoise else ""))
-        (tmp_path / "s.yaml").write_text(f"""\
-camera:
-  resolution: [96, 96]
-  intrinsics: {{fx: 200, fy: 200, cx: 47.5, cy: 47.5}}
-  pose: {{cam_R_w2c: [1, 0, 0, 0, -1, 0, 0, 0, -1], cam_t_w2c: [0, 0, 120]}}
-objects:
-  - {{name: quad, mesh: quad.ply, units: mm, material: lambert, obj_id: 1}}
-lights:
-  - {{type: sphere, position: [30, 20, 80], radius: 8, intensity: 3}}
-  - {{type: environment, color: [1, 1, 1], intensity: 0.1}}
-render: {{spp: {spp}, max_bounces: 2, denoise: {str(denoise).lower()}}}
-""")
+        overhead_scene(tmp_path / "s.yaml", "quad.ply", "mm", (96, 96), 200, 120,
+                       "  - {type: sphere, position: [30, 20, 80], radius: 8, intensity: 3}\n  - {type: environment, color: [1, 1, 1], intensity: 0.1}",
+                       "{spp: %d, max_bounces: 2, denoise: %s}" % (spp, str(denoise).lower()))
         run_cli("render", tmp_path / "s.yaml", "--out", out)
         linear = cv2.imread(str(out / "rgb.exr"), cv2.IMREAD_UNCHANGED).astype(float)
         return np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * np.maximum(linear, 0) ** (1 / 2.4) - 0.055).clip(0, 1)  # sRGB, unquantised

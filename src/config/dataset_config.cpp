@@ -1,6 +1,7 @@
 #include "config/dataset_config.h"
 
 #include "config/sensor_config.h"
+#include "render/env_map.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -335,8 +336,14 @@ static LightSampling parseLightSampling(const YamlNode& n) {
     }
     if (lights.environmentMaps.empty()) v->fail("'" + dir.string() + "' holds no environment maps (.exr, .hdr)");
     std::sort(lights.environmentMaps.begin(), lights.environmentMaps.end());
-    for (const std::string& f : lights.environmentMaps)
+    for (const std::string& f : lights.environmentMaps) {
       if (const std::string why = imageDecodeProblem(f); !why.empty()) v->fail(why + " (fix or remove it from the folder)");
+      try {
+        EnvironmentMap(f, 0);  // its texels too (negative or non-finite ones), now; the map stays cached for the job
+      } catch (const InputError& e) {
+        v->fail(std::string(e.what()) + " (fix or remove it from the folder)");
+      }
+    }
   }
   if (auto v = n.optional("count")) {
     lights.count = parseCountRange(*v);

@@ -440,6 +440,15 @@ def test_bad_texture_folders_are_refused_at_their_key(tmp_path):
         r = run_cli("generate", p, "--out", tmp_path / ("out%d" % i), check=False)
         assert r.returncode == 2 and field in r.stderr and what in r.stderr and len(r.stderr.splitlines()) == 1, r.stderr
         assert not (tmp_path / ("out%d" % i)).exists()
+    bad_sky = np.ones((16, 32, 3), np.float32)
+    bad_sky[3, 5] = np.nan
+    (tmp_path / "nan_hdri").mkdir()
+    cv2.imwrite(str(tmp_path / "nan_hdri" / "sky.exr"), bad_sky)
+    p = tmp_path / "nan_sky.yaml"
+    p.write_text(base.replace("environment_maps: hdri", "environment_maps: nan_hdri"))
+    r = run_cli("generate", p, "--out", tmp_path / "out_nan", check=False)
+    assert r.returncode == 2 and "lights.environment_maps" in r.stderr and "non-finite" in r.stderr, r.stderr
+    assert not (tmp_path / "out_nan").exists()
     (tmp_path / "sets" / "Planks" / "Planks_Color.jpg").write_bytes(b"\xff\xd8\xff broken")
     p = tmp_path / "broken.yaml"
     p.write_text(base)

@@ -95,13 +95,13 @@ int main(int argc, char** argv) {
   std::vector<int> sweep{8, 16, 32, 64, 128};
   std::string item;
   GenerateOptions opts;
-  opts.cacheDir = fs::temp_directory_path() / "binsynth_bench_cache";
+  opts.producer.cacheDir = fs::temp_directory_path() / "binsynth_bench_cache";
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--scene") scene = std::atoi(argv[i + 1]);
     else if (a == "--view") view = std::atoi(argv[i + 1]);
     else if (a == "--ref-spp") refSpp = std::atoi(argv[i + 1]);
-    else if (a == "--cache") opts.cacheDir = argv[i + 1];
+    else if (a == "--cache") opts.producer.cacheDir = argv[i + 1];
     else if (a == "--tune") tuneSpp = std::atoi(argv[i + 1]);
     else if (a == "--out") out = argv[i + 1];
     else if (a == "--seed") seed = std::strtoull(argv[i + 1], nullptr, 10);
@@ -113,8 +113,8 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::warn);
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const fs::path config = argv[1];
-  opts.materialDirs = {config.parent_path() / "materials", defaultMaterialsDir()};
-  const DatasetConfig cfg = parseDatasetConfig(config.string(), opts.materialDirs);
+  opts.producer.materialDirs = configMaterialDirs(config);
+  const DatasetConfig cfg = parseDatasetConfig(config.string(), opts.producer.materialDirs);
   if (scene < 0) scene = cfg.firstScene;
   const Scene s = datasetViewScene(cfg, scene, view, opts);
   EmbreeDevice device;

@@ -31,10 +31,9 @@ struct Material {
   bool vertexColors = false;
   // Box projection (texture sets on bins, floors, parts): uv from the object-space position on
   // the two axes across the face's dominant normal axis, one repeat per projectionTileMm, turned
-  // by uvRotationDeg; 0 = the mesh's own UVs.
+  // by the angle whose cosine and sine are uvRotationCos/Sin; 0 = the mesh's own UVs.
   float projectionTileMm = 0;
-  float uvRotationDeg = 0;
-  double uvRotationCos = 1, uvRotationSin = 0;  // of uvRotationDeg (set with it)
+  double uvRotationCos = 1, uvRotationSin = 0;
   bool normalGreenDown = false;  // a DirectX normal map (green = -v)
   // Which factors the file itself stated (glTF always does; an MTL may), for mixing a file's
   // material with a preset (assets/appearance.h).

@@ -61,7 +61,6 @@ Material applyTextureSet(const Material& base, const TextureSet& set, double til
   m.normalTexture = set.normal;
   m.normalGreenDown = set.normalDirectX;
   m.projectionTileMm = static_cast<float>(tileMm);
-  m.uvRotationDeg = static_cast<float>(rotationDeg);
   m.uvRotationCos = std::cos(rotationDeg * (3.14159265358979323846 / 180));
   m.uvRotationSin = std::sin(rotationDeg * (3.14159265358979323846 / 180));
   m.uvScale = Vec2f::Ones();

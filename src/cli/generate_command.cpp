@@ -38,7 +38,7 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
       ->check(CLI::IsMember({"auto", "bar", "log"}));
   auto run = [args, &global]() -> int {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<fs::path> materialDirs{fs::path(args->config).parent_path() / "materials", defaultMaterialsDir()};
+    const std::vector<fs::path> materialDirs = configMaterialDirs(args->config);
     DatasetConfig cfg = parseDatasetConfig(args->config, materialDirs);
     const double loadSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (global.seedGiven) cfg.seed = global.seed;
@@ -49,8 +49,7 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
       throw InputError(fmt::format("--only-scene {}: the config has scenes {}-{}", args->onlyScene, cfg.firstScene, cfg.firstScene + cfg.scenes - 1));
     if (args->onlyScene >= 0) opts.onlyScene = args->onlyScene;
     opts.overwrite = args->overwrite;
-    opts.materialDirs = materialDirs;
-    opts.cacheDir = args->cache.empty() ? defaultCacheDir() : fs::path(args->cache);
+    opts.producer = {materialDirs, args->cache.empty() ? defaultCacheDir() : fs::path(args->cache)};
     opts.progressBar = args->progress == "bar" || (args->progress == "auto" && stderrIsTerminal());
     spdlog::info("generate {} -> {}: {} scenes x {} views{}{}, {}x{}, {}, sensor {}, {}; config and meshes loaded in {:.2f} s", args->config,
                  args->out, cfg.scenes, cfg.views, opts.shardCount > 1 ? fmt::format(", shard {}/{}", opts.shardIndex, opts.shardCount) : "",

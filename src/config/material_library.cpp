@@ -96,4 +96,6 @@ Material parseMaterial(const YamlNode& node, const std::string& name, const Mate
   return m;
 }
 
+std::vector<fs::path> configMaterialDirs(const fs::path& configFile) { return {configFile.parent_path() / "materials", defaultMaterialsDir()}; }
+
 }  // namespace binsynth

@@ -34,5 +34,7 @@ Material parseMaterial(const YamlNode& node, const std::string& name, const Mate
 
 // The built-in folder of presets shipped with binsynth.
 std::filesystem::path defaultMaterialsDir();
+// Where a config file's preset names are looked up: its own materials/ folder, then binsynth's.
+std::vector<std::filesystem::path> configMaterialDirs(const std::filesystem::path& configFile);
 
 }  // namespace binsynth

@@ -208,10 +208,8 @@ std::vector<int> shardScenes(const DatasetConfig& cfg, const GenerateOptions& op
 
 }  // namespace
 
-ProducerOptions producerOptions(const GenerateOptions& opts) { return {opts.materialDirs, opts.cacheDir}; }
-
 Scene datasetViewScene(const DatasetConfig& cfg, int k, int v, const GenerateOptions& opts) {
-  const SceneProducer producer(cfg, producerOptions(opts));
+  const SceneProducer producer(cfg, opts.producer);
   const std::unique_ptr<ProducedScene> s = producer.scene(k);
   Scene scene = s->scene;
   scene.camera = s->camera(v);
@@ -223,7 +221,7 @@ StageSeconds runGenerate(const DatasetConfig& cfg, const fs::path& outDir, const
     throw InputError(fmt::format("--shard {}/{}: the index must be in [0, N)", opts.shardIndex, opts.shardCount));
   if (opts.onlyScene && (*opts.onlyScene < cfg.firstScene || *opts.onlyScene >= cfg.firstScene + cfg.scenes))
     throw InputError(fmt::format("--only-scene {}: the job has scenes {}..{}", *opts.onlyScene, cfg.firstScene, cfg.firstScene + cfg.scenes - 1));
-  const SceneProducer producer(cfg, producerOptions(opts));
+  const SceneProducer producer(cfg, opts.producer);
   return runGenerate(producer, outDir, opts);
 }
 

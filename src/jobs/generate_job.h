@@ -23,8 +23,7 @@ struct GenerateOptions {
   int shardIndex = 0, shardCount = 1;
   std::optional<int> onlyScene;  // a scene id (first_scene + k)
   bool overwrite = false;         // replace this job's scenes when its config changed
-  std::vector<std::filesystem::path> materialDirs;
-  std::filesystem::path cacheDir;  // convex decomposition cache
+  ProducerOptions producer;        // material folders, convex decomposition cache
   bool progressBar = false;        // redraw a bar on stderr (a terminal) instead of log lines
 };
 
@@ -45,7 +44,7 @@ struct StageSeconds {
 };
 
 StageSeconds runGenerate(const DatasetConfig& cfg, const std::filesystem::path& outDir, const GenerateOptions& opts);
-// The same with a producer already made (its config and assets; opts' material and cache dirs unused).
+// The same with a producer already made (its config and assets; opts.producer unused).
 StageSeconds runGenerate(const SceneProducer& producer, const std::filesystem::path& outDir, const GenerateOptions& opts);
 
 // Writes one produced scene into a dataset folder exactly as `generate --only-scene` writes it
@@ -54,7 +53,6 @@ StageSeconds runGenerate(const SceneProducer& producer, const std::filesystem::p
 using FrameSource = std::function<std::shared_ptr<const SensorFrame>(int view)>;
 StageSeconds writeProducedScene(const SceneProducer& producer, ProducedScene& scene, const std::filesystem::path& outDir,
                                 const FrameSource& frameOf, bool overwrite = false);
-ProducerOptions producerOptions(const GenerateOptions& opts);
 
 // Scene id k (first_scene + its index) seen by view v, exactly as runGenerate renders it (pile,
 // materials, lights, camera), without writing anything: for benchmarks on a dataset's own views.

@@ -83,8 +83,6 @@ YAML::Node pythonToYaml(const pyb::handle& o, const std::string& path) {
                         " is not a config value (dict, list, str, int, float, bool or None)");
 }
 
-std::vector<fs::path> materialDirsFor(const std::string& file) { return {fs::path(file).parent_path() / "materials", defaultMaterialsDir()}; }
-
 }  // namespace
 
 void bindConfig(pyb::module_& m) {
@@ -98,7 +96,7 @@ void bindConfig(pyb::module_& m) {
         "A YAML file as Python data (ConfigError with file:line:col on a syntax error)");
   m.def("_parse_config_file", [](const std::string& path) {
     ConfigHandle h;
-    h.materialDirs = materialDirsFor(path);
+    h.materialDirs = configMaterialDirs(path);
     h.cfg = std::make_shared<const DatasetConfig>(parseDatasetConfig(path, h.materialDirs));
     h.source = path;
     return h;
@@ -107,7 +105,7 @@ void bindConfig(pyb::module_& m) {
     if (!pyb::isinstance<pyb::dict>(tree)) throw pyb::type_error("config: must be a mapping (dict), got " + pyb::str(pyb::type::of(tree)).cast<std::string>());
     const YAML::Node node = pythonToYaml(tree, "");
     ConfigHandle h;
-    h.materialDirs = materialDirsFor(baseFile);
+    h.materialDirs = configMaterialDirs(baseFile);
     // Named after the file it was loaded from: its folder resolves relative paths.
     h.cfg = std::make_shared<const DatasetConfig>(parseDatasetConfig(YamlNode::fromTree(node, name), h.materialDirs));
     h.source = name;

@@ -232,8 +232,7 @@ void bindGenerator(pyb::module_& m) {
     opts.shardIndex = shardIndex, opts.shardCount = shardCount;
     if (!onlyScene.is_none()) opts.onlyScene = onlyScene.cast<int>();
     opts.overwrite = overwrite;
-    opts.materialDirs = c.materialDirs;
-    opts.cacheDir = defaultCacheDir();
+    opts.producer = {c.materialDirs, defaultCacheDir()};
     const auto arena = makeArena(threads);
     const StageSeconds st = inArena(*arena, [&] { return runGenerate(*cfg, out, opts); });
     return statsDict(st);

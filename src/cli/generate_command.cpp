@@ -51,15 +51,22 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
     opts.overwrite = args->overwrite;
     opts.producer = {materialDirs, args->cache.empty() ? defaultCacheDir() : fs::path(args->cache)};
     opts.progressBar = args->progress == "bar" || (args->progress == "auto" && stderrIsTerminal());
-    spdlog::info("generate {} -> {}: {} scenes x {} views{}{}, {}x{}, {}, sensor {}, {}; config and meshes loaded in {:.2f} s", args->config,
+    const std::string imaging = cfg.multiSensor() ? fmt::format("rig of {} sensors ({})", cfg.rig.size(), rigSummary(cfg.rig))
+                                                  : fmt::format("{}x{}", cfg.camera.intrinsics.width, cfg.camera.intrinsics.height);
+    spdlog::info("generate {} -> {}: {} scenes x {} views{}{}, {}, {}, sensor {}, {}; config and meshes loaded in {:.2f} s", args->config,
                  args->out, cfg.scenes, cfg.views, opts.shardCount > 1 ? fmt::format(", shard {}/{}", opts.shardIndex, opts.shardCount) : "",
-                 opts.onlyScene ? fmt::format(", only scene {}", *opts.onlyScene) : "", cfg.camera.intrinsics.width, cfg.camera.intrinsics.height,
-                 renderSummary(cfg.render), cfg.sensor.name, threadsText(), loadSeconds);
+                 opts.onlyScene ? fmt::format(", only scene {}", *opts.onlyScene) : "", imaging, renderSummary(cfg.render), cfg.sensor.name,
+                 threadsText(), loadSeconds);
     const StageSeconds st = runGenerate(cfg, args->out, opts);
     const double total = st.physics + st.bvh + st.groundTruth + st.render + st.sensor + st.encodeWrite;
     spdlog::info("generated {} scenes / {} images ({} complete scenes skipped) in {:.1f} s: physics {:.2f} s, bvh {:.2f} s, ground truth {:.2f} s, "
                  "render {:.2f} s, sensor {:.2f} s, encode+write {:.2f} s",
                  st.scenes, st.images, st.skipped, total, st.physics, st.bvh, st.groundTruth, st.render, st.sensor, st.encodeWrite);
+    if (cfg.multiSensor() && !st.sensorSeconds.empty()) {
+      std::string split;
+      for (size_t i = 0; i < cfg.rig.size(); ++i) split += fmt::format("{}{} {:.2f} s", i ? ", " : "", cfg.rig[i].name, st.sensorSeconds[i]);
+      spdlog::info("per sensor (ground truth, render, sensor model, labels and writing): {}; shared per scene: physics and bvh", split);
+    }
     std::string removed;
     for (const auto& [reason, n] : st.removedBy) removed += fmt::format("{}{} {}", removed.empty() ? "" : ", ", n, reason);
     spdlog::info("piles: {} bodies asked for, {} placed, {} removed{}{}; deepest render-mesh overlap kept {:.3f} mm; collision pieces {:.2f} s; dataset root (models) {:.2f} s{}",

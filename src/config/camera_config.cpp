@@ -8,6 +8,19 @@
 
 namespace binsynth {
 
+bool intrinsicsPreset(const std::string& name, PinholeIntrinsics& k) {
+  // Nominal values of common sensors (datasheet-level, not a calibration of any one unit).
+  if (name == "azure_kinect_720p") k = {1280, 720, 607.0, 607.0, 639.5, 365.5, {}};
+  else if (name == "azure_kinect_720p_half") k = {640, 360, 303.5, 303.5, 319.5, 182.5, {}};
+  else if (name == "realsense_d435_640x480") k = {640, 480, 615.0, 615.0, 319.5, 239.5, {}};
+  else if (name == "linemod_640x480") k = {640, 480, 572.4114, 573.57043, 325.2611, 242.04899, {}};
+  else return false;
+  return true;
+}
+
+
+std::string intrinsicsPresetNames() { return "azure_kinect_720p, azure_kinect_720p_half, realsense_d435_640x480, linemod_640x480"; }
+
 void checkIntrinsics(const PinholeIntrinsics& k, const YamlNode& where) {
   if (k.width <= 0 || k.height <= 0)
     where.fail("image size must be positive, got " + std::to_string(k.width) + "x" + std::to_string(k.height));

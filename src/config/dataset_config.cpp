@@ -20,16 +20,6 @@
 namespace binsynth {
 namespace fs = std::filesystem;
 
-bool intrinsicsPreset(const std::string& name, PinholeIntrinsics& k) {
-  // Nominal values of common sensors (datasheet-level, not a calibration of any one unit).
-  if (name == "azure_kinect_720p") k = {1280, 720, 607.0, 607.0, 639.5, 365.5, {}};
-  else if (name == "azure_kinect_720p_half") k = {640, 360, 303.5, 303.5, 319.5, 182.5, {}};
-  else if (name == "realsense_d435_640x480") k = {640, 480, 615.0, 615.0, 319.5, 239.5, {}};
-  else if (name == "linemod_640x480") k = {640, 480, 572.4114, 573.57043, 325.2611, 242.04899, {}};
-  else return false;
-  return true;
-}
-
 static std::pair<double, double> range(const YamlNode& n, double lo, double hi) {
   const auto v = n.asDoubles(2);
   if (v[0] > v[1]) n.fail("range [min, max] has min > max");
@@ -301,12 +291,17 @@ static void parseFloor(const YamlNode& n, const YamlNode& root, FloorConfig& flo
 
 static CameraSampling parseCameraSampling(const YamlNode& n) {
   CameraSampling cam;
-  n.allowOnly({"preset", "resolution", "intrinsics", "distortion", "cap_angle_deg", "height_mm", "look_jitter_mm", "roll_max_deg"}, " for camera");
-  if (auto p = n.optional("preset")) {
+  n.allowOnly({"preset", "resolution", "intrinsics", "fov_deg", "distortion", "cap_angle_deg", "height_mm", "look_jitter_mm", "roll_max_deg",
+               "azimuth_deg", "rig"},
+              " for camera");
+  if (n.has("rig")) {
+    for (const char* k : {"preset", "resolution", "intrinsics", "fov_deg", "distortion"})
+      if (n.has(k)) n[k].fail(std::string(k) + " goes into each sensor of camera.rig (a rig has no camera of its own)");
+  } else if (auto p = n.optional("preset")) {
     if (!intrinsicsPreset(p->asString(), cam.intrinsics))
-      p->fail("unknown camera preset '" + p->asString() + "' (azure_kinect_720p, azure_kinect_720p_half, realsense_d435_640x480, linemod_640x480)");
+      p->fail("unknown camera preset '" + p->asString() + "' (" + intrinsicsPresetNames() + ")");
     if (n.has("intrinsics")) n.fail("give either preset or resolution + intrinsics");
-  } else if (n.has("intrinsics") || n.has("resolution")) {
+  } else if (n.has("intrinsics") || n.has("resolution") || n.has("fov_deg")) {
     cam.intrinsics = parseIntrinsics(n);
   }
   if (auto d = n.optional("distortion")) cam.intrinsics.distortion = parseDistortion(*d, cam.intrinsics);
@@ -319,6 +314,11 @@ static CameraSampling parseCameraSampling(const YamlNode& n) {
   // away from the bin, or parallel to its up vector).
   if (auto v = n.optional("look_jitter_mm")) cam.lookJitter = v->asDoubleIn(0, 0.5 * cam.heightMin);
   if (auto v = n.optional("roll_max_deg")) cam.rollMaxDeg = v->asDoubleIn(0, 180);
+  if (auto v = n.optional("azimuth_deg")) {
+    const auto [a, b] = range(*v, -360, 360);
+    if (b - a > 360) v->fail("azimuth_deg spans at most 360 degrees");
+    cam.azimuthMin = a * 3.14159265358979323846 / 180, cam.azimuthMax = b * 3.14159265358979323846 / 180;
+  }
   return cam;
 }
 
@@ -358,6 +358,18 @@ static LightSampling parseLightSampling(const YamlNode& n) {
   return lights;
 }
 
+// The 16-bit depth holds z / depth_scale: the bin's surfaces (from its rim to about twice the
+// camera height, for oblique rays to the floor) must neither saturate at 65535 nor fall into a
+// handful of levels.
+static void checkDepthScale(const YamlNode& n, double depthScale, const CameraSampling& camera, const BinSpec& bin) {
+  const double nearMm = std::max(1.0, camera.heightMin - bin.innerSize.z()), farMm = 2 * camera.heightMax;
+  if (farMm / depthScale > 65535)
+    n.fail(fmt::format("{} mm per unit saturates the 16-bit depth at {:.0f} mm; the camera sees surfaces up to about {:.0f} mm", depthScale,
+                       65535 * depthScale, farMm));
+  if (nearMm / depthScale < 100)
+    n.fail(fmt::format("{} mm per unit leaves the nearest surfaces (about {:.0f} mm) fewer than 100 depth levels", depthScale, nearMm));
+}
+
 static OutputConfig parseOutput(const YamlNode& n, const CameraSampling& camera, const BinSpec& bin) {
   OutputConfig out;
   n.allowOnly({"rgb_format", "jpeg_quality", "depth_scale", "visible_masks", "bop19_delta_mm", "depth"}, " for output");
@@ -369,18 +381,7 @@ static OutputConfig parseOutput(const YamlNode& n, const CameraSampling& camera,
   out.jpegQuality = static_cast<int>(n.getIntIn("jpeg_quality", out.jpegQuality, 1, 100));
   out.depthScale = n.getDouble("depth_scale", out.depthScale);
   if (!(out.depthScale > 0)) n["depth_scale"].fail("must be > 0");
-  if (n.has("depth_scale")) {
-    // The 16-bit depth PNG holds z / depth_scale: the bin's surfaces (from its rim to about
-    // twice the camera height, for oblique rays to the floor) must neither saturate at 65535
-    // nor fall into a handful of levels.
-    const double nearMm = std::max(1.0, camera.heightMin - bin.innerSize.z()), farMm = 2 * camera.heightMax;
-    if (farMm / out.depthScale > 65535)
-      n["depth_scale"].fail(fmt::format("{} mm per unit saturates the 16-bit depth at {:.0f} mm; the camera sees surfaces up to about {:.0f} mm",
-                                           out.depthScale, 65535 * out.depthScale, farMm));
-    if (nearMm / out.depthScale < 100)
-      n["depth_scale"].fail(fmt::format("{} mm per unit leaves the nearest surfaces (about {:.0f} mm) fewer than 100 depth levels",
-                                           out.depthScale, nearMm));
-  }
+  if (n.has("depth_scale")) checkDepthScale(n["depth_scale"], out.depthScale, camera, bin);
   if (auto v = n.optional("visible_masks")) {
     const std::string m = v->asString();
     if (m == "exact") out.visibility.mode = VisibleMaskMode::Exact;
@@ -393,6 +394,27 @@ static OutputConfig parseOutput(const YamlNode& n, const CameraSampling& camera,
     if (!(out.visibility.deltaMm >= 0 && out.visibility.deltaMm <= 1000)) v->fail("bop19_delta_mm must be in [0, 1000]");
   }
   return out;
+}
+
+// c.rig: camera.rig's sensors (defaults from sensor and output), else the single camera.
+static void parseRigOrCamera(const YamlNode& root, DatasetConfig& c) {
+  SensorSpec single;
+  single.intrinsics = c.camera.intrinsics;
+  single.model = c.sensor;
+  single.rgbFormat = c.output.rgbFormat;
+  single.depthScale = c.output.depthScale;
+  const auto cam = root.optional("camera");
+  if (!cam || !cam->has("rig")) {
+    c.rig = {single};
+    return;
+  }
+  const YamlNode rig = (*cam)["rig"];
+  c.rig = parseRig(rig, single);
+  for (size_t i = 0; i < rig.size(); ++i)
+    if (rig.at(i).has("depth_scale")) checkDepthScale(rig.at(i)["depth_scale"], c.rig[i].depthScale, c.camera, c.bin);
+  c.camera.intrinsics = c.rig[0].intrinsics;
+  if (c.output.depth == "both" && std::none_of(c.rig.begin(), c.rig.end(), [](const SensorSpec& s) { return s.depth; }))
+    root["output"]["depth"].fail("depth: both, but no sensor of the rig has the depth modality");
 }
 
 DatasetConfig parseDatasetConfig(const std::string& file, const std::vector<fs::path>& materialDirs) {
@@ -455,6 +477,7 @@ DatasetConfig parseDatasetConfig(const YamlNode& root, const std::vector<fs::pat
       spdlog::info("{}: output.depth_scale {} mm per unit, so that surfaces up to {:.0f} mm fit the 16-bit depth", root.file(), c.output.depthScale, farMm);
   }
   if (auto s = root.optional("sensor")) c.sensor = parseSensor(*s);
+  parseRigOrCamera(root, c);
   checkMaterialNames(root, materialDirs);
   return c;
 }

@@ -11,6 +11,7 @@
 #include "assets/texture_sets.h"
 #include "config/yaml_node.h"
 #include "config/physics_config.h"
+#include "config/rig_config.h"
 #include "dataset/visibility.h"
 #include "render/path_tracer.h"
 #include "scene/camera.h"
@@ -54,9 +55,11 @@ struct PartType {
 };
 
 // camera: where each view's camera is drawn (a cap above the bin centre).
+// With a rig (camera.rig) the drawn pose is the rig's, and each sensor sits at its rigFromSensor.
 struct CameraSampling {
-  PinholeIntrinsics intrinsics{640, 480, 615.0, 615.0, 319.5, 239.5, {}};
+  PinholeIntrinsics intrinsics{640, 480, 615.0, 615.0, 319.5, 239.5, {}};  // with a rig: its first sensor's
   double capAngleDeg = 20, heightMin = 270, heightMax = 330, lookJitter = 15, rollMaxDeg = 180;
+  double azimuthMin = 0, azimuthMax = 2 * 3.14159265358979323846;  // radians, of the camera position about the bin centre
 };
 
 // lights: rect lights above the bin and a constant environment, drawn per scene.
@@ -133,14 +136,15 @@ struct DatasetConfig {
   PathTracerSettings render;
   OutputConfig output;
   SensorModel sensor;                 // docs/sensors.md; "ideal" = exact images
+  // The sensors each view is imaged by: camera.rig's, or one named "" made from camera, sensor and
+  // output (the classic single-sensor layout). Two or more: BOP's multi-sensor layout (docs/rigs.md).
+  std::vector<SensorSpec> rig;
+  bool multiSensor() const { return rig.size() > 1; }
 };
 
 // Material preset names are looked up in `materialDirs` now, so that an unknown one is reported
 // at its place in the file.
 DatasetConfig parseDatasetConfig(const std::string& file, const std::vector<std::filesystem::path>& materialDirs);
 DatasetConfig parseDatasetConfig(const YamlNode& root, const std::vector<std::filesystem::path>& materialDirs);
-
-// Known sensors, for `camera: {preset: NAME}`.
-bool intrinsicsPreset(const std::string& name, PinholeIntrinsics& k);
 
 }  // namespace binsynth

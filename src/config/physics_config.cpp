@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "config/mesh_config.h"
@@ -50,7 +52,7 @@ PartConfig parsePartConfig(const YamlNode& node, const std::vector<std::string>&
 
 BinSpec parseBinSpec(const YamlNode& node, std::string* material) {
   BinSpec b;
-  node.allowOnly({"inner_size", "wall", "friction", "restitution", "material", "mesh", "units", "repair"}, " for a bin");
+  node.allowOnly({"inner_size", "wall", "wall_slope_deg", "friction", "restitution", "material", "mesh", "units", "repair"}, " for a bin");
   if (node.has("mesh")) b.mesh = loadMeshNode(node, "mesh");
   const YamlNode sz = node["inner_size"];
   const Vec3d s = parseVec3(sz);
@@ -60,6 +62,13 @@ BinSpec parseBinSpec(const YamlNode& node, std::string* material) {
   if (auto v = node.optional("wall")) {
     b.wall = positive(*v);
     if (b.wall > 1000) v->fail("wall must be in (0, 1000] mm");
+  }
+  if (auto v = node.optional("wall_slope_deg")) {
+    if (b.mesh) v->fail("wall_slope_deg shapes binsynth's own bin; a bin mesh has its own walls");
+    b.wallSlopeDeg = v->asDoubleIn(0, 45);
+    // The floor is 2 z tan(slope) smaller than the opening each way: it must stay a floor.
+    const double floorMin = std::min(s.x(), s.y()) - 2 * s.z() * std::tan(b.wallSlopeDeg * 3.14159265358979323846 / 180);
+    if (floorMin < 1) v->fail(fmt::format("walls leaning {} deg over {} mm leave no floor ({:.1f} mm); give a smaller slope", b.wallSlopeDeg, s.z(), floorMin));
   }
   if (auto v = node.optional("friction")) {
     b.friction = nonNegative(*v);

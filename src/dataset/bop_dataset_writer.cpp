@@ -87,7 +87,7 @@ std::vector<std::pair<int, int>> datasetScenesAndViews(const json& record) {
 }
 
 BopDatasetWriter::BopDatasetWriter(fs::path root, const DatasetJobContent& c, bool overwrite)
-    : root_(std::move(root)), split_(root_ / c.datasetFields.value("split", std::string("train_pbr"))) {
+    : root_(std::move(root)), split_(root_ / c.datasetFields.value("split", std::string("train_pbr"))), layouts_(datasetLayouts(c.datasetFields)) {
   ensureDirectory(root_);
   const FileLock held = FileLock::lock(root_ / ".binsynth.lock");
   const fs::path recordFile = root_ / "binsynth_dataset.json", infoFile = root_ / "models" / "models_info.json";
@@ -125,8 +125,9 @@ BopDatasetWriter::BopDatasetWriter(fs::path root, const DatasetJobContent& c, bo
         throw InputError(fmt::format("{}: {} is {} for the jobs already there, {} for this one; use a new --out{}", where, it.key(),
                                      record.value(it.key(), json()).dump(), it.value().dump(), alone ? ", or --overwrite" : ""));
   }
-  if (!fileAbsentOrHolds(root_ / "camera.json", c.cameraJson) && !(overwrite && alone))
-    throw InputError((root_ / "camera.json").string() + " already holds another camera; use a new --out" + (alone ? ", or --overwrite" : ""));
+  for (const auto& [name, text] : c.cameraFiles)
+    if (!fileAbsentOrHolds(root_ / name, text) && !(overwrite && alone))
+      throw InputError((root_ / name).string() + " already holds another camera; use a new --out" + (alone ? ", or --overwrite" : ""));
   json info = overwrite && alone ? json::object() : readJsonOr(infoFile, json::object());
   for (const DatasetModelFile& m : c.models) {
     const fs::path ply = root_ / "models" / fmt::format("obj_{:06d}.ply", m.objId);
@@ -140,7 +141,11 @@ BopDatasetWriter::BopDatasetWriter(fs::path root, const DatasetJobContent& c, bo
   // Checked: now write.
   if (overwrite && alone) {
     std::error_code ec;
-    for (const char* f : {"camera.json", "coco_annotations.json"}) fs::remove(root_ / f, ec);
+    // Every camera*.json and coco_annotations*.json: a rig's or a single camera's, whichever was there.
+    for (const auto& e : fs::directory_iterator(root_, ec)) {
+      const std::string n = e.path().filename().string();
+      if (e.path().extension() == ".json" && (n.rfind("camera", 0) == 0 || n.rfind("coco_annotations", 0) == 0)) fs::remove(e.path(), ec);
+    }
     fs::remove_all(root_ / "models", ec);
   }
   for (const int k : replaced) {
@@ -149,13 +154,13 @@ BopDatasetWriter::BopDatasetWriter(fs::path root, const DatasetJobContent& c, bo
   }
   if (!replaced.empty()) {
     std::error_code ec;
-    fs::remove(root_ / "coco_annotations.json", ec);
+    for (const BopLayout& l : layouts_) fs::remove(root_ / l.datasetCoco(), ec);
   }
   ensureDirectory(root_ / "models");
   ensureDirectory(split_);
   removeStalePartials(root_, false);
   removeStalePartials(root_ / "models", false);
-  writeFileOnce(root_ / "camera.json", c.cameraJson);
+  for (const auto& [name, text] : c.cameraFiles) writeFileOnce(root_ / name, text);
   for (const DatasetModelFile& m : c.models) {
     if (!m.textureName.empty()) writeFileOnce(root_ / "models" / m.textureName, m.textureBytes);  // before the PLY that names it
     writeFileOnce(root_ / "models" / fmt::format("obj_{:06d}.ply", m.objId), m.ply);
@@ -185,7 +190,8 @@ FinalizeResult finalizeDatasetAt(const fs::path& root) {
   std::vector<int> ids;
   for (const auto& [k, views] : datasetScenesAndViews(record)) ids.push_back(k);
   if (ids.empty()) throw InputError((root / "binsynth_dataset.json").string() + ": no scenes recorded");
-  return finalizeDataset(root, record.value("split", std::string("train_pbr")), ids, record.value("name", std::string("binsynth")));
+  return finalizeDataset(root, record.value("split", std::string("train_pbr")), ids, record.value("name", std::string("binsynth")),
+                         datasetLayouts(record));
 }
 
 }  // namespace binsynth

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/file_lock.h"
+#include "dataset/bop_layout.h"
 #include "dataset/dataset_coco.h"
 
 namespace binsynth {
@@ -29,7 +30,8 @@ struct DatasetModelFile {
 };
 
 struct DatasetJobContent {
-  std::string cameraJson;                 // camera.json
+  // camera.json, or camera_{sensor}.json per sensor of a rig: (file name, content)
+  std::vector<std::pair<std::string, std::string>> cameraFiles;
   std::vector<DatasetModelFile> models;
   nlohmann::json datasetFields;           // the same for every job (name, split, depth_scale, mask rule)
   nlohmann::json job;                     // this job's record: first_scene, scenes, views, config_hash, ...
@@ -44,11 +46,16 @@ class BopDatasetWriter {
   std::filesystem::path sceneDir(int scene) const;
   // The scene's lock, or nullopt when another live process holds it.
   std::optional<FileLock> claimScene(int scene) const;
-  // coco_annotations.json over every job's scenes once all are complete.
+  // coco_annotations.json (per sensor of a rig: coco_annotations_{sensor}.json) over every job's
+  // scenes once all are complete.
   FinalizeResult finalize() const;
+  // The sensors' layouts of this dataset (the classic one without a rig).
+  const std::vector<BopLayout>& layouts() const { return layouts_; }
+  bool sceneComplete(int scene) const { return binsynth::sceneComplete(sceneDir(scene), layouts_); }
 
  private:
   std::filesystem::path root_, split_;
+  std::vector<BopLayout> layouts_;
 };
 
 // The scene ids a binsynth_dataset.json covers (every job's range, sorted), and the views each

@@ -21,8 +21,12 @@ using nlohmann::json;
 
 BopSceneWriter::BopSceneWriter(fs::path dir, int sceneIndex, const BopWriteOptions& options)
     : dir_(std::move(dir)), sceneIndex_(sceneIndex), opts_(options) {
-  for (const char* sub : {"rgb", "depth", "mask", "mask_visib"}) ensureDirectory(dir_ / sub);
-  if (opts_.cleanDepthFolder) ensureDirectory(dir_ / "depth_gt");
+  const BopLayout& L = opts_.layout;
+  if (opts_.writeRgb) ensureDirectory(dir_ / L.folder("rgb"));
+  if (opts_.writeGray) ensureDirectory(dir_ / L.folder("gray"));
+  if (opts_.writeDepth) ensureDirectory(dir_ / L.folder("depth"));
+  for (const char* sub : {"mask", "mask_visib"}) ensureDirectory(dir_ / L.folder(sub));
+  if (opts_.cleanDepthFolder && opts_.writeDepth) ensureDirectory(dir_ / L.folder("depth_gt"));
   camera_ = json::object();
   gt_ = json::object();
   gtInfo_ = json::object();
@@ -31,10 +35,17 @@ BopSceneWriter::BopSceneWriter(fs::path dir, int sceneIndex, const BopWriteOptio
   for (const auto& [id, name] : opts_.categories) coco_["categories"].push_back({{"id", id}, {"name", name}, {"supercategory", opts_.datasetName}});
 }
 
-bool BopSceneWriter::complete(const fs::path& dir) {
-  for (const char* f : {"scene_camera.json", "scene_gt.json", "scene_gt_info.json", "scene_gt_coco.json"})
-    if (!fs::is_regular_file(dir / f)) return false;
-  return true;
+bool BopSceneWriter::complete(const fs::path& dir) { return BopLayout{}.complete(dir); }
+
+void BopSceneWriter::addFrame(const SensorFrame& f) {
+  ViewImages im;
+  if (opts_.writeRgb) im.rgb = &f.rgb;
+  if (opts_.writeGray) {
+    if (f.gray16.pixels.empty()) im.gray = &f.gray;
+    else im.gray16 = &f.gray16;
+  }
+  if (opts_.writeDepth) im.depthMm = &f.depth;
+  addView(f.view, f.camera, f.gt, f.labels, im);
 }
 
 void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt, const ImageF& linearRgb) {
@@ -50,35 +61,65 @@ void BopSceneWriter::addView(int imId, const Scene& scene, const PinholeCamera& 
   addView(imId, scene, camera, gt, deriveLabels(scene, camera, gt, opts_.depthScale, opts_.visibility), srgb, depthMm);
 }
 
-void BopSceneWriter::addView(int imId, const Scene& scene, const PinholeCamera& camera, const GroundTruth& gt, const ViewLabels& labels,
+void BopSceneWriter::addView(int imId, const Scene&, const PinholeCamera& camera, const GroundTruth& gt, const ViewLabels& labels,
                              const ImageU8& srgb, const ImageF* depthMm) {
+  ViewImages im;
+  im.rgb = &srgb;
+  im.depthMm = depthMm;
+  addView(imId, camera, gt, labels, im);
+}
+
+void BopSceneWriter::addView(int imId, const PinholeCamera& camera, const GroundTruth& gt, const ViewLabels& labels, const ViewImages& images) {
   const PinholeIntrinsics& K = camera.intrinsics;
+  const BopLayout& L = opts_.layout;
   const std::string im = fmt::format("{:06d}", imId);
   // Depth past 65535 units would be written as 65535: refuse the view instead (the scene stays
   // incomplete) rather than write a saturated depth that looks complete.
   const float deepest = gt.depth.empty() ? 0.0f : *std::max_element(gt.depth.begin(), gt.depth.end());
-  if (deepest / opts_.depthScale > 65535.0)
-    throw std::runtime_error(fmt::format("{}: view {}: surfaces up to {:.0f} mm saturate the 16-bit depth at depth_scale {} ({:.0f} mm); set "
-                                         "output.depth_scale to at least {:.2f}",
-                                         dir_.string(), imId, deepest, opts_.depthScale, 65535 * opts_.depthScale, deepest / 65535.0));
-  const std::string ext = opts_.rgbFormat == "jpg" ? "jpg" : "png";
+  if (opts_.writeDepth && deepest / opts_.depthScale > 65535.0)
+    throw std::runtime_error(fmt::format("{}: view {}{}: surfaces up to {:.0f} mm saturate the 16-bit depth at depth_scale {} ({:.0f} mm); set "
+                                         "{} to at least {:.2f}",
+                                         dir_.string(), imId, L.label(), deepest, opts_.depthScale, 65535 * opts_.depthScale,
+                                         L.sensor.empty() ? "output.depth_scale" : "the sensor's depth_scale", deepest / 65535.0));
+  const bool rgb = opts_.writeRgb && images.rgb, gray = opts_.writeGray && (images.gray || images.gray16);
+  const std::string rgbExt = opts_.rgbFormat == "jpg" ? "jpg" : "png", grayExt = opts_.grayFormat, depthExt = opts_.depthFormat;
+  auto write16 = [&](const fs::path& f, const ImageU16& img) {
+    if (depthExt == "tif") writeTiff16(f, img);
+    else writePng16(f, img);
+  };
   // The image files are compressed side by side (each is one thread's zlib stream).
   tbb::parallel_invoke(
       [&] {
-        if (ext == "jpg") writeJpeg(dir_ / "rgb" / (im + ".jpg"), srgb, opts_.jpegQuality);
-        else writePng(dir_ / "rgb" / (im + ".png"), srgb);
+        if (!rgb) return;
+        const fs::path f = dir_ / L.folder("rgb") / (im + "." + rgbExt);
+        if (rgbExt == "jpg") writeJpeg(f, *images.rgb, opts_.jpegQuality);
+        else writePng(f, *images.rgb);
       },
-      [&] { writePng16(dir_ / "depth" / (im + ".png"), depthMm ? encodeDepth16(*depthMm, opts_.depthScale) : encodeDepth16(gt, opts_.depthScale)); },
       [&] {
-        if (opts_.cleanDepthFolder) writePng16(dir_ / "depth_gt" / (im + ".png"), encodeDepth16(gt, opts_.depthScale));
+        if (!gray) return;
+        const fs::path f = dir_ / L.folder("gray") / (im + "." + grayExt);
+        if (images.gray16) grayExt == "tif" ? writeTiff16(f, *images.gray16) : writePng16(f, *images.gray16);
+        else grayExt == "tif" ? writeTiff(f, *images.gray) : writePng(f, *images.gray);
+      },
+      [&] {
+        if (!opts_.writeDepth) return;
+        const fs::path f = dir_ / L.folder("depth") / (im + "." + depthExt);
+        write16(f, images.depthMm ? encodeDepth16(*images.depthMm, opts_.depthScale) : encodeDepth16(gt, opts_.depthScale));
+      },
+      [&] {
+        if (opts_.cleanDepthFolder && opts_.writeDepth) write16(dir_ / L.folder("depth_gt") / (im + "." + depthExt), encodeDepth16(gt, opts_.depthScale));
       });
+  // COCO's image: the colour image, else the grey one, else the depth.
+  const std::string cocoImage = rgb ? L.folder("rgb") + "/" + im + "." + rgbExt
+                                : gray ? L.folder("gray") + "/" + im + "." + grayExt
+                                       : L.folder("depth") + "/" + im + "." + depthExt;
 
   const Rigid3d camFromWorld = camera.camFromWorld();
   json& cam = camera_[std::to_string(imId)];
   cam = {{"cam_K", rowMajorJson(K.K())}, {"depth_scale", opts_.depthScale}, {"cam_R_w2c", rowMajorJson(camFromWorld.linear())},
          {"cam_t_w2c", vec3Json(camFromWorld.translation())}};
   addDistortionJson(K, cam);
-  coco_["images"].push_back({{"id", imId}, {"file_name", "rgb/" + im + "." + ext}, {"width", K.width}, {"height", K.height},
+  coco_["images"].push_back({{"id", imId}, {"file_name", cocoImage}, {"width", K.width}, {"height", K.height},
                              {"date_captured", ""}, {"license", 1}, {"coco_url", ""}, {"flickr_url", ""}});
   const std::vector<InstanceLabel>& annotated = labels.annotated;
   for (const InstanceLabel& l : annotated) {
@@ -93,8 +134,8 @@ void BopSceneWriter::addView(int imId, const Scene& scene, const PinholeCamera& 
     const int inst = annotated[g].instance;
     const ImageU8 visib = visibleMaskImage(labels.visible[inst], gt.width, gt.height);
     const std::string mname = fmt::format("{}_{:06d}.png", im, g);
-    writeMaskPng(dir_ / "mask" / mname, amodalMaskImage(gt, inst));
-    writeMaskPng(dir_ / "mask_visib" / mname, visib);
+    writeMaskPng(dir_ / L.folder("mask") / mname, amodalMaskImage(gt, inst));
+    writeMaskPng(dir_ / L.folder("mask_visib") / mname, visib);
     if (annotated[g].info.pxCountVisib > 0) rle[g] = encodeRle(visib);
   });
   json gtList = json::array(), infoList = json::array();
@@ -117,12 +158,16 @@ void BopSceneWriter::addView(int imId, const Scene& scene, const PinholeCamera& 
 
 void BopSceneWriter::addSceneFile(const std::string& name, json content) { extraFiles_.emplace_back(name, std::move(content)); }
 
-void BopSceneWriter::finish() {
+void BopSceneWriter::writeAnnotations() {
+  const BopLayout& L = opts_.layout;
   for (const auto& [name, content] : extraFiles_) writeTextFileAtomically(dir_ / name, content.dump(2) + "\n");
-  writeTextFileAtomically(dir_ / "scene_camera.json", camera_.dump(2) + "\n");
-  writeTextFileAtomically(dir_ / "scene_gt.json", gt_.dump(2) + "\n");
-  writeTextFileAtomically(dir_ / "scene_gt_info.json", gtInfo_.dump(2) + "\n");
-  writeTextFileAtomically(dir_ / "scene_gt_coco.json", coco_.dump() + "\n");  // last: marks the scene complete
+  writeTextFileAtomically(dir_ / L.sceneFile("scene_camera"), camera_.dump(2) + "\n");
+  writeTextFileAtomically(dir_ / L.sceneFile("scene_gt"), gt_.dump(2) + "\n");
+  writeTextFileAtomically(dir_ / L.sceneFile("scene_gt_info"), gtInfo_.dump(2) + "\n");
+}
+
+void BopSceneWriter::writeCompletionMarker() {
+  writeTextFileAtomically(dir_ / opts_.layout.sceneFile("scene_gt_coco"), coco_.dump() + "\n");  // last: marks the scene complete
 }
 
 }  // namespace binsynth

@@ -1,13 +1,17 @@
 #pragma once
-// One BOP scene folder (train_pbr/{scene:06d}/): per view rgb, depth, mask, mask_visib, and the
-// scene's JSON files (scene_camera, scene_gt, scene_gt_info, scene_gt_coco). Images are written
-// as views arrive; the JSON files only by finish(), scene_gt_coco.json the very last, so a
-// folder with all four JSON files is a complete scene (what resuming relies on).
+// One sensor's files in a BOP scene folder (train_pbr/{scene:06d}/): per view rgb, gray, depth,
+// mask, mask_visib, and the scene's JSON files (scene_camera, scene_gt, scene_gt_info,
+// scene_gt_coco), named by the sensor's BopLayout. Images are written as views arrive; the JSON
+// files only by finish(), scene_gt_coco the very last, so a folder with all four JSON files of
+// every sensor is a complete scene (what resuming relies on). A rig's writers call
+// writeAnnotations() each, then writeCompletionMarker() each, so that no sensor's marker comes
+// before another sensor's annotations.
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "dataset/bop_layout.h"
 #include "dataset/sensor_frame.h"
 #include "dataset/view_labels.h"
 #include "dataset/visibility.h"
@@ -18,7 +22,11 @@
 namespace binsynth {
 
 struct BopWriteOptions {
+  BopLayout layout;               // the sensor's names ("": the classic layout)
+  bool writeRgb = true, writeGray = false, writeDepth = true;  // the sensor's modalities
   std::string rgbFormat = "jpg";  // jpg (BOP PBR splits) or png
+  std::string grayFormat = "png";  // png or tif
+  std::string depthFormat = "png";  // png or tif (16-bit)
   int jpegQuality = 95;
   double depthScale = 0.1;        // mm per depth PNG unit
   VisibilityRule visibility;
@@ -27,6 +35,15 @@ struct BopWriteOptions {
   // the scene shows them; empty: the obj_ids seen, named by their number.
   std::vector<std::pair<int, std::string>> categories;
   bool cleanDepthFolder = false;  // also depth_gt/: the exact depth beside a sensor's (output.depth: both)
+};
+
+// The images of one view as written: each null when the sensor lacks the modality (depthMm
+// null with writeDepth: the ground truth's depth).
+struct ViewImages {
+  const ImageU8* rgb = nullptr;     // 8-bit sRGB, 3 channels
+  const ImageU8* gray = nullptr;    // 8-bit, 1 channel
+  const ImageU16* gray16 = nullptr; // 16-bit, 1 channel
+  const ImageF* depthMm = nullptr;  // mm, 0 = no depth
 };
 
 class BopSceneWriter {
@@ -45,16 +62,20 @@ class BopSceneWriter {
                const ImageF* depthMm = nullptr);
   void addView(int imId, const Scene& scene, const PinholeCamera& camera, const GroundTruth& gt, const ViewLabels& labels,
                const ImageU8& srgb, const ImageF* depthMm = nullptr);
-  // A frame of this scene (frame.view is the image id).
-  void addFrame(const Scene& scene, const SensorFrame& frame) {
-    addView(frame.view, scene, frame.camera, frame.gt, frame.labels, frame.rgb, &frame.depth);
-  }
+  void addView(int imId, const PinholeCamera& camera, const GroundTruth& gt, const ViewLabels& labels, const ViewImages& images);
+  // A frame of this scene and sensor (frame.view is the image id).
+  void addFrame(const SensorFrame& frame);
   // A further JSON file of the scene (binsynth's own records, e.g. scene_physics.json), written
   // by finish() before the file that marks the scene complete. BOP readers ignore it.
   void addSceneFile(const std::string& name, nlohmann::json content);
-  void finish();
+  void finish() {
+    writeAnnotations();
+    writeCompletionMarker();
+  }
+  void writeAnnotations();       // the further files, scene_camera, scene_gt, scene_gt_info
+  void writeCompletionMarker();  // scene_gt_coco
 
-  static bool complete(const std::filesystem::path& dir);  // all four JSON files present
+  static bool complete(const std::filesystem::path& dir);  // the classic layout's four JSON files present
 
  private:
   std::filesystem::path dir_;

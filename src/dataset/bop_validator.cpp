@@ -7,13 +7,16 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "assets/model_loader.h"
+#include "core/error.h"
 #include "dataset/bop_dataset_writer.h"
+#include "dataset/bop_layout.h"
 #include "dataset/bop_symmetry.h"
 #include "dataset/camera_json.h"
 #include "dataset/dataset_coco.h"
@@ -64,7 +67,7 @@ static bool looksLikeBopRoot(const fs::path& root) {
   for (const auto& split : fs::directory_iterator(root, ec))
     if (split.is_directory(ec))
       for (const auto& scene : fs::directory_iterator(split.path(), ec))
-        if (fs::is_regular_file(scene.path() / "scene_gt.json", ec)) return true;
+        if (!sceneLayouts(scene.path()).empty()) return true;
   return false;
 }
 
@@ -81,6 +84,9 @@ static std::string notABopRoot(const fs::path& root) {
          "train_pbr/ with scene folders 000000/ holding scene_gt.json, scene_camera.json, rgb/, depth/, mask/, mask_visib/)" + hint;
 }
 
+static void checkDatasetCoco(const fs::path& root, const json& m, const std::vector<int>& ids, const std::vector<int>& missing, const BopLayout& L,
+                             Checker& c);
+
 // binsynth's own datasets say how many scenes and views they hold: every scene must be there and
 // complete (its scene_gt_coco.json is written last) with every view, else the dataset is an
 // unfinished run or one shard's share.
@@ -93,31 +99,33 @@ static void checkSceneCount(const fs::path& root, Checker& c) {
   const fs::path split = root / m.value("split", std::string("train_pbr"));
   std::vector<int> ids;
   for (const auto& [k, views] : scenes) ids.push_back(k);
-  const std::vector<int> missing = incompleteScenes(split, ids);
+  const std::vector<BopLayout> layouts = datasetLayouts(m);
+  const std::vector<int> missing = incompleteScenes(split, ids, layouts);
   if (!missing.empty())
     c.add(fmt::format("{}: {} of {} scenes are missing or incomplete ({}): an unfinished run or one shard's share; run the same generate "
                       "command (every shard) again to complete it",
                       split.string(), missing.size(), ids.size(), sceneList(missing)));
-  for (const auto& [k, views] : scenes) {
-    const fs::path sc = split / fmt::format("{:06d}", k) / "scene_camera.json";
-    json cam;
-    std::ifstream in(sc);
-    if (!in) continue;
-    try {
-      in >> cam;
-    } catch (const std::exception&) {
-      continue;  // reported by the scene checks
+  for (const auto& [k, views] : scenes)
+    for (const BopLayout& L : layouts) {
+      const fs::path sc = split / fmt::format("{:06d}", k) / L.sceneFile("scene_camera");
+      json cam;
+      if (!readJsonFile(sc, cam)) continue;  // missing or damaged: reported by the scene checks
+      if (static_cast<int>(cam.size()) != views) c.add(fmt::format("{}: {} views, binsynth_dataset.json says {}", sc.string(), cam.size(), views));
     }
-    if (static_cast<int>(cam.size()) != views) c.add(fmt::format("{}: {} views, binsynth_dataset.json says {}", sc.string(), cam.size(), views));
-  }
-  const fs::path coco = root / "coco_annotations.json";
+  for (const BopLayout& L : layouts) checkDatasetCoco(root, m, ids, missing, L, c);
+}
+
+// The dataset COCO (one per sensor of a rig) is the scenes' scene_gt_coco merged: anything else is damage.
+static void checkDatasetCoco(const fs::path& root, const json& m, const std::vector<int>& ids, const std::vector<int>& missing, const BopLayout& L,
+                             Checker& c) {
+  const fs::path coco = root / L.datasetCoco();
   if (!ids.empty() && missing.empty() && !fs::is_regular_file(coco))
     c.add(coco.string() + ": missing although every scene is complete; run binsynth finalize " + root.string());
   if (ids.empty() || !missing.empty() || !fs::is_regular_file(coco)) return;
   // The dataset COCO is the scenes' scene_gt_coco.json merged: anything else is damage.
   std::string want;
   try {
-    want = datasetCocoText(root, m.value("split", std::string("train_pbr")), ids, m.value("name", std::string("binsynth")));
+    want = datasetCocoText(root, m.value("split", std::string("train_pbr")), ids, m.value("name", std::string("binsynth")), L);
   } catch (const std::exception& e) {
     c.add(coco.string() + ": cannot be checked: " + e.what());
     return;
@@ -154,27 +162,13 @@ static void checkRootFiles(const fs::path& root, const std::vector<fs::path>& sp
     for (const auto& sd : fs::directory_iterator(split, ec))
       ours = ours || fs::exists(sd.path() / "scene_physics.json", ec) || fs::exists(sd.path() / "scene_naive.json", ec);
   if (!ours) return;
-  for (const char* f : {"binsynth_dataset.json", "camera.json", "models/models_info.json"})
+  json record;
+  readJsonFile(root / "binsynth_dataset.json", record);
+  std::vector<std::string> files = {"binsynth_dataset.json", "models/models_info.json"};
+  for (const BopLayout& L : datasetLayouts(record)) files.push_back(L.rootCamera());
+  for (const std::string& f : files)
     if (!fs::is_regular_file(root / f, ec))
       c.add((root / f).string() + ": missing (its scenes were written by binsynth, whose datasets always hold it)");
-}
-
-// The RGB image decoded in full (a truncated file fails here), 3 channels, the depth's size; no
-// depth pixel at 65535 (saturated). `rgb` empty: no RGB image to check.
-static void checkImagePixels(const fs::path& rgb, const ImageU16& depth, double depthScale, const std::string& where, Checker& c) {
-  if (!rgb.empty()) try {
-      const ImageU8 colour = readImageU8(rgb);
-      if (colour.channels != 3) c.add(where + fmt::format(": the RGB image has {} channels, not 3", colour.channels));
-      if (depth.width > 0 && (colour.width != depth.width || colour.height != depth.height))
-        c.add(where + fmt::format(": the RGB image is {} x {}, the depth image {} x {}", colour.width, colour.height, depth.width, depth.height));
-    } catch (const std::exception& e) {
-      c.add(std::string(e.what()));
-    }
-  const int64_t saturated = std::count(depth.pixels.begin(), depth.pixels.end(), uint16_t(65535));
-  if (saturated > 0)
-    c.add(where + fmt::format(": {} depth pixels are 65535, the largest 16-bit value: depth saturated (depth_scale {} mm is too small for "
-                              "{:.0f} mm and beyond)",
-                              saturated, depthScale, 65535 * depthScale));
 }
 
 // The model alone at camFromModel, traced with intrinsics K (its own small scene).
@@ -303,6 +297,258 @@ static void checkSymmetries(const fs::path& root, const json& modelsInfo, ModelO
   }
 }
 
+// What a sensor's images are: the modalities and whether its depth is a sensor model's.
+struct SensorExpect {
+  bool rgb = true, gray = false, depth = true;
+  bool sensorDepthOnly = false;  // the depth is a sensor model's (no depth_gt beside it): not compared with the geometry
+};
+
+// From binsynth_dataset.json when it says (a rig's "sensors", or "modalities"), else from the
+// folders there: rgb and depth as BOP's classic layout, grey where a gray folder is.
+static SensorExpect expectedImages(const json& record, const fs::path& sd, const BopLayout& L) {
+  SensorExpect e;
+  std::error_code ec;
+  auto fromList = [&](const json& m) {
+    e.rgb = e.gray = e.depth = false;
+    for (const json& x : m) {
+      const std::string n = x.is_string() ? x.get<std::string>() : "";
+      e.rgb |= n == "rgb", e.gray |= n == "gray", e.depth |= n == "depth";
+    }
+  };
+  bool known = false;
+  if (record.is_object() && record.contains("sensors") && record["sensors"].is_array())
+    for (const json& s : record["sensors"])
+      if (s.is_object() && s.value("name", std::string()) == L.sensor) {
+        if (s.contains("modalities") && s["modalities"].is_array()) fromList(s["modalities"]), known = true;
+        e.sensorDepthOnly = s.value("depth_images", std::string("clean")) == "sensor";
+      }
+  if (!known && L.sensor.empty() && record.is_object()) {
+    if (record.contains("modalities") && record["modalities"].is_array()) fromList(record["modalities"]), known = true;
+    e.sensorDepthOnly = record.value("depth_images", std::string("clean")) == "sensor";
+  }
+  if (!known) {
+    e.gray = fs::is_directory(sd / L.folder("gray"), ec);
+    e.rgb = !e.gray || fs::is_directory(sd / L.folder("rgb"), ec);
+    e.depth = !L.sensor.empty() ? fs::is_directory(sd / L.folder("depth"), ec) : true;
+  }
+  return e;
+}
+
+// The first of the files that exists, else the first.
+static fs::path firstExisting(const fs::path& dir, const std::string& stem, const std::vector<std::string>& exts) {
+  std::error_code ec;
+  for (const std::string& x : exts)
+    if (fs::is_regular_file(dir / (stem + x), ec)) return dir / (stem + x);
+  return dir / (stem + exts[0]);
+}
+
+// One 8-bit image of `channels` channels (grey: 8 or 16-bit, one channel), decoded in full.
+static void checkImageFile(const fs::path& f, const char* what, int channels, bool sixteenOk, int w, int h, const std::string& where, Checker& c) {
+  try {
+    int cw = 0, ch = 0, cc = 0;
+    if (sixteenOk) {
+      try {
+        const ImageU16 g = readImageU16(f);
+        cw = g.width, ch = g.height, cc = g.channels;
+      } catch (const InputError&) {
+        const ImageU8 g = readImageU8(f);
+        cw = g.width, ch = g.height, cc = g.channels;
+      }
+    } else {
+      const ImageU8 g = readImageU8(f);
+      cw = g.width, ch = g.height, cc = g.channels;
+    }
+    if (cc != channels) c.add(where + fmt::format(": the {} image {} has {} channels, not {}", what, f.string(), cc, channels));
+    if (w > 0 && (cw != w || ch != h)) c.add(where + fmt::format(": the {} image is {} x {}, the depth image and masks {} x {} ({})", what, cw, ch, w, h, f.string()));
+  } catch (const std::exception& e) {
+    c.add(std::string(e.what()));
+  }
+}
+
+// A scene's files of one sensor (layout L): cam and gt return its scene_camera and scene_gt.
+struct SensorFiles {
+  json cam, gt;
+  bool ok = false;
+};
+
+static SensorFiles checkSensorFiles(const fs::path& sd, const BopLayout& L, bool pbr, const SensorExpect& expect, const json& modelsInfo,
+                                    const std::function<std::shared_ptr<const Model>(int)>& model, const EmbreeDevice& device, int imageStride,
+                                    ValidationReport& rep, Checker& c) {
+  SensorFiles out;
+  const std::string S = sd.string() + L.label();
+  json& cam = out.cam;
+  json& gt = out.gt;
+  json info;
+  if (!loadJson(sd / L.sceneFile("scene_camera"), cam, c) || !loadJson(sd / L.sceneFile("scene_gt"), gt, c)) return out;
+  out.ok = true;
+  const bool haveInfo = loadJson(sd / L.sceneFile("scene_gt_info"), info, c);
+  for (auto it = cam.begin(); it != cam.end(); ++it) {
+    const std::string key = it.key();
+    ++rep.images;
+    const std::string where = S + " image " + key;
+    if (key.empty() || key.find_first_not_of("0123456789") != std::string::npos) c.add(where + ": image id is not a plain integer key");
+    const json& cm = it.value();
+    if (!numbers(cm.value("cam_K", json()), 9)) {
+      c.add(where + ": cam_K must be 9 numbers");
+      continue;
+    }
+    if (!cm.contains("depth_scale") || !cm["depth_scale"].is_number() || !(cm["depth_scale"].get<double>() > 0)) {
+      c.add(where + ": depth_scale missing or not > 0");
+      continue;
+    }
+    const double depthScale = cm["depth_scale"];
+    const bool full = (rep.images - 1) % imageStride == 0;
+    rep.imagesChecked += full;
+    const int im = std::atoi(key.c_str());
+    const std::string imName = fmt::format("{:06d}", im);
+    // BOP's PBR splits use .jpg and the others .png; either is a readable image.
+    const fs::path rgb = firstExisting(sd / L.folder("rgb"), imName, pbr ? std::vector<std::string>{".jpg", ".png"} : std::vector<std::string>{".png", ".jpg"});
+    const fs::path gray = firstExisting(sd / L.folder("gray"), imName, {".png", ".tif", ".jpg"});
+    // A sensor model's depth (binsynth's output.depth: sensor | both) is not the geometry's:
+    // the clean depth of depth_gt/ is checked where written, else the depth is not compared.
+    ImageU16 depth;
+    if (full && expect.depth) try {
+        const fs::path clean = firstExisting(sd / L.folder("depth_gt"), imName, {".png", ".tif"});
+        const fs::path written = firstExisting(sd / L.folder("depth"), imName, {".png", ".tif"});
+        depth = readImageU16(fs::is_regular_file(clean) ? clean : written);
+        if (expect.sensorDepthOnly && !fs::is_regular_file(clean)) std::fill(depth.pixels.begin(), depth.pixels.end(), 0);
+        const int64_t saturated = std::count(depth.pixels.begin(), depth.pixels.end(), uint16_t(65535));
+        if (saturated > 0)
+          c.add(where + fmt::format(": {} depth pixels are 65535, the largest 16-bit value: depth saturated (depth_scale {} mm is too small for "
+                                    "{:.0f} mm and beyond)",
+                                    saturated, depthScale, 65535 * depthScale));
+      } catch (const std::exception& e) {
+        c.add(std::string(e.what()));
+      }
+    if (!gt.contains(key)) {
+      c.add(where + ": in " + L.sceneFile("scene_camera") + " but not in " + L.sceneFile("scene_gt"));
+      continue;
+    }
+    const json& list = gt[key];
+    if (haveInfo && (!info.contains(key) || info[key].size() != list.size()))
+      c.add(where + ": " + L.sceneFile("scene_gt_info") + " does not match " + L.sceneFile("scene_gt"));
+    PinholeIntrinsics K;
+    if (const std::string why = readIntrinsicsJson(cm, K); !why.empty()) {
+      c.add(where + ": " + why);
+      continue;
+    }
+    K.width = depth.width;
+    K.height = depth.height;
+    bool sized = depth.width > 0;
+    for (size_t g = 0; g < list.size(); ++g) {
+      ++rep.instances;
+      const std::string w = where + fmt::format(" gt {}", g);
+      const json& e = list[g];
+      if (!e.contains("obj_id") || !e["obj_id"].is_number_integer() || e["obj_id"].get<int>() < 1) {
+        c.add(w + ": obj_id must be an integer >= 1");
+        continue;
+      }
+      if (!numbers(e.value("cam_R_m2c", json()), 9) || !numbers(e.value("cam_t_m2c", json()), 3)) {
+        c.add(w + ": cam_R_m2c (9 numbers) / cam_t_m2c (3 numbers) missing");
+        continue;
+      }
+      Mat3d R;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) R(a, b) = e["cam_R_m2c"][a * 3 + b];
+      if ((R * R.transpose() - Mat3d::Identity()).cwiseAbs().maxCoeff() > 1e-4 || std::abs(R.determinant() - 1) > 1e-4) {
+        c.add(w + ": cam_R_m2c is not a rotation (orthonormal, det +1)");
+        continue;
+      }
+      const Vec3d t(e["cam_t_m2c"][0], e["cam_t_m2c"][1], e["cam_t_m2c"][2]);
+      const int objId = e["obj_id"];
+      if (!modelsInfo.contains(std::to_string(objId))) c.add(w + fmt::format(": obj_id {} not in models_info.json", objId));
+      if (!full) continue;
+      ImageU8 mask, visib;
+      try {
+        mask = readImageU8(sd / L.folder("mask") / fmt::format("{}_{:06d}.png", imName, g));
+        visib = readImageU8(sd / L.folder("mask_visib") / fmt::format("{}_{:06d}.png", imName, g));
+      } catch (const std::exception& ex) {
+        c.add(w + ": " + ex.what());
+        continue;
+      }
+      if (!sized) K.width = mask.width, K.height = mask.height, sized = true;
+      if (mask.width != K.width || mask.height != K.height || visib.width != K.width || visib.height != K.height) {
+        c.add(w + fmt::format(": masks are {} x {} / {} x {}, the image {} x {}", mask.width, mask.height, visib.width, visib.height, K.width, K.height));
+        continue;
+      }
+      int64_t nVisib = 0, outside = 0;
+      for (size_t p = 0; p < mask.pixels.size(); ++p) {
+        nVisib += visib.pixels[p] > 0;
+        outside += visib.pixels[p] > 0 && mask.pixels[p] == 0;
+      }
+      if (outside) c.add(w + fmt::format(": {} mask_visib pixels lie outside mask", outside));
+      if (haveInfo && info.contains(key) && g < info[key].size()) {
+        const json& gi = info[key][g];
+        if (gi.value("px_count_visib", -1) != nVisib)
+          c.add(w + fmt::format(": px_count_visib {} but mask_visib has {} pixels", gi.value("px_count_visib", -1), nVisib));
+      }
+      const auto m = model(objId);
+      if (!m) continue;
+      const json* bb = haveInfo && info.contains(key) && g < info[key].size() ? &info[key][g] : nullptr;
+      ImageU16 noDepth(K.width, K.height, 1, 0);
+      checkInstanceGeometry(device, m, R, t, K, mask, visib, depth.width > 0 ? depth : noDepth, depthScale, bb, w, c);
+    }
+    if (!full) continue;
+    // The images themselves: decoded in full (a truncated file fails here), of the masks' size.
+    if (expect.rgb) {
+      if (!fs::is_regular_file(rgb)) c.add(rgb.string() + ": missing (PBR splits use .jpg, others .png)");
+      else checkImageFile(rgb, "RGB", 3, false, K.width, K.height, where, c);
+    }
+    if (expect.gray) {
+      if (!fs::is_regular_file(gray)) c.add(gray.string() + ": missing (grey images are .png or .tif)");
+      else checkImageFile(gray, "grey", 1, true, K.width, K.height, where, c);
+    }
+  }
+  json sceneCoco;
+  if (!fs::is_regular_file(sd / L.sceneFile("scene_gt_coco"))) c.add(S + "/" + L.sceneFile("scene_gt_coco") + ": missing");
+  else loadJson(sd / L.sceneFile("scene_gt_coco"), sceneCoco, c);
+  return out;
+}
+
+// A rig's sensors image one world: every instance's world pose, worldFromCam * camFromModel,
+// must be the same from each sensor (within 0.01 mm and 1e-5 rad).
+static void checkOneWorld(const fs::path& sd, const std::vector<BopLayout>& layouts, const std::vector<SensorFiles>& files, Checker& c) {
+  auto pose = [](const json& R9, const json& t3) {
+    Rigid3d x = Rigid3d::Identity();
+    for (int i = 0; i < 9; ++i) x.linear()(i / 3, i % 3) = R9[i].get<double>();
+    for (int i = 0; i < 3; ++i) x.translation()[i] = t3[i].get<double>();
+    return x;
+  };
+  for (size_t s = 1; s < files.size(); ++s) {
+    if (!files[0].ok || !files[s].ok) continue;
+    for (auto it = files[0].cam.begin(); it != files[0].cam.end(); ++it) {
+      const std::string key = it.key();
+      const json &c0 = it.value(), *cs = files[s].cam.contains(key) ? &files[s].cam[key] : nullptr;
+      const std::string where = fmt::format("{} image {}: sensors {} and {}", sd.string(), key, layouts[0].sensor, layouts[s].sensor);
+      if (!cs) {
+        c.add(where + ": the second has no such image");
+        continue;
+      }
+      if (!files[0].gt.contains(key) || !files[s].gt.contains(key) || !c0.contains("cam_R_w2c") || !cs->contains("cam_R_w2c")) continue;
+      const json &g0 = files[0].gt[key], &gs = files[s].gt[key];
+      if (g0.size() != gs.size()) {
+        c.add(where + fmt::format(": {} and {} instances in scene_gt", g0.size(), gs.size()));
+        continue;
+      }
+      try {
+        const Rigid3d w0 = pose(c0["cam_R_w2c"], c0["cam_t_w2c"]).inverse(), ws = pose((*cs)["cam_R_w2c"], (*cs)["cam_t_w2c"]).inverse();
+        for (size_t g = 0; g < g0.size(); ++g) {
+          const Rigid3d a = w0 * pose(g0[g]["cam_R_m2c"], g0[g]["cam_t_m2c"]), b = ws * pose(gs[g]["cam_R_m2c"], gs[g]["cam_t_m2c"]);
+          const double dt = (a.translation() - b.translation()).norm();
+          const double dr = Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle();
+          if (g0[g].value("obj_id", -1) != gs[g].value("obj_id", -2) || dt > 0.01 || dr > 1e-5) {
+            c.add(where + fmt::format(": gt {} is not one object in one world (obj_id {} / {}, world poses {:.4f} mm and {:.2e} rad apart)", g,
+                                      g0[g].value("obj_id", -1), gs[g].value("obj_id", -1), dt, dr));
+            break;
+          }
+        }
+      } catch (const std::exception&) {
+        continue;  // malformed entries: reported by the per-sensor checks
+      }
+    }
+  }
+}
+
 ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems, int imageStride, int sceneStride) {
   imageStride = std::max(1, imageStride);
   sceneStride = std::max(1, sceneStride);
@@ -315,7 +561,7 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems, in
   json modelsInfo;
   loadJson(root / "models" / "models_info.json", modelsInfo, c);
   std::map<int, std::shared_ptr<const Model>> models;
-  auto model = [&](int id) -> std::shared_ptr<const Model> {
+  std::function<std::shared_ptr<const Model>(int)> model = [&](int id) -> std::shared_ptr<const Model> {
     auto it = models.find(id);
     if (it != models.end()) return it->second;
     const fs::path p = root / "models" / fmt::format("obj_{:06d}.ply", id);
@@ -329,7 +575,7 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems, in
   };
   checkSymmetries(root, modelsInfo, model, c);
   json record;
-  const bool sensorDepthOnly = readJsonFile(root / "binsynth_dataset.json", record) && record.value("depth_images", std::string("clean")) == "sensor";
+  readJsonFile(root / "binsynth_dataset.json", record);
   std::map<int, std::shared_ptr<const PartSurface>> surfaces;
   auto surfaceOf = [&](int id) -> std::shared_ptr<const PartSurface> {
     auto it = surfaces.find(id);
@@ -354,112 +600,16 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems, in
     std::sort(scenes.begin(), scenes.end());
     for (const fs::path& sd : scenes) {
       ++rep.scenes;
-      const std::string S = sd.string();
-      json cam, gt, info;
-      if (!loadJson(sd / "scene_camera.json", cam, c) || !loadJson(sd / "scene_gt.json", gt, c)) continue;
-      const bool haveInfo = loadJson(sd / "scene_gt_info.json", info, c);
-      for (auto it = cam.begin(); it != cam.end(); ++it) {
-        const std::string key = it.key();
-        ++rep.images;
-        const std::string where = S + " image " + key;
-        if (key.empty() || key.find_first_not_of("0123456789") != std::string::npos) c.add(where + ": image id is not a plain integer key");
-        const json& cm = it.value();
-        if (!numbers(cm.value("cam_K", json()), 9)) {
-          c.add(where + ": cam_K must be 9 numbers");
-          continue;
-        }
-        if (!cm.contains("depth_scale") || !cm["depth_scale"].is_number() || !(cm["depth_scale"].get<double>() > 0)) {
-          c.add(where + ": depth_scale missing or not > 0");
-          continue;
-        }
-        const double depthScale = cm["depth_scale"];
-        const bool full = (rep.images - 1) % imageStride == 0;
-        rep.imagesChecked += full;
-        const int im = std::atoi(key.c_str());
-        const std::string imName = fmt::format("{:06d}", im);
-        // BOP's PBR splits use .jpg and the others .png; either is a readable image.
-        const fs::path rgb = sd / "rgb" / (imName + (pbr ? ".jpg" : ".png")), rgbOther = sd / "rgb" / (imName + (pbr ? ".png" : ".jpg"));
-        const bool haveRgb = fs::is_regular_file(rgb) || fs::is_regular_file(rgbOther);
-        if (full && !haveRgb) c.add(rgb.string() + ": missing (PBR splits use .jpg, others .png)");
-        // A sensor model's depth (binsynth's output.depth: sensor | both) is not the geometry's:
-        // the clean depth of depth_gt/ is checked where written, else the depth is not compared.
-        ImageU16 depth;
-        try {
-          const fs::path clean = sd / "depth_gt" / (imName + ".png");
-          if (full) depth = readImageU16(fs::is_regular_file(clean) ? clean : sd / "depth" / (imName + ".png"));
-          if (full && sensorDepthOnly && !fs::is_regular_file(clean)) std::fill(depth.pixels.begin(), depth.pixels.end(), 0);
-        } catch (const std::exception& e) {
-          c.add(std::string(e.what()));
-        }
-        if (full) checkImagePixels(haveRgb ? (fs::is_regular_file(rgb) ? rgb : rgbOther) : fs::path(), depth, depthScale, where, c);
-        if (!gt.contains(key)) {
-          c.add(where + ": in scene_camera.json but not in scene_gt.json");
-          continue;
-        }
-        const json& list = gt[key];
-        if (haveInfo && (!info.contains(key) || info[key].size() != list.size())) c.add(where + ": scene_gt_info.json does not match scene_gt.json");
-        PinholeIntrinsics K;
-        if (const std::string why = readIntrinsicsJson(cm, K); !why.empty()) {
-          c.add(where + ": " + why);
-          continue;
-        }
-        K.width = depth.width;
-        K.height = depth.height;
-        for (size_t g = 0; g < list.size(); ++g) {
-          ++rep.instances;
-          const std::string w = where + fmt::format(" gt {}", g);
-          const json& e = list[g];
-          if (!e.contains("obj_id") || !e["obj_id"].is_number_integer() || e["obj_id"].get<int>() < 1) {
-            c.add(w + ": obj_id must be an integer >= 1");
-            continue;
-          }
-          if (!numbers(e.value("cam_R_m2c", json()), 9) || !numbers(e.value("cam_t_m2c", json()), 3)) {
-            c.add(w + ": cam_R_m2c (9 numbers) / cam_t_m2c (3 numbers) missing");
-            continue;
-          }
-          Mat3d R;
-          for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) R(a, b) = e["cam_R_m2c"][a * 3 + b];
-          if ((R * R.transpose() - Mat3d::Identity()).cwiseAbs().maxCoeff() > 1e-4 || std::abs(R.determinant() - 1) > 1e-4) {
-            c.add(w + ": cam_R_m2c is not a rotation (orthonormal, det +1)");
-            continue;
-          }
-          const Vec3d t(e["cam_t_m2c"][0], e["cam_t_m2c"][1], e["cam_t_m2c"][2]);
-          const int objId = e["obj_id"];
-          if (!modelsInfo.contains(std::to_string(objId))) c.add(w + fmt::format(": obj_id {} not in models_info.json", objId));
-          if (!full) continue;
-          ImageU8 mask, visib;
-          try {
-            mask = readImageU8(sd / "mask" / fmt::format("{}_{:06d}.png", imName, g));
-            visib = readImageU8(sd / "mask_visib" / fmt::format("{}_{:06d}.png", imName, g));
-          } catch (const std::exception& ex) {
-            c.add(w + ": " + ex.what());
-            continue;
-          }
-          int64_t nVisib = 0, outside = 0, nMask = 0;
-          for (size_t p = 0; p < mask.pixels.size(); ++p) {
-            nVisib += visib.pixels[p] > 0;
-            nMask += mask.pixels[p] > 0;
-            outside += visib.pixels[p] > 0 && mask.pixels[p] == 0;
-          }
-          if (outside) c.add(w + fmt::format(": {} mask_visib pixels lie outside mask", outside));
-          if (haveInfo && info.contains(key) && g < info[key].size()) {
-            const json& gi = info[key][g];
-            if (gi.value("px_count_visib", -1) != nVisib)
-              c.add(w + fmt::format(": px_count_visib {} but mask_visib has {} pixels", gi.value("px_count_visib", -1), nVisib));
-          }
-          const auto m = model(objId);
-          if (!m || depth.width == 0) continue;
-          const json* bb = haveInfo && info.contains(key) && g < info[key].size() ? &info[key][g] : nullptr;
-          checkInstanceGeometry(device, m, R, t, K, mask, visib, depth, depthScale, bb, w, c);
-        }
-      }
-      json sceneCoco;
-      if (!fs::is_regular_file(sd / "scene_gt_coco.json")) c.add(S + "/scene_gt_coco.json: missing");
-      else loadJson(sd / "scene_gt_coco.json", sceneCoco, c);
+      // The sensors binsynth's record names, else those the folder holds.
+      std::vector<BopLayout> layouts = record.is_object() ? datasetLayouts(record) : sceneLayouts(sd);
+      if (layouts.empty()) layouts.push_back({});
+      std::vector<SensorFiles> files;
+      for (const BopLayout& L : layouts)
+        files.push_back(checkSensorFiles(sd, L, pbr, expectedImages(record, sd, L), modelsInfo, model, device, imageStride, rep, c));
+      checkOneWorld(sd, layouts, files, c);
       // binsynth's scenes: the render meshes' overlaps, re-measured from scene_gt and the models.
-      if ((rep.scenes - 1) % sceneStride == 0) {
-        const PileCheck pile = checkPile(sd, cam, gt, surfaceOf);
+      if ((rep.scenes - 1) % sceneStride == 0 && files[0].ok) {
+        const PileCheck pile = checkPile(sd, files[0].cam, files[0].gt, surfaceOf);
         rep.pilesChecked += pile.recorded;
         for (const std::string& p : pile.problems) c.add(p);
       }

@@ -8,16 +8,15 @@
 #include <stdexcept>
 
 #include "core/atomic_file.h"
-#include "dataset/bop_scene_writer.h"
 
 namespace binsynth {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::vector<int> incompleteScenes(const fs::path& split, const std::vector<int>& scenes) {
+std::vector<int> incompleteScenes(const fs::path& split, const std::vector<int>& scenes, const std::vector<BopLayout>& layouts) {
   std::vector<int> missing;
   for (const int k : scenes)
-    if (!BopSceneWriter::complete(split / fmt::format("{:06d}", k))) missing.push_back(k);
+    if (!sceneComplete(split / fmt::format("{:06d}", k), layouts)) missing.push_back(k);
   return missing;
 }
 
@@ -28,12 +27,13 @@ std::string sceneList(const std::vector<int>& scenes) {
   return list;
 }
 
-std::string datasetCocoText(const fs::path& root, const std::string& splitName, const std::vector<int>& scenes, const std::string& datasetName) {
-  json all = {{"info", {{"description", datasetName}, {"generator", "binsynth"}}}, {"licenses", json::array()}, {"images", json::array()},
+std::string datasetCocoText(const fs::path& root, const std::string& splitName, const std::vector<int>& scenes, const std::string& datasetName,
+                            const BopLayout& layout) {
+  json all = {{"info", {{"description", datasetName + (layout.sensor.empty() ? "" : ", sensor " + layout.sensor)}, {"generator", "binsynth"}}}, {"licenses", json::array()}, {"images", json::array()},
               {"annotations", json::array()}, {"categories", json::array()}};
   int globalAnn = 1;
   for (const int k : scenes) {
-    const fs::path file = root / splitName / fmt::format("{:06d}", k) / "scene_gt_coco.json";
+    const fs::path file = root / splitName / fmt::format("{:06d}", k) / layout.sceneFile("scene_gt_coco");
     std::ifstream in(file);
     if (!in) throw std::runtime_error("cannot read " + file.string());
     json sc;
@@ -62,13 +62,14 @@ std::string datasetCocoText(const fs::path& root, const std::string& splitName, 
   return all.dump() + "\n";
 }
 
-FinalizeResult finalizeDataset(const fs::path& root, const std::string& splitName, const std::vector<int>& scenes, const std::string& datasetName) {
+FinalizeResult finalizeDataset(const fs::path& root, const std::string& splitName, const std::vector<int>& scenes, const std::string& datasetName,
+                               const std::vector<BopLayout>& layouts) {
   FinalizeResult r;
   r.scenes = static_cast<int>(scenes.size());
-  r.incomplete = incompleteScenes(root / splitName, scenes);
+  r.incomplete = incompleteScenes(root / splitName, scenes, layouts);
   if (!r.incomplete.empty()) return r;
   // Several processes may get here at once: each writes the same bytes, atomically.
-  writeTextFileAtomically(root / "coco_annotations.json", datasetCocoText(root, splitName, scenes, datasetName));
+  for (const BopLayout& l : layouts) writeTextFileAtomically(root / l.datasetCoco(), datasetCocoText(root, splitName, scenes, datasetName, l));
   r.written = true;
   return r;
 }

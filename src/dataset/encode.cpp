@@ -57,4 +57,24 @@ ImageU8 toSrgb8(const ImageF& linear) {
   return img;
 }
 
+ImageF luminance(const ImageF& rgb) {
+  ImageF y(rgb.width, rgb.height, 1);
+  const int c = rgb.channels;
+  for (size_t p = 0; p < y.pixels.size(); ++p) {
+    const float* v = &rgb.pixels[p * c];
+    y.pixels[p] = c >= 3 ? 0.2126f * v[0] + 0.7152f * v[1] + 0.0722f * v[2] : v[0];
+  }
+  return y;
+}
+
+ImageU16 toSrgb16(const ImageF& linear) {
+  ImageU16 img(linear.width, linear.height, linear.channels);
+  for (size_t i = 0; i < linear.pixels.size(); ++i) {
+    const double v = std::clamp(static_cast<double>(linear.pixels[i]), 0.0, 1.0);  // NaN -> 0 below
+    const double s = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1 / 2.4) - 0.055;
+    img.pixels[i] = std::isfinite(s) ? static_cast<uint16_t>(std::lround(65535 * std::clamp(s, 0.0, 1.0))) : 0;
+  }
+  return img;
+}
+
 }  // namespace binsynth

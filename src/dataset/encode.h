@@ -16,5 +16,10 @@ ImageU8 normalPreview(const GroundTruth& gt);    // (n + 1) / 2 as 8-bit RGB, bl
 ImageU16 instanceIdImage(const GroundTruth& gt);
 // Linear RGB float -> sRGB 8-bit.
 ImageU8 toSrgb8(const ImageF& linear);
+// A mono sensor's linear response from linear RGB: the Rec. 709 luminance
+// Y = 0.2126 R + 0.7152 G + 0.0722 B, one channel (docs/rigs.md).
+ImageF luminance(const ImageF& linearRgb);
+// One linear channel -> the sRGB curve at 16 bits: round(65535 srgb(clamp(v, 0, 1))).
+ImageU16 toSrgb16(const ImageF& linear);
 
 }  // namespace binsynth

@@ -61,6 +61,7 @@ PileCheck checkPile(const fs::path& sceneDir, const json& sceneCamera, const jso
     const json& b = rec["bin"];
     bin.innerSize = Vec3d(b["inner_size_mm"][0].get<double>(), b["inner_size_mm"][1].get<double>(), b["inner_size_mm"][2].get<double>());
     bin.wall = b["wall_mm"].get<double>();
+    bin.wallSlopeDeg = b.value("wall_slope_deg", 0.0);
     haveBin = true;
   }
   const double limit = rec.value("max_penetration_limit_mm", 0.5);

@@ -11,10 +11,13 @@ namespace binsynth {
 
 struct SensorFrame {
   int scene = 0, view = 0;
-  PinholeCamera camera;  // the view's camera (intrinsics, worldFromCam)
+  int sensor = 0;        // index into the config's rig (0 without a rig)
+  PinholeCamera camera;  // the sensor's camera in this view (intrinsics, worldFromCam)
   GroundTruth gt;        // exact depth, visible ids, normals, amodal masks
-  ImageU8 rgb;           // 8-bit sRGB after the sensor model: what rgb/ gets
-  ImageF depth;          // mm, 0 = no depth: what depth/ gets (the sensor's, or the exact depth)
+  ImageU8 rgb;           // 8-bit sRGB after the sensor model: what rgb/ gets (empty: no rgb modality)
+  ImageU8 gray;          // 8-bit grey (1 channel, sRGB curve): what gray/ gets at gray_bits 8
+  ImageU16 gray16;       // the same at gray_bits 16
+  ImageF depth;          // mm, 0 = no depth: what depth/ gets (the sensor's, or the exact depth; empty: no depth modality)
   ViewLabels labels;     // under the dataset's visibility rule and depth scale
   double groundTruthSeconds = 0, renderSeconds = 0, sensorSeconds = 0, labelSeconds = 0;
 };

@@ -52,7 +52,7 @@ static void writeWith(const fs::path& file, const char* format, const Image<T>& 
     if (compression) spec.attribute("compression", compression);
     // The same pixels must give the same bytes: OpenImageIO's EXR writer stamps the current
     // time (capDate) unless DateTime is set, so it is set to a fixed, obviously synthetic value.
-    if (std::string(format) == "openexr") spec.attribute("DateTime", "1970:01:01 00:00:00");
+    if (std::string(format) == "openexr" || std::string(format) == "tiff") spec.attribute("DateTime", "1970:01:01 00:00:00");
     // Encoded in memory, then written with checked system calls: a writer that writes through
     // stdio can lose a full disk's error at fclose and leave an empty file that looks complete.
     const bool inMemory = out->supports("ioproxy");
@@ -77,6 +77,8 @@ void writePng16(const fs::path& file, const ImageU16& image) { writeWith(file, "
 void writeJpeg(const fs::path& file, const ImageU8& image, int quality) {
   writeWith(file, "jpeg", image, TypeDesc::UINT8, {{"CompressionQuality", quality}}, nullptr);
 }
+void writeTiff(const fs::path& file, const ImageU8& image) { writeWith(file, "tiff", image, TypeDesc::UINT8, {}, "zip"); }
+void writeTiff16(const fs::path& file, const ImageU16& image) { writeWith(file, "tiff", image, TypeDesc::UINT16, {}, "zip"); }
 void writeExr(const fs::path& file, const ImageF& image) { writeWith(file, "openexr", image, TypeDesc::FLOAT, {}, "zip"); }
 
 template <class T>

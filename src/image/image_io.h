@@ -15,6 +15,9 @@ void writePng16(const std::filesystem::path& file, const ImageU16& image);
 // are; libpng's per-row filter search was most of the time of writing 300 masks per image).
 void writeMaskPng(const std::filesystem::path& file, const ImageU8& mask);
 void writeJpeg(const std::filesystem::path& file, const ImageU8& image, int quality = 95);
+// TIFF, deflate-compressed (8 or 16-bit, any channel count; the BOP-Industrial grey and depth images).
+void writeTiff(const std::filesystem::path& file, const ImageU8& image);
+void writeTiff16(const std::filesystem::path& file, const ImageU16& image);
 void writeExr(const std::filesystem::path& file, const ImageF& image);  // float32, zip compression
 
 // Opens the file's header only: empty when it is a readable image, else why not.

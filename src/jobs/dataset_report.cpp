@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/json_file.h"
 #include "core/math.h"
+#include "dataset/bop_layout.h"
 #include "dataset/bop_validator.h"
 #include "dataset/camera_json.h"
 #include "image/draw.h"
@@ -35,6 +36,7 @@ struct InstanceRef {
 
 struct ViewRef {
   fs::path sceneDir;
+  BopLayout layout;  // the sensor's file names
   std::string split;
   int scene = 0, image = 0;
   PinholeIntrinsics camera;  // cam_K and cam_dist
@@ -67,20 +69,23 @@ std::vector<ViewRef> indexDataset(const fs::path& root, int& scenes) {
   for (const fs::path& split : splits) {
     std::vector<fs::path> dirs;
     for (const auto& e : fs::directory_iterator(split))
-      if (e.is_directory() && fs::is_regular_file(e.path() / "scene_gt.json")) dirs.push_back(e.path());
+      if (e.is_directory() && !sceneLayouts(e.path()).empty()) dirs.push_back(e.path());
     std::sort(dirs.begin(), dirs.end());
     for (const fs::path& sd : dirs) {
+      bool counted = false;
+      for (const BopLayout& L : sceneLayouts(sd)) {
       json gt, cam, info;
-      if (!readJsonFile(sd / "scene_gt.json", gt) || !readJsonFile(sd / "scene_camera.json", cam)) continue;
-      const bool haveInfo = readJsonFile(sd / "scene_gt_info.json", info);
-      ++scenes;
+      if (!readJsonFile(sd / L.sceneFile("scene_gt"), gt) || !readJsonFile(sd / L.sceneFile("scene_camera"), cam)) continue;
+      const bool haveInfo = readJsonFile(sd / L.sceneFile("scene_gt_info"), info);
+      scenes += !counted;
+      counted = true;
       std::vector<std::pair<int, std::string>> keys;
       for (auto it = gt.begin(); it != gt.end(); ++it) keys.emplace_back(std::atoi(it.key().c_str()), it.key());
       std::sort(keys.begin(), keys.end());
       for (const auto& [im, key] : keys) {
         if (!cam.contains(key)) continue;
         ViewRef v;
-        v.sceneDir = sd, v.split = split.filename().string(), v.scene = std::atoi(sd.filename().c_str()), v.image = im;
+        v.sceneDir = sd, v.layout = L, v.split = split.filename().string(), v.scene = std::atoi(sd.filename().c_str()), v.image = im;
         const json& c = cam[key];
         if (!readIntrinsicsJson(c, v.camera).empty()) continue;  // validation reports it
         v.depthScale = c.value("depth_scale", 1.0);
@@ -106,16 +111,25 @@ std::vector<ViewRef> indexDataset(const fs::path& root, int& scenes) {
         }
         views.push_back(std::move(v));
       }
+      }
     }
   }
   return views;
 }
 
+// The view's colour image, else its grey one (16-bit grey shown by its top byte), as RGB.
 ImageU8 readRgb(const ViewRef& v, std::string& note) {
-  for (const char* ext : {".jpg", ".png"}) {
-    const fs::path f = v.sceneDir / "rgb" / (fmt::format("{:06d}", v.image) + ext);
+  for (const auto& [kind, ext] : std::vector<std::pair<std::string, std::string>>{{"rgb", ".jpg"}, {"rgb", ".png"}, {"gray", ".png"}, {"gray", ".tif"}}) {
+    const fs::path f = v.sceneDir / v.layout.folder(kind) / (fmt::format("{:06d}", v.image) + ext);
     if (!fs::is_regular_file(f)) continue;
-    ImageU8 img = readImageU8(f);
+    ImageU8 img;
+    try {
+      img = readImageU8(f);
+    } catch (const InputError&) {
+      const ImageU16 wide = readImageU16(f);
+      img = ImageU8(wide.width, wide.height, wide.channels);
+      for (size_t i = 0; i < wide.pixels.size(); ++i) img.pixels[i] = static_cast<uint8_t>(wide.pixels[i] >> 8);
+    }
     if (img.channels == 3) return img;
     ImageU8 rgb(img.width, img.height, 3);
     for (int y = 0; y < img.height; ++y)
@@ -123,7 +137,7 @@ ImageU8 readRgb(const ViewRef& v, std::string& note) {
         for (int c = 0; c < 3; ++c) rgb.at(x, y, c) = img.at(x, y, std::min(c, img.channels - 1));
     return rgb;
   }
-  note += "no rgb image; ";
+  note += "no rgb or gray image; ";
   return {};
 }
 
@@ -158,7 +172,8 @@ ViewResult renderView(const ViewRef& v, const fs::path& out, const std::string& 
   std::vector<ImageU8> amodals;
   for (size_t g = 0; g < v.instances.size(); ++g) {
     const Rgb8 c = paletteColor(static_cast<int>(g));
-    const fs::path visib = v.sceneDir / "mask_visib" / fmt::format("{}_{:06d}.png", im, g), amodal = v.sceneDir / "mask" / fmt::format("{}_{:06d}.png", im, g);
+    const fs::path visib = v.sceneDir / v.layout.folder("mask_visib") / fmt::format("{}_{:06d}.png", im, g),
+                   amodal = v.sceneDir / v.layout.folder("mask") / fmt::format("{}_{:06d}.png", im, g);
     if (fs::is_regular_file(visib)) {
       const ImageU8 m = readImageU8(visib);
       blendMask(overlay, m, c, 0.45);
@@ -180,7 +195,8 @@ ViewResult renderView(const ViewRef& v, const fs::path& out, const std::string& 
   drawAxes(axes, v, diameters);
   writePng(out / (name + "_overlay.png"), overlay, 1);
   writeJpeg(out / (name + "_axes.jpg"), axes, 90);
-  const fs::path depthFile = v.sceneDir / "depth" / (im + ".png");
+  fs::path depthFile = v.sceneDir / v.layout.folder("depth") / (im + ".png");
+  if (!fs::is_regular_file(depthFile)) depthFile.replace_extension(".tif");
   if (fs::is_regular_file(depthFile)) {
     const ImageU16 d = readImageU16(depthFile);
     std::vector<uint16_t> valid;
@@ -242,7 +258,8 @@ std::string viewsHtml(const std::vector<ViewRef>& views, const std::vector<size_
   std::string grid = "<h2>Sampled views</h2><div class=\"grid\">", detail;
   for (size_t i = 0; i < pick.size(); ++i) {
     const ViewRef& v = views[pick[i]];
-    const std::string name = fmt::format("v{:03d}", i), caption = fmt::format("{} scene {:06d} image {:06d}", v.split, v.scene, v.image);
+    const std::string name = fmt::format("v{:03d}", i),
+                      caption = fmt::format("{} scene {:06d} image {:06d}{}", v.split, v.scene, v.image, v.layout.label());
     if (!res[i].ok) {
       grid += fmt::format("<div class=\"tile missing\">{}<br>{}</div>", escapeXml(caption), escapeXml(res[i].note));
       continue;

@@ -54,15 +54,52 @@ void countPile(const DropResult& drop, StageSeconds& st) {
   st.warnings += !drop.warnings.empty();
 }
 
-// What the dataset folder gets from this job: camera.json, one model per part type, the
-// dataset-wide settings, and the job's record (its scenes, the config as written with the seed
-// and first_scene it ran with, the content hashes of its meshes, and a hash over all of it).
+// Each sensor's names: the classic layout for one sensor, BOP's multi-sensor layout for a rig.
+std::vector<BopLayout> configLayouts(const DatasetConfig& cfg) {
+  if (!cfg.multiSensor()) return {BopLayout{}};
+  std::vector<BopLayout> out;
+  for (const SensorSpec& s : cfg.rig) out.push_back({s.name});
+  return out;
+}
+
+std::string cameraFileText(const PinholeIntrinsics& K, double depthScale) {
+  json camera = {{"cx", K.cx}, {"cy", K.cy}, {"depth_scale", depthScale}, {"fx", K.fx}, {"fy", K.fy}, {"height", K.height}, {"width", K.width}};
+  addDistortionJson(K, camera);
+  return camera.dump(2) + "\n";
+}
+
+// Where a sensor's depth images differ from the geometry (the validator reads it).
+bool sensorDepthDiffers(const SensorSpec& s, const DatasetConfig& cfg) { return s.depth && s.model.depth.enabled && cfg.output.depth != "clean"; }
+
+// A rig's sensors, for binsynth_dataset.json: what each writes and in which files.
+json rigFields(const DatasetConfig& cfg) {
+  json sensors = json::array();
+  for (const SensorSpec& s : cfg.rig) {
+    json m = json::array();
+    for (const auto& [on, name] : {std::pair{s.rgb, "rgb"}, {s.gray, "gray"}, {s.depth, "depth"}})
+      if (on) m.push_back(name);
+    json e = {{"name", s.name}, {"modalities", m}, {"width", s.intrinsics.width}, {"height", s.intrinsics.height}, {"depth_scale", s.depthScale}};
+    if (s.rgb) e["rgb_format"] = s.rgbFormat;
+    if (s.gray) e["gray_format"] = s.grayFormat, e["gray_bits"] = s.grayBits;
+    if (s.depth) e["depth_format"] = s.depthFormat;
+    if (sensorDepthDiffers(s, cfg)) e["depth_images"] = cfg.output.depth;
+    sensors.push_back(e);
+  }
+  return sensors;
+}
+
+// What the dataset folder gets from this job: camera.json (a rig: camera_{sensor}.json each), one
+// model per part type, the dataset-wide settings, and the job's record (its scenes, the config as
+// written with the seed and first_scene it ran with, the content hashes of its meshes, and a hash
+// over all of it).
 DatasetJobContent datasetContent(const DatasetConfig& cfg) {
   DatasetJobContent c;
-  const PinholeIntrinsics& K = cfg.camera.intrinsics;
-  json camera = {{"cx", K.cx}, {"cy", K.cy}, {"depth_scale", cfg.output.depthScale}, {"fx", K.fx}, {"fy", K.fy}, {"height", K.height}, {"width", K.width}};
-  addDistortionJson(K, camera);
-  c.cameraJson = camera.dump(2) + "\n";
+  std::string cameras;
+  for (size_t i = 0; i < cfg.rig.size(); ++i) {
+    const SensorSpec& s = cfg.rig[i];
+    c.cameraFiles.push_back({configLayouts(cfg)[i].rootCamera(), cameraFileText(s.intrinsics, s.depthScale)});
+    cameras += c.cameraFiles.back().second;
+  }
   for (const PartType& t : cfg.parts) {
     json entry = modelInfo(*t.part.model);
     addSymmetryFields(t.symmetry, entry);
@@ -74,7 +111,13 @@ DatasetJobContent datasetContent(const DatasetConfig& cfg) {
                      {"visible_mask_rule", visibleMaskRuleText(cfg.output.visibility)}, {"depth_scale", cfg.output.depthScale}};
   // Where the depth differs from the geometry, say so (the validator reads it); ideal datasets
   // keep the fields they always had.
-  if (cfg.sensor.depth.enabled && cfg.output.depth != "clean") c.datasetFields["depth_images"] = cfg.output.depth;
+  if (cfg.multiSensor()) {
+    c.datasetFields["sensors"] = rigFields(cfg);
+  } else {
+    if (sensorDepthDiffers(cfg.rig[0], cfg)) c.datasetFields["depth_images"] = cfg.output.depth;
+    // A one-sensor rig may write other images than rgb + depth: say which.
+    if (const SensorSpec& s = cfg.rig[0]; !s.rgb || s.gray || !s.depth) c.datasetFields["modalities"] = rigFields(cfg)[0]["modalities"];
+  }
   json meshes = json::object();
   auto addMesh = [&](const std::shared_ptr<const Model>& m) {
     if (m) meshes[m->source] = fmt::format("{:016x}", modelContentHash(*m));
@@ -87,18 +130,25 @@ DatasetJobContent datasetContent(const DatasetConfig& cfg) {
   config["first_scene"] = std::to_string(cfg.firstScene);
   c.job = {{"generator", std::string("binsynth ") + BINSYNTH_VERSION}, {"first_scene", cfg.firstScene}, {"scenes", cfg.scenes}, {"views", cfg.views},
            {"seed", cfg.seed}, {"render", renderRecord(cfg.render)}, {"config", config}, {"meshes", meshes}};
-  if (cfg.sensor.depth.enabled || cfg.sensor.rgb.enabled) c.job["sensor"] = sensorRecord(cfg.sensor);
-  c.job["config_hash"] = fmt::format("{:016x}", fnv1a64(c.job.dump() + c.cameraJson + c.datasetFields.dump()));
+  if (cfg.multiSensor()) {
+    json models = json::object();
+    for (const SensorSpec& s : cfg.rig) models[s.name] = sensorRecord(s.model);
+    c.job["sensor_models"] = models;
+  } else if (cfg.sensor.depth.enabled || cfg.sensor.rgb.enabled) {
+    c.job["sensor"] = sensorRecord(cfg.sensor);
+  }
+  c.job["config_hash"] = fmt::format("{:016x}", fnv1a64(c.job.dump() + cameras + c.datasetFields.dump()));
   return c;
 }
 
 // A scene's files can hardly be smaller than this: a quarter byte per pixel for RGB and depth
 // together, and 1.5 kB per instance and view for its two mask PNGs and JSON entries (a
-// 640 x 480 view of 105 parts measured 0.7 B/px and 3.5 kB per instance).
+// 640 x 480 view of 105 parts measured 0.7 B/px and 3.5 kB per instance), for each sensor.
 uint64_t sceneBytesLowerBound(const DatasetConfig& cfg) {
   int fewest = cfg.anySharedCount() ? cfg.count.first : 0;
   for (const PartType& t : cfg.parts) fewest += t.count ? t.count->first : 0;
-  const double perView = 0.25 * cfg.camera.intrinsics.width * cfg.camera.intrinsics.height + 1500.0 * fewest;
+  double perView = 0;
+  for (const SensorSpec& s : cfg.rig) perView += 0.25 * s.intrinsics.width * s.intrinsics.height + 1500.0 * fewest;
   return static_cast<uint64_t>(perView * cfg.views);
 }
 
@@ -110,11 +160,16 @@ void checkFreeSpace(const DatasetConfig& cfg, const fs::path& outDir) {
                                          outDir.string(), *free / 1e6, need / 1e6));
 }
 
-BopWriteOptions writeOptions(const DatasetConfig& cfg) {
+BopWriteOptions writeOptions(const DatasetConfig& cfg, int sensor) {
+  const SensorSpec& s = cfg.rig[sensor];
   BopWriteOptions wo;
-  wo.rgbFormat = cfg.output.rgbFormat;
+  wo.layout = configLayouts(cfg)[sensor];
+  wo.writeRgb = s.rgb, wo.writeGray = s.gray, wo.writeDepth = s.depth;
+  wo.rgbFormat = s.rgbFormat;
+  wo.grayFormat = s.grayFormat;
+  wo.depthFormat = s.depthFormat;
   wo.jpegQuality = cfg.output.jpegQuality;
-  wo.depthScale = cfg.output.depthScale;
+  wo.depthScale = s.depthScale;
   wo.visibility = cfg.output.visibility;
   wo.cleanDepthFolder = cfg.output.depth == "both";
   wo.datasetName = cfg.name;
@@ -122,26 +177,34 @@ BopWriteOptions writeOptions(const DatasetConfig& cfg) {
   return wo;
 }
 
-// A produced scene's files: scene_physics.json, then each view's images and labels as it
-// arrives; the JSON files last.
+// A produced scene's files: scene_physics.json, then each view's images and labels (every sensor
+// of the rig) as they arrive; the JSON files last, every sensor's completion marker after every
+// sensor's annotations.
 void writeScene(const SceneProducer& producer, ProducedScene& s, const FrameSource& frameOf, const fs::path& sceneDir, StageSeconds& st,
                 Progress& progress) {
   const DatasetConfig& cfg = producer.config();
-  BopSceneWriter writer(sceneDir, s.id, writeOptions(cfg));
-  writer.addSceneFile("scene_physics.json", s.physicsRecord);
+  std::vector<std::unique_ptr<BopSceneWriter>> writers;
+  for (int i = 0; i < producer.sensors(); ++i) writers.push_back(std::make_unique<BopSceneWriter>(sceneDir, s.id, writeOptions(cfg, i)));
+  writers[0]->addSceneFile("scene_physics.json", s.physicsRecord);
+  st.sensorSeconds.resize(producer.sensors(), 0.0);
   for (int v = 0; v < cfg.views; ++v) {
-    const std::shared_ptr<const SensorFrame> f = frameOf(v);
-    st.groundTruth += f->groundTruthSeconds;
-    st.render += f->renderSeconds;
-    st.sensor += f->sensorSeconds;
-    const auto t0 = Clock::now();
-    writer.addFrame(s.scene, *f);
-    st.encodeWrite += since(t0) + f->labelSeconds;
+    for (int i = 0; i < producer.sensors(); ++i) {
+      const std::shared_ptr<const SensorFrame> f = frameOf(v, i);
+      st.groundTruth += f->groundTruthSeconds;
+      st.render += f->renderSeconds;
+      st.sensor += f->sensorSeconds;
+      const auto t0 = Clock::now();
+      writers[i]->addFrame(*f);
+      const double write = since(t0) + f->labelSeconds;
+      st.encodeWrite += write;
+      st.sensorSeconds[i] += f->groundTruthSeconds + f->renderSeconds + f->sensorSeconds + write;
+    }
     ++st.images;
     progress.imageDone();
   }
   const auto t0 = Clock::now();
-  writer.finish();
+  for (auto& w : writers) w->writeAnnotations();
+  for (auto& w : writers) w->writeCompletionMarker();
   st.encodeWrite += since(t0);
   ++st.scenes;
   progress.sceneDone(s.id, static_cast<int>(s.pile.parts.size()));
@@ -158,11 +221,13 @@ void claimAndMake(int k, const BopDatasetWriter& out, StageSeconds& st, Progress
     progress.sceneSkipped();
     return;
   }
-  if (BopSceneWriter::complete(dir)) {
+  if (out.sceneComplete(k)) {
     ++st.skipped;
     progress.sceneSkipped();
   } else {
-    for (const char* sub : {"", "rgb", "depth", "depth_gt", "mask", "mask_visib"}) removeStalePartials(dir / sub, true);
+    removeStalePartials(dir, true);
+    for (const BopLayout& l : out.layouts())
+      for (const std::string& sub : l.folders()) removeStalePartials(dir / sub, true);
     try {
       make(dir);
     } catch (...) {
@@ -181,14 +246,14 @@ void makeScene(int k, const SceneProducer& producer, const fs::path& dir, StageS
   st.physics += s->physicsSeconds;
   st.bvh += s->bvhSeconds;
   countPile(s->pile.drop, st);
-  writeScene(producer, *s, [&](int v) { return std::make_shared<const SensorFrame>(producer.frame(*s, v)); }, dir, st, progress);
+  writeScene(producer, *s, [&](int v, int sensor) { return std::make_shared<const SensorFrame>(producer.frame(*s, v, sensor)); }, dir, st, progress);
 }
 
 // The dataset folder's root files, written (or compared with what is there) after every input
 // check and a free-space check for the scenes still to make.
 BopDatasetWriter openDataset(const DatasetConfig& cfg, const fs::path& outDir, const std::vector<int>& ids, bool overwrite, StageSeconds& st) {
   bool anyMissing = false;
-  for (const int id : ids) anyMissing = anyMissing || !BopSceneWriter::complete(outDir / "train_pbr" / fmt::format("{:06d}", id));
+  for (const int id : ids) anyMissing = anyMissing || !sceneComplete(outDir / "train_pbr" / fmt::format("{:06d}", id), configLayouts(cfg));
   if (anyMissing || overwrite) checkFreeSpace(cfg, outDir);
   const auto t0 = Clock::now();
   BopDatasetWriter out(outDir, datasetContent(cfg), overwrite);
@@ -212,7 +277,7 @@ Scene datasetViewScene(const DatasetConfig& cfg, int k, int v, const GenerateOpt
   const SceneProducer producer(cfg, opts.producer);
   const std::unique_ptr<ProducedScene> s = producer.scene(k);
   Scene scene = s->scene;
-  scene.camera = s->camera(v);
+  scene.camera = producer.camera(*s, v);
   return scene;
 }
 
@@ -233,7 +298,7 @@ StageSeconds runGenerate(const SceneProducer& producer, const fs::path& outDir, 
   const BopDatasetWriter out = openDataset(cfg, outDir, ids, opts.overwrite, st);  // after every input check: nothing is written before
   std::vector<int> todo;
   for (const int id : ids) {
-    if (BopSceneWriter::complete(out.sceneDir(id))) ++st.skipped;
+    if (out.sceneComplete(id)) ++st.skipped;
     else todo.push_back(id);
   }
   if (st.skipped > 0) spdlog::info("{} scenes already complete in {}: skipped", st.skipped, outDir.string());

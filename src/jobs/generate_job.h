@@ -31,6 +31,7 @@ struct StageSeconds {
   double collision = 0;  // building (or loading and checking) the collision pieces, once per job
   double datasetRoot = 0;  // camera.json, models/ (PLY and models_info with the diameter), once per job
   double physics = 0, bvh = 0, groundTruth = 0, render = 0, sensor = 0, encodeWrite = 0;
+  std::vector<double> sensorSeconds;  // per sensor of the rig: its ground truth, render, sensor model and writing
   int scenes = 0, images = 0, skipped = 0;
   int claimedElsewhere = 0;       // scenes another live process was making (its lock held)
   bool cocoWritten = false;       // every scene complete: coco_annotations.json written
@@ -49,8 +50,8 @@ StageSeconds runGenerate(const SceneProducer& producer, const std::filesystem::p
 
 // Writes one produced scene into a dataset folder exactly as `generate --only-scene` writes it
 // (root files, the scene, the dataset COCO once every scene is complete), taking view v from
-// frameOf(v) (frames already rendered, or rendered on demand). Skips a scene already complete.
-using FrameSource = std::function<std::shared_ptr<const SensorFrame>(int view)>;
+// frameOf(v, sensor) (frames already rendered, or rendered on demand). Skips a scene already complete.
+using FrameSource = std::function<std::shared_ptr<const SensorFrame>(int view, int sensor)>;
 StageSeconds writeProducedScene(const SceneProducer& producer, ProducedScene& scene, const std::filesystem::path& outDir,
                                 const FrameSource& frameOf, bool overwrite = false);
 

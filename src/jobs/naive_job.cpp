@@ -164,7 +164,7 @@ ImageU8 naiveImage(const NaiveConfig& c, uint64_t index, const Scene& scene, con
 DatasetJobContent naiveContent(const NaiveConfig& c, int chunks) {
   DatasetJobContent d;
   const PinholeIntrinsics& K = c.k;
-  d.cameraJson = json{{"cx", K.cx}, {"cy", K.cy}, {"depth_scale", c.depthScale}, {"fx", K.fx}, {"fy", K.fy}, {"height", K.height}, {"width", K.width}}.dump(2) + "\n";
+  const std::string cameraJson = json{{"cx", K.cx}, {"cy", K.cy}, {"depth_scale", c.depthScale}, {"fx", K.fx}, {"fy", K.fy}, {"height", K.height}, {"width", K.width}}.dump(2) + "\n";
   json meshes = json::object();
   for (const NaiveObject& o : c.objects) {
     d.models.push_back({o.objId, bopPlyText(*o.model), modelInfo(*o.model), "", ""});
@@ -177,7 +177,8 @@ DatasetJobContent naiveContent(const NaiveConfig& c, int chunks) {
   d.job = {{"generator", std::string("binsynth naive ") + BINSYNTH_VERSION}, {"first_scene", 0}, {"scenes", chunks}, {"views", c.imagesPerChunk},
            {"seed", c.seed}, {"config", config}, {"meshes", meshes}};
   if (c.pathTraced) d.job["render"] = renderRecord(c.pathTracer);
-  d.job["config_hash"] = fmt::format("{:016x}", fnv1a64(d.job.dump() + d.cameraJson + d.datasetFields.dump()));
+  d.cameraFiles = {{"camera.json", cameraJson}};
+  d.job["config_hash"] = fmt::format("{:016x}", fnv1a64(d.job.dump() + cameraJson + d.datasetFields.dump()));
   return d;
 }
 

@@ -116,6 +116,7 @@ nlohmann::json scenePhysicsRecord(const Pile& pile, const DatasetConfig& cfg) {
           {"warnings", drop.warnings},
           {"settled", drop.settled},
           {"simulated_seconds", drop.simulatedSeconds}};
+  if (cfg.bin.wallSlopeDeg > 0) rec["bin"]["wall_slope_deg"] = cfg.bin.wallSlopeDeg;
   if (cfg.parts.size() > 1) {
     json perType = json::array();
     for (size_t t = 0; t < cfg.parts.size(); ++t)
@@ -188,8 +189,8 @@ std::unique_ptr<ProducedScene> SceneProducer::scene(int k) const {
   s->scene = dressScene(k, cfg_, assets_, s->pile);
   // Every view's camera from one stream, in view order (the draws of one camera at a time).
   Rng camRng(deriveSeed(cfg_.seed, k, "camera"));
-  for (int v = 0; v < cfg_.views; ++v) s->worldFromCam.push_back(sampleCamera(camRng, cfg_));
-  s->scene.camera.worldFromCam = s->worldFromCam[0];
+  for (int v = 0; v < cfg_.views; ++v) s->worldFromRig.push_back(sampleCamera(camRng, cfg_));
+  s->scene.camera = camera(*s, 0, 0);
   t0 = Clock::now();
   s->watertight = std::make_unique<const EmbreeScene>(s->device, s->scene);  // ground truth
   s->fast = std::make_unique<const EmbreeScene>(s->device, s->scene, BvhPrecision::Fast);
@@ -199,34 +200,59 @@ std::unique_ptr<ProducedScene> SceneProducer::scene(int k) const {
   return s;
 }
 
-SensorFrame SceneProducer::frame(ProducedScene& s, int v) const {
+PinholeCamera SceneProducer::camera(const ProducedScene& s, int v, int sensor) const {
+  const SensorSpec& spec = cfg_.rig.at(sensor);
+  return {spec.intrinsics, s.worldFromRig.at(v) * spec.rigFromSensor};
+}
+
+SensorFrame SceneProducer::frame(ProducedScene& s, int v, int sensor) const {
   if (v < 0 || v >= cfg_.views) throw InputError(fmt::format("view {}: the config has views 0-{}", v, cfg_.views - 1));
+  if (sensor < 0 || sensor >= sensors()) throw InputError(fmt::format("sensor {}: the config's rig has sensors 0-{}", sensor, sensors() - 1));
+  const SensorSpec& spec = cfg_.rig[sensor];
   const int k = s.id;
+  // Seed purposes: sensor 0 keeps a single camera's, so that configs without a rig keep their bytes.
+  const std::string tag = sensor == 0 ? "" : "/" + spec.name;
+  const uint64_t viewKey = static_cast<uint64_t>(k) * 1000 + v;
   std::lock_guard<std::mutex> one(s.rendering);  // the BVHs read s.scene.camera
-  s.scene.camera.worldFromCam = s.worldFromCam[v];
+  s.scene.camera = camera(s, v, sensor);
   SensorFrame f;
   f.scene = k;
   f.view = v;
+  f.sensor = sensor;
   f.camera = s.scene.camera;
   GroundTruthOptions gto;
   gto.amodalDepth = cfg_.output.visibility.mode == VisibleMaskMode::Bop19;
   auto t0 = Clock::now();
   f.gt = renderGroundTruth(*s.watertight, gto);
   f.groundTruthSeconds = since(t0);
+  Rng sensorRng(deriveSeed(cfg_.seed, viewKey, "sensor" + tag));
+  if (spec.renders()) {
+    t0 = Clock::now();
+    PathTracerSettings pts = cfg_.render;
+    pts.seed = deriveSeed(cfg_.seed, viewKey, "render" + tag);
+    ImageF rgb = renderRgb(*s.fast, *s.lights, *s.textures, pts, f.gt);
+    f.renderSeconds = since(t0);
+    t0 = Clock::now();
+    // The sensor changes only the images written (docs/sensors.md); labels stay exact. A grey
+    // sensor sees the luminance, with the noise of one channel.
+    ImageF y = spec.gray ? luminance(rgb) : ImageF();
+    if (spec.rgb) {
+      applyRgbSensor(spec.model.rgb, rgb, sensorRng);
+      f.rgb = toSrgb8(rgb);
+    }
+    if (spec.gray) {
+      applyRgbSensor(spec.model.rgb, y, sensorRng);
+      if (spec.grayBits == 16) f.gray16 = toSrgb16(y);
+      else f.gray = toSrgb8(y);
+    }
+    f.sensorSeconds = since(t0);
+  }
   t0 = Clock::now();
-  PathTracerSettings pts = cfg_.render;
-  pts.seed = deriveSeed(cfg_.seed, static_cast<uint64_t>(k) * 1000 + v, "render");
-  ImageF rgb = renderRgb(*s.fast, *s.lights, *s.textures, pts, f.gt);
-  f.renderSeconds = since(t0);
+  if (spec.depth)
+    f.depth = cfg_.output.depth == "clean" ? cleanDepth(f.gt) : sensorDepth(spec.model.depth, s.scene, f.gt, s.watertight.get(), sensorRng);
+  f.sensorSeconds += since(t0);
   t0 = Clock::now();
-  // The sensor changes only the images written (docs/sensors.md); labels stay exact.
-  Rng sensorRng(deriveSeed(cfg_.seed, static_cast<uint64_t>(k) * 1000 + v, "sensor"));
-  applyRgbSensor(cfg_.sensor.rgb, rgb, sensorRng);
-  f.depth = cfg_.output.depth == "clean" ? cleanDepth(f.gt) : sensorDepth(cfg_.sensor.depth, s.scene, f.gt, s.watertight.get(), sensorRng);
-  f.rgb = toSrgb8(rgb);
-  f.sensorSeconds = since(t0);
-  t0 = Clock::now();
-  f.labels = deriveLabels(s.scene, f.camera, f.gt, cfg_.output.depthScale, cfg_.output.visibility);
+  f.labels = deriveLabels(s.scene, f.camera, f.gt, spec.depthScale, cfg_.output.visibility);
   f.labelSeconds = since(t0);
   return f;
 }

@@ -1,7 +1,9 @@
 #pragma once
 // The dataset job's producer, with no files: scene(k) settles pile k and dresses it (bin and
-// floor looks, jittered materials, distractors, lights, every view's camera), and frame(s, v)
-// renders view v of it in memory (ground truth, RGB, sensor, labels). `binsynth generate` writes
+// floor looks, jittered materials, distractors, lights, every view's camera or rig pose), and
+// frame(s, v, sensor) renders view v of it as one sensor of the rig sees it, in memory (ground
+// truth, RGB or grey, depth, sensor model, labels). All sensors share the pile, the BVHs and the
+// lights. `binsynth generate` writes
 // its frames with BopSceneWriter; the Python API hands them to numpy. Every draw comes from
 // deriveSeed(job seed, k, purpose) (views: k * 1000 + v), so any scene or view can be made alone,
 // in any order or thread, with the same bytes.
@@ -60,8 +62,8 @@ struct Pile {
 struct ProducedScene {
   int id = 0;                         // scene id (first_scene + index)
   Pile pile;
-  Scene scene;                        // scene.camera is the last rendered view's
-  std::vector<Rigid3d> worldFromCam;  // every view's camera, drawn in order from one stream
+  Scene scene;                        // scene.camera is the last rendered frame's
+  std::vector<Rigid3d> worldFromRig;  // every view's camera (with a rig: the rig frame), drawn in order from one stream
   nlohmann::json physicsRecord;       // scene_physics.json
   double physicsSeconds = 0, bvhSeconds = 0;
   EmbreeDevice device;
@@ -73,7 +75,6 @@ struct ProducedScene {
   ProducedScene() = default;
   ProducedScene(const ProducedScene&) = delete;
   ProducedScene& operator=(const ProducedScene&) = delete;
-  PinholeCamera camera(int view) const { return {scene.camera.intrinsics, worldFromCam.at(view)}; }
 };
 
 class SceneProducer {
@@ -84,11 +85,15 @@ class SceneProducer {
   const DatasetConfig& config() const { return cfg_; }
   const JobAssets& assets() const { return assets_; }
   int views() const { return cfg_.views; }
+  int sensors() const { return static_cast<int>(cfg_.rig.size()); }
 
   // Scene id k (first_scene + index): its pile, look, lights and cameras.
   std::unique_ptr<ProducedScene> scene(int k) const;
-  // View v of a produced scene: exactly what `generate` writes for it.
-  SensorFrame frame(ProducedScene& s, int v) const;
+  // Sensor `sensor` of the rig in view v of a produced scene: exactly what `generate` writes for
+  // it. Frames of one scene render one at a time (the scene's mutex).
+  SensorFrame frame(ProducedScene& s, int v, int sensor = 0) const;
+  // That sensor's camera in view v: its intrinsics at worldFromRig(v) * rigFromSensor.
+  PinholeCamera camera(const ProducedScene& s, int v, int sensor = 0) const;
 
  private:
   DatasetConfig cfg_;

@@ -56,7 +56,7 @@ std::vector<int> drawPartCounts(Rng& rng, const DatasetConfig& c) {
 Rigid3d sampleCamera(Rng& rng, const DatasetConfig& c) {
   const double cosMax = std::cos(c.camera.capAngleDeg * kPi / 180);
   const double cosT = 1 - rng.uniform() * (1 - cosMax), sinT = std::sqrt(std::max(0.0, 1 - cosT * cosT));
-  const double phi = rng.uniform(0, 2 * kPi), h = rng.uniform(c.camera.heightMin, c.camera.heightMax);
+  const double phi = rng.uniform(c.camera.azimuthMin, c.camera.azimuthMax), h = rng.uniform(c.camera.heightMin, c.camera.heightMax);
   const Vec3d eye(h * sinT / cosT * std::cos(phi), h * sinT / cosT * std::sin(phi), h);
   const double jr = c.camera.lookJitter * std::sqrt(rng.uniform()), ja = rng.uniform(0, 2 * kPi);
   const Vec3d target(jr * std::cos(ja), jr * std::sin(ja), 0);

@@ -1,5 +1,7 @@
 #pragma once
-// The static bin as five boxes (floor and four walls), mm, floor top at z = 0.
+// The static bin as five boxes (floor and four walls), mm, floor top at z = 0. Funnel walls are
+// boxes turned about their length (their inner faces meet along the bin's inner edges; outside,
+// at the bottom corners, the boxes run past each other).
 #include <vector>
 
 #include "physics/bin_spec.h"
@@ -8,7 +10,8 @@ namespace binsynth {
 
 struct BoxPiece {
   Vec3d center;
-  Vec3d halfExtents;
+  Vec3d halfExtents;                    // along the box's own axes
+  Mat3d rotation = Mat3d::Identity();   // world from box axes (about the centre)
 };
 
 std::vector<BoxPiece> binBoxes(const BinSpec& bin);

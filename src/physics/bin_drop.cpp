@@ -193,9 +193,20 @@ static void judgePile(const std::vector<DropKind>& kinds, const BinSpec& bin, co
   if (spec.strict && !result.warnings.empty()) throw InputError("strict drop: " + result.warnings.front());
 }
 
+// Where spawned bodies' centres may go, as the width of a grid of cells of 2 r + 1 mm: the bin's
+// inner size; with funnel walls the width at the floor, where a sphere of radius r centred r
+// above the floor stays clear of the leaning walls (a centre x may reach x_floor + z tan a - r / cos a).
+static Vec2d spawnArea(const BinSpec& bin, double r) {
+  if (bin.wallSlopeDeg <= 0) return {bin.innerSize.x(), bin.innerSize.y()};
+  const double a = bin.wallSlopeDeg * 3.14159265358979323846 / 180, t = std::tan(a), inset = bin.innerSize.z() * t;
+  const double shrink = 2 * (inset - r * t + r / std::cos(a) - r);
+  return {bin.innerSize.x() - shrink, bin.innerSize.y() - shrink};
+}
+
 // The spawn grid: cells of the largest bounding sphere plus 1 mm, as many as fit the floor.
 static std::pair<int, int> spawnGrid(double cell, const BinSpec& bin) {
-  return {clampedCount(std::floor(bin.innerSize.x() / cell)), clampedCount(std::floor(bin.innerSize.y() / cell))};
+  const Vec2d area = spawnArea(bin, 0.5 * (cell - 1.0));
+  return {clampedCount(std::floor(area.x() / cell)), clampedCount(std::floor(area.y() / cell))};
 }
 
 void checkModelFitsBin(const Model& model, const BinSpec& bin) {
@@ -265,12 +276,13 @@ class PileSimulation {
     for (int i = 0; i < nx_ * ny_; ++i) cells[i] = i;
     for (int i = nx_ * ny_ - 1; i > 0; --i) std::swap(cells[i], cells[rng.uniformInt(0, i)]);
     const double z0 = pileTop() + spec_.dropGap + maxRadius_;
-    const double slackX = (bin_.innerSize.x() - nx_ * cell_) / nx_, slackY = (bin_.innerSize.y() - ny_ * cell_) / ny_;
+    const Vec2d area = spawnArea(bin_, maxRadius_);
+    const double slackX = (area.x() - nx_ * cell_) / nx_, slackY = (area.y() - ny_ * cell_) / ny_;
     for (int k = 0; k < n; ++k) {
       const int layer = k / (nx_ * ny_), c = cells[k % (nx_ * ny_)];
       const int ix = c % nx_, iy = c / nx_;
-      const Vec3d pos(-bin_.innerSize.x() / 2 + (ix + 0.5) * (cell_ + slackX) + rng.uniform(-0.5, 0.5) * slackX,
-                      -bin_.innerSize.y() / 2 + (iy + 0.5) * (cell_ + slackY) + rng.uniform(-0.5, 0.5) * slackY, z0 + layer * cell_);
+      const Vec3d pos(-area.x() / 2 + (ix + 0.5) * (cell_ + slackX) + rng.uniform(-0.5, 0.5) * slackX,
+                      -area.y() / 2 + (iy + 0.5) * (cell_ + slackY) + rng.uniform(-0.5, 0.5) * slackY, z0 + layer * cell_);
       const Eigen::Quaterniond q = randomRotation(rng);
       addBody(kinds[k], pos, q);
     }
@@ -392,6 +404,9 @@ class PileSimulation {
       btTransform t;
       t.setIdentity();
       t.setOrigin(toBt(b.center * kUnitPerMm));
+      t.setBasis(btMatrix3x3(btScalar(b.rotation(0, 0)), btScalar(b.rotation(0, 1)), btScalar(b.rotation(0, 2)), btScalar(b.rotation(1, 0)),
+                             btScalar(b.rotation(1, 1)), btScalar(b.rotation(1, 2)), btScalar(b.rotation(2, 0)), btScalar(b.rotation(2, 1)),
+                             btScalar(b.rotation(2, 2))));
       static_cast<btCompoundShape*>(binShape.get())->addChildShape(t, box.get());
       w_.shapes.push_back(std::move(box));
     }

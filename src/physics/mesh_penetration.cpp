@@ -93,14 +93,15 @@ double binBoxDepth(const PartSurface& s, const Rigid3d& worldFromModel, const st
   double depth = 0;
   for (const BoxPiece& box : boxes) {
     Aabb3d bb;
-    bb.lo = box.center - box.halfExtents;
-    bb.hi = box.center + box.halfExtents;
+    const Vec3d reach = box.rotation.cwiseAbs() * box.halfExtents;  // the turned box's world bounds
+    bb.lo = box.center - reach;
+    bb.hi = box.center + reach;
     if (!overlaps(bb, partWorld)) continue;
     // The depth below a box face is linear along the part's triangles, so its maximum is at a
     // vertex (exact while a part is less than half a wall deep).
     for (const Vec3d& m : s.vertices) {
       const Vec3d p = worldFromModel * m;
-      const Vec3d inside = box.halfExtents - (p - box.center).cwiseAbs();
+      const Vec3d inside = box.halfExtents - (box.rotation.transpose() * (p - box.center)).cwiseAbs();
       depth = std::max(depth, inside.minCoeff());
     }
   }

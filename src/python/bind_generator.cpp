@@ -24,12 +24,14 @@ struct PyScene {
   std::shared_ptr<const SceneProducer> producer;
   std::shared_ptr<tbb::task_arena> arena;
   std::shared_ptr<ProducedScene> scene;
-  std::vector<std::shared_ptr<const SensorFrame>> frames;
+  std::vector<std::shared_ptr<const SensorFrame>> frames;  // view v, sensor i at v * sensors + i
   std::mutex m;
-  std::shared_ptr<const SensorFrame> frame(int v) {  // called with the GIL released
+  int views() const { return producer->views(); }
+  std::shared_ptr<const SensorFrame> frame(int v, int sensor = 0) {  // called with the GIL released
     std::lock_guard<std::mutex> lock(m);
-    if (!frames[v]) frames[v] = std::make_shared<const SensorFrame>(arena->execute([&] { return producer->frame(*scene, v); }));
-    return frames[v];
+    std::shared_ptr<const SensorFrame>& f = frames[static_cast<size_t>(v) * producer->sensors() + sensor];
+    if (!f) f = std::make_shared<const SensorFrame>(arena->execute([&] { return producer->frame(*scene, v, sensor); }));
+    return f;
   }
 };
 
@@ -43,21 +45,40 @@ struct PyViews {
 };
 
 int viewIndex(const PyScene& s, pyb::ssize_t v) {
-  const auto n = static_cast<pyb::ssize_t>(s.frames.size());
+  const auto n = static_cast<pyb::ssize_t>(s.views());
   if (v < 0) v += n;
   if (v < 0 || v >= n) throw pyb::index_error(fmt::format("view {}: the scene has views 0-{}", v, n - 1));
   return static_cast<int>(v);
 }
 
-PyView viewOf(const std::shared_ptr<PyScene>& s, pyb::ssize_t v) {
+// A sensor by its name or its index in the rig.
+int sensorIndex(const PyScene& s, const pyb::object& sensor) {
+  const std::vector<SensorSpec>& rig = s.producer->config().rig;
+  if (pyb::isinstance<pyb::str>(sensor)) {
+    const std::string name = sensor.cast<std::string>();
+    for (size_t i = 0; i < rig.size(); ++i)
+      if (rig[i].name == name) return static_cast<int>(i);
+    std::string names;
+    for (const SensorSpec& r : rig) names += (names.empty() ? "" : ", ") + ("'" + r.name + "'");
+    throw pyb::key_error(fmt::format("sensor '{}': the rig has {}", name, names));
+  }
+  if (!pyb::isinstance<pyb::int_>(sensor) || pyb::isinstance<pyb::bool_>(sensor)) throw pyb::type_error("sensor: a name (str) or an index (int)");
+  const int i = sensor.cast<int>();
+  if (i < 0 || i >= static_cast<int>(rig.size())) throw pyb::index_error(fmt::format("sensor {}: the rig has sensors 0-{}", i, rig.size() - 1));
+  return i;
+}
+
+PyView viewOf(const std::shared_ptr<PyScene>& s, pyb::ssize_t v, int sensor = 0) {
   const int i = viewIndex(*s, v);
   std::shared_ptr<const SensorFrame> f;
   {
     pyb::gil_scoped_release release;
-    f = s->frame(i);
+    f = s->frame(i, sensor);
   }
   return {s, f};
 }
+
+const SensorSpec& specOf(const PyView& v) { return v.scene->producer->config().rig[v.f->sensor]; }
 
 pyb::array mat3(const Mat3d& m) {
   pyb::array_t<double> a({3, 3});
@@ -147,12 +168,21 @@ void bindGenerator(pyb::module_& m) {
   pyb::class_<PyView>(m, "View", "One view of a scene, rendered on first access (arrays are read-only views of its memory)")
       .def_property_readonly("scene_id", [](const PyView& v) { return v.f->scene; })
       .def_property_readonly("view_id", [](const PyView& v) { return v.f->view; })
-      .def_property_readonly("rgb", [](const PyView& v) {
+      .def_property_readonly("sensor", [](const PyView& v) { return specOf(v).name; }, "the rig sensor's name ('' without a rig)")
+      .def_property_readonly("rgb", [](const PyView& v) -> pyb::object {
         const ImageU8& im = v.f->rgb;
+        if (im.pixels.empty()) return pyb::none();
         return viewArray(v.f, im.pixels.data(), {im.height, im.width, im.channels});
-      }, "(H, W, 3) uint8 sRGB, what rgb/ gets")
-      .def_property_readonly("depth", [](const PyView& v) { return viewArray(v.f, v.f->depth.pixels.data(), {v.f->depth.height, v.f->depth.width}); },
-                             "(H, W) float32 mm, 0 = no depth: what depth/ gets (the sensor model's, or the exact depth)")
+      }, "(H, W, 3) uint8 sRGB, what rgb/ gets; None for a sensor without the rgb modality")
+      .def_property_readonly("gray", [](const PyView& v) -> pyb::object {
+        if (!v.f->gray16.pixels.empty()) return viewArray(v.f, v.f->gray16.pixels.data(), {v.f->gray16.height, v.f->gray16.width});
+        if (!v.f->gray.pixels.empty()) return viewArray(v.f, v.f->gray.pixels.data(), {v.f->gray.height, v.f->gray.width});
+        return pyb::none();
+      }, "(H, W) uint8 or uint16 grey (sRGB curve), what gray/ gets; None for a sensor without the gray modality")
+      .def_property_readonly("depth", [](const PyView& v) -> pyb::object {
+        if (v.f->depth.pixels.empty()) return pyb::none();
+        return viewArray(v.f, v.f->depth.pixels.data(), {v.f->depth.height, v.f->depth.width});
+      }, "(H, W) float32 mm, 0 = no depth: what depth/ gets (the sensor model's, or the exact depth); None without the depth modality")
       .def_property_readonly("depth_gt", [](const PyView& v) { return viewArray(v.f, v.f->gt.depth.data(), {v.f->gt.height, v.f->gt.width}); },
                              "(H, W) float32 mm: the exact depth (0 where nothing is hit)")
       .def_property_readonly("normals", [](const PyView& v) {
@@ -165,17 +195,27 @@ void bindGenerator(pyb::module_& m) {
       .def_property_readonly("cam_K", [](const PyView& v) { return mat3(v.f->camera.intrinsics.K()); })
       .def_property_readonly("cam_R_w2c", [](const PyView& v) { return mat3(v.f->camera.camFromWorld().linear()); })
       .def_property_readonly("cam_t_w2c", [](const PyView& v) { return vec3(v.f->camera.camFromWorld().translation()); })
-      .def_property_readonly("depth_scale", [](const PyView& v) { return v.scene->producer->config().output.depthScale; })
+      .def_property_readonly("depth_scale", [](const PyView& v) { return specOf(v).depthScale; })
       .def_property_readonly("gt", &gtList, "scene_gt and scene_gt_info of each annotated instance: a list of dicts")
-      .def("__repr__", [](const PyView& v) { return fmt::format("<binsynth.View scene {} view {}>", v.f->scene, v.f->view); });
+      .def("__repr__", [](const PyView& v) {
+        const std::string& name = specOf(v).name;
+        return fmt::format("<binsynth.View scene {} view {}{}>", v.f->scene, v.f->view, name.empty() ? "" : " sensor " + name);
+      });
 
-  pyb::class_<PyViews>(m, "Views", "The views of a scene: views[v] renders view v on first access")
-      .def("__len__", [](const PyViews& v) { return v.scene->frames.size(); })
+  pyb::class_<PyViews>(m, "Views", "The views of a scene: views[v] renders view v (the rig's first sensor) on first access")
+      .def("__len__", [](const PyViews& v) { return v.scene->views(); })
       .def("__getitem__", [](const PyViews& v, pyb::ssize_t i) { return viewOf(v.scene, i); });
 
   pyb::class_<PyScene, std::shared_ptr<PyScene>>(m, "Scene", "A settled pile with its look, lights and cameras")
       .def_property_readonly("id", [](const PyScene& s) { return s.scene->id; })
       .def_property_readonly("views", [](const std::shared_ptr<PyScene>& s) { return PyViews{s}; })
+      .def_property_readonly("sensors", [](const PyScene& s) {
+        std::vector<std::string> names;
+        for (const SensorSpec& r : s.producer->config().rig) names.push_back(r.name);
+        return names;
+      }, "the rig's sensor names ([''] without a rig)")
+      .def("view", [](const std::shared_ptr<PyScene>& s, pyb::ssize_t v, const pyb::object& sensor) { return viewOf(s, v, sensorIndex(*s, sensor)); },
+           pyb::arg("v"), pyb::arg("sensor") = 0, "View v as rig sensor `sensor` (a name or an index) sees it, rendered on first access")
       .def_property_readonly("obj_ids", [](const PyScene& s) {
         std::vector<int> ids;
         for (const Instance& i : s.scene->scene.instances)
@@ -187,7 +227,7 @@ void bindGenerator(pyb::module_& m) {
         d["physics"] = toPython(s.scene->physicsRecord);
         return d;
       }, "The scene's own records: records['physics'] is scene_physics.json")
-      .def("__repr__", [](const PyScene& s) { return fmt::format("<binsynth.Scene {}: {} parts, {} views>", s.scene->id, s.scene->pile.parts.size(), s.frames.size()); });
+      .def("__repr__", [](const PyScene& s) { return fmt::format("<binsynth.Scene {}: {} parts, {} views>", s.scene->id, s.scene->pile.parts.size(), s.views()); });
 
   pyb::class_<PyGenerator>(m, "_Generator")
       .def(pyb::init([](const ConfigHandle& c, const pyb::object& seed, const pyb::object& threads) {
@@ -211,14 +251,14 @@ void bindGenerator(pyb::module_& m) {
         s->producer = g.producer;
         s->arena = g.arena;
         s->scene = inArena(*g.arena, [&] { return std::shared_ptr<ProducedScene>(g.producer->scene(k)); });
-        s->frames.resize(cfg.views);
+        s->frames.resize(static_cast<size_t>(cfg.views) * cfg.rig.size());
         return s;
       }, pyb::arg("k"), "Scene id k (first_scene + index), settled as generate settles it");
 
   m.def("_write_bop", [](const std::shared_ptr<PyScene>& s, const std::string& out, bool overwrite) {
     pyb::gil_scoped_release release;
     const StageSeconds st = s->arena->execute([&] {
-      return writeProducedScene(*s->producer, *s->scene, out, [&](int v) { return s->frame(v); }, overwrite);
+      return writeProducedScene(*s->producer, *s->scene, out, [&](int v, int sensor) { return s->frame(v, sensor); }, overwrite);
     });
     pyb::gil_scoped_acquire acquire;
     return statsDict(st);

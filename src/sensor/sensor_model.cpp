@@ -219,7 +219,8 @@ void applyRgbSensor(const RgbSensorModel& m, ImageF& img, Rng& rng) {
   const uint64_t seed = (static_cast<uint64_t>(rng.nextU32()) << 32) | rng.nextU32();
   const float invWell = m.fullWellElectrons > 0 ? static_cast<float>(1.0 / m.fullWellElectrons) : 0.0f;
   const float read2 = static_cast<float>(m.readNoise * m.readNoise);
-  const float g[3] = {static_cast<float>(gains[0]), static_cast<float>(gains[1]), static_cast<float>(gains[2])};
+  // A mono image (a grey sensor) has no white balance: the exposure alone.
+  const float g[3] = {static_cast<float>(img.channels == 1 ? exposure : gains[0]), static_cast<float>(gains[1]), static_cast<float>(gains[2])};
   const int channels = std::min(3, img.channels);
   tbb::parallel_for(0, img.height, [&](int y) {
     Rng r(deriveSeed(seed, static_cast<uint64_t>(y), "rgb-row"));

@@ -2,11 +2,13 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "assets/model_loader.h"
 #include "assets/primitives.h"
 #include "core/error.h"
+#include "physics/bin_boxes.h"
 #include "physics/bin_drop.h"
 #include "physics/mesh_penetration.h"
 #include "test_physics_helpers.h"
@@ -196,6 +198,46 @@ TEST(Physics, UserBinMeshHoldsThePileLikeTheBoxBin) {
 }  // namespace binsynth
 
 namespace binsynth {
+
+// Funnel walls: the boxes' inner faces run from the floor's edge, inset by z tan(slope), up to the
+// rim's opening (points 0.1 mm in front of a face lie in no box, 0.1 mm behind it in one), and a
+// pile dropped into them settles whole, inside the floor, without overlaps.
+TEST(Physics, FunnelWallsLeanOutwardsAndHoldThePile) {
+  BinSpec bin;
+  bin.innerSize = {200, 150, 80};
+  bin.wall = 6;
+  bin.wallSlopeDeg = 12;
+  const double t = std::tan(12 * M_PI / 180), c = std::cos(12 * M_PI / 180), s = std::sin(12 * M_PI / 180);
+  const std::vector<BoxPiece> boxes = binBoxes(bin);
+  auto depth = [&](const Vec3d& p) {
+    double d = -1e9;
+    for (const BoxPiece& b : boxes) d = std::max(d, (b.halfExtents - (b.rotation.transpose() * (p - b.center)).cwiseAbs()).minCoeff());
+    return d;
+  };
+  for (const double z : {2.0, 40.0, 78.0}) {
+    const double x = 100 - (80 - z) * t;  // the +x wall's inner face at height z
+    const Vec3d inward(-c, 0, s);
+    EXPECT_LT(depth(Vec3d(x, 10, z) + 0.1 * inward), 0) << z;
+    EXPECT_GT(depth(Vec3d(x, 10, z) - 0.1 * inward), 0) << z;
+    const double y = 75 - (80 - z) * t;  // the -y wall's
+    EXPECT_LT(depth(Vec3d(-20, -y, z) + 0.1 * Vec3d(0, c, s)), 0) << z;
+    EXPECT_GT(depth(Vec3d(-20, -y, z) - 0.1 * Vec3d(0, c, s)), 0) << z;
+  }
+  EXPECT_GT(depth(Vec3d(0, 0, -1)), 0);  // the floor
+  const PartPhysics p = channelPhysics();
+  DropSpec spec;
+  spec.count = 40;
+  spec.seed = 9;
+  const DropResult r = dropTwiceSame(p, bin, spec);
+  EXPECT_EQ(r.worldFromModel.size(), 40u) << removalSummary(r.removed);
+  EXPECT_LT(r.maxPenetrationBin, 0.5);
+  EXPECT_LT(r.maxPenetrationParts, 0.5);
+  for (const Rigid3d& x : r.worldFromModel) {
+    const Vec3d o = x.translation();
+    EXPECT_LT(std::abs(o.x()), 100 - (80 - o.z()) * t + 1) << o.transpose();
+    EXPECT_LT(std::abs(o.y()), 75 - (80 - o.z()) * t + 1) << o.transpose();
+  }
+}
 
 TEST(Physics, MixedKindsShareOnePileWithoutPenetration) {
   // Parts plus distractor-like bodies of other shapes and sizes in one drop.

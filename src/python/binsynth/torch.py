@@ -3,6 +3,10 @@
     ds = binsynth.torch.IterableDataset("configs/bin_picking_30.yaml", seed=1)
     loader = torch.utils.data.DataLoader(ds, batch_size=None, num_workers=2)
 
+With a camera rig (docs/rigs.md) a sample is one sensor's view: `sensor` (a name or an index,
+default the first) chooses which; its `rgb`, `gray` and `depth` are left out where the sensor
+lacks the modality.
+
 Each DataLoader worker makes its own scenes (scene index k goes to worker k mod num_workers),
 so every sample is made once, deterministically per (seed, scene, view), whatever the number of
 workers. Samples are dicts of tensors; the gt fields have one row per annotated instance, so
@@ -18,11 +22,16 @@ import binsynth
 def _sample(view):
     gt = view.gt
     n = len(gt)
+    images = {}
+    for name in ("rgb", "gray", "depth"):
+        a = getattr(view, name)
+        if a is not None:
+            # copies: the view's arrays are read-only (16-bit grey as int32: torch has no uint16)
+            images[name] = torch.from_numpy(np.array(a, dtype=np.int32 if a.dtype == np.uint16 else a.dtype))
     return {
         "scene_id": torch.tensor(view.scene_id),
         "view_id": torch.tensor(view.view_id),
-        "rgb": torch.from_numpy(np.array(view.rgb)),  # copies: the view's arrays are read-only
-        "depth": torch.from_numpy(np.array(view.depth)),
+        **images,
         "instance_ids": torch.from_numpy(np.array(view.instance_ids)),
         "cam_K": torch.from_numpy(np.array(view.cam_K)),
         "obj_ids": torch.tensor([g["obj_id"] for g in gt], dtype=torch.int64),
@@ -39,8 +48,9 @@ class IterableDataset(torch.utils.data.IterableDataset):
     threads: each worker's thread budget (default: 1 in a DataLoader worker, every core in the
     main process)."""
 
-    def __init__(self, config, seed=None, scenes=None, threads=None):
+    def __init__(self, config, seed=None, scenes=None, threads=None, sensor=0):
         super().__init__()
+        self.sensor = sensor
         self.config = binsynth.load_config(config) if isinstance(config, str) else config
         self.seed = seed
         self.threads = threads
@@ -56,5 +66,5 @@ class IterableDataset(torch.utils.data.IterableDataset):
             if index % workers != worker:
                 continue
             scene = g.scene(k)
-            for view in scene.views:
-                yield _sample(view)
+            for v in range(len(scene.views)):
+                yield _sample(scene.view(v, self.sensor))

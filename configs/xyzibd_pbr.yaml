@@ -21,7 +21,7 @@ camera:
   roll_max_deg: 10
   rig:
     - {name: xyz, resolution: [1440, 1080], fov_deg: 45, modalities: [gray, depth]}
-lights: {count: [1, 2], size_mm: 10, intensity: [300, 1200], temperature_k: [4500, 6500], height_mm: [800, 1400], spread_mm: 500, environment: [0.05, 0.2]}
+lights: {count: [1, 2], size_mm: 10, intensity: [1500, 5000], temperature_k: [4500, 6500], height_mm: [800, 1400], spread_mm: 500, environment: [0.05, 0.2]}
 materials: {albedo_jitter: 0.1, roughness_jitter: 0.2}
 render: {spp: 3, denoise: true, max_bounces: 3, glossy_bounces: 0}
 output: {depth_scale: 0.1}

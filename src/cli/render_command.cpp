@@ -28,15 +28,61 @@
 namespace binsynth {
 namespace fs = std::filesystem;
 
+namespace {
+
+struct RenderArgs {
+  std::string scene, out, materials;
+  double depthScale = 0.1;
+  bool noAmodal = false, preview = false;
+  int spp = 0;
+  double exposure = 0;
+  bool exposureGiven = false;
+};
+
+// One camera's outputs (scene.camera): ground truth, its images through its sensor model, and the
+// files of docs/scene-format.md in `out`. A rig's sensor s > 0 draws from streams of its own
+// ("render/NAME", "sensor/NAME").
+void renderSensor(const Scene& scene, const EmbreeScene& es, const EmbreeScene& shadingBvh, const LightSet& lights, const TextureCache& textures,
+                  PathTracerSettings pts, const SensorSpec& spec, uint64_t seed, const std::string& tag, const RenderArgs& a, const fs::path& out) {
+  pts.seed = deriveSeed(seed, 0, "render" + tag);
+  const auto t0 = std::chrono::steady_clock::now();
+  GroundTruthOptions gto;
+  gto.amodal = !a.noAmodal;
+  const GroundTruth gt = renderGroundTruth(es, gto);
+  const double gtSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  PathTracerStats stats;
+  const bool traced = spec.rgb || spec.gray;
+  ImageF rgb = !traced ? ImageF(gt.width, gt.height, 3, 0.0f) : a.preview ? shadePreview(scene, gt) : renderRgb(shadingBvh, lights, textures, pts, gt, &stats);
+  ImageF gray = spec.gray ? luminance(rgb) : ImageF();
+  // The sensor changes only the images written (docs/sensors.md); labels stay exact.
+  Rng sensorRng(deriveSeed(seed, 0, "sensor" + tag));
+  if (spec.rgb) applyRgbSensor(spec.model.rgb, rgb, sensorRng);
+  if (spec.gray) applyRgbSensor(spec.model.rgb, gray, sensorRng);
+  SensorOutput sensorOut;
+  const bool depthModel = spec.depth && spec.model.depth.enabled;
+  const ImageF depth = depthModel ? sensorDepth(spec.model.depth, scene, gt, &es, sensorRng) : ImageF();
+  if (depthModel) sensorOut.depthMm = &depth;
+  if (depthModel || spec.model.rgb.enabled) sensorOut.record = sensorRecord(spec.model);
+  sensorOut.writeRgb = spec.rgb;
+  sensorOut.grayLinear = spec.gray ? &gray : nullptr;
+  sensorOut.grayBits = spec.grayBits;
+  sensorOut.sensorName = spec.name;
+  const std::string who = spec.name.empty() ? "" : spec.name + ": ";
+  if (a.preview || !traced)
+    spdlog::info("{}ground truth{} {}x{}, {} instances, {} triangles in {:.3f} s", who, a.preview && traced ? " and preview" : "", gt.width, gt.height,
+                 scene.instances.size(), es.stats().triangles, gtSeconds);
+  else
+    spdlog::info("{}ground truth in {:.3f} s; path traced {}x{} at {} ({:.1f} samples per pixel on average) in {:.3f} s "
+                 "({:.2f} Mrays/s) on {}",
+                 who, gtSeconds, gt.width, gt.height, renderSummary(pts), double(stats.samples) / std::max(1, gt.width * gt.height), stats.seconds,
+                 stats.rays / std::max(1e-9, stats.seconds) / 1e6, threadsText());
+  writeRenderOutput(out, scene, gt, rgb, a.depthScale, !a.noAmodal, sensorOut);
+}
+
+}  // namespace
+
 Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
-  struct Args {
-    std::string scene, out, materials;
-    double depthScale = 0.1;
-    bool noAmodal = false, preview = false;
-    int spp = 0;
-    double exposure = 0;
-    bool exposureGiven = false;
-  };
+  using Args = RenderArgs;
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("render", "Render one scene file: RGB plus depth, masks, normals and gt.json");
   sub->add_option("scene", args->scene, "Scene YAML file")->required();
@@ -56,40 +102,31 @@ Command addRenderCommand(CLI::App& app, const GlobalOptions& global) {
     // Everything that can fail on bad input happens before the first file is written.
     PathTracerSettings pts;
     SensorModel sensor;
-    const Scene scene = loadSceneFile(args->scene, opts, &pts, &sensor);
+    SceneRig rig;
+    Scene scene = loadSceneFile(args->scene, opts, &pts, &sensor, &rig);
     if (args->spp > 0) pts.spp = args->spp;
     if (args->exposureGiven) pts.exposure = args->exposure;
-    pts.seed = deriveSeed(global.seedGiven ? global.seed : 0, 0, "render");
+    const uint64_t seed = global.seedGiven ? global.seed : 0;
     const Aabb3d bounds = scene.worldBounds();
     const LightSet lights(scene.lights, bounds.empty() ? Vec3d::Zero() : bounds.center());
     const TextureCache textures(scene);
-    const auto t0 = std::chrono::steady_clock::now();
     EmbreeDevice device;
-    EmbreeScene es(device, scene);
-    const EmbreeScene shadingBvh(device, scene, BvhPrecision::Fast);
-    GroundTruthOptions gto;
-    gto.amodal = !args->noAmodal;
-    const GroundTruth gt = renderGroundTruth(es, gto);
-    const double gtSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    PathTracerStats stats;
-    ImageF rgb = args->preview ? shadePreview(scene, gt) : renderRgb(shadingBvh, lights, textures, pts, gt, &stats);
-    // The sensor changes only the images written (docs/sensors.md); labels stay exact.
-    Rng sensorRng(deriveSeed(global.seedGiven ? global.seed : 0, 0, "sensor"));
-    applyRgbSensor(sensor.rgb, rgb, sensorRng);
-    SensorOutput sensorOut;
-    const ImageF depth = sensor.depth.enabled ? sensorDepth(sensor.depth, scene, gt, &es, sensorRng) : ImageF();
-    if (sensor.depth.enabled) sensorOut.depthMm = &depth;
-    if (sensor.depth.enabled || sensor.rgb.enabled) sensorOut.record = sensorRecord(sensor);
-    if (args->preview)
-      spdlog::info("ground truth and preview {}x{}, {} instances, {} triangles in {:.3f} s", gt.width, gt.height, scene.instances.size(),
-                   es.stats().triangles, gtSeconds);
-    else
-      spdlog::info("ground truth in {:.3f} s; path traced {}x{} at {} ({:.1f} samples per pixel on average) in {:.3f} s "
-                   "({:.2f} Mrays/s) on {}",
-                   gtSeconds, gt.width, gt.height, renderSummary(pts), double(stats.samples) / std::max(1, gt.width * gt.height), stats.seconds,
-                   stats.rays / std::max(1e-9, stats.seconds) / 1e6, threadsText());
-    writeRenderOutput(args->out, scene, gt, rgb, args->depthScale, !args->noAmodal, sensorOut);
-    spdlog::info("wrote {}", args->out);
+    const EmbreeScene es(device, scene), shadingBvh(device, scene, BvhPrecision::Fast);  // shared by a rig's sensors
+    if (rig.sensors.empty()) {
+      SensorSpec single;
+      single.intrinsics = scene.camera.intrinsics;
+      single.model = sensor;
+      renderSensor(scene, es, shadingBvh, lights, textures, pts, single, seed, "", *args, args->out);
+      spdlog::info("wrote {}", args->out);
+      return 0;
+    }
+    // A rig: each sensor into OUT/NAME/, from the same BVHs (scene.camera, which they read, set per sensor).
+    for (size_t i = 0; i < rig.sensors.size(); ++i) {
+      scene.camera = rig.camera(i);
+      renderSensor(scene, es, shadingBvh, lights, textures, pts, rig.sensors[i], seed, i == 0 ? "" : "/" + rig.sensors[i].name, *args,
+                   fs::path(args->out) / rig.sensors[i].name);
+    }
+    spdlog::info("wrote {} ({} sensors)", args->out, rig.sensors.size());
     return 0;
   };
   return {sub, run};

@@ -131,12 +131,26 @@ void ObjectLoader::addObject(const YamlNode& obj) {
   }
 }
 
-Scene loadSceneFile(const fs::path& file, const SceneFileOptions& options, PathTracerSettings* render, SensorModel* sensor) {
+Scene loadSceneFile(const fs::path& file, const SceneFileOptions& options, PathTracerSettings* render, SensorModel* sensor,
+                    SceneRig* rigOut) {
   const YamlNode root = YamlNode::loadFile(file);
   root.expectMap();
   root.allowOnly({"camera", "materials", "objects", "lights", "render", "sensor"});
   Scene scene;
-  scene.camera = parseCamera(root["camera"]);
+  SceneRig rig;
+  const YamlNode cam = root["camera"];
+  if (cam.has("rig")) {
+    cam.allowOnly({"pose", "rig"}, " for a rig's camera (intrinsics go into each sensor)");
+    SensorSpec defaults;
+    defaults.rgbFormat = "png";
+    if (auto sn = root.optional("sensor")) defaults.model = parseSensor(*sn);
+    rig.sensors = parseRig(cam["rig"], defaults);
+    rig.worldFromRig = parseWorldFromCam(cam["pose"]);
+    scene.camera = rig.camera(0);
+  } else {
+    scene.camera = parseCamera(cam);
+  }
+  if (rigOut) *rigOut = rig;
   std::vector<fs::path> dirs = {fs::path(file).parent_path() / "materials"};
   dirs.insert(dirs.end(), options.materialDirs.begin(), options.materialDirs.end());
   MaterialLibrary library(dirs);

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "config/material_library.h"
+#include "config/rig_config.h"
 #include "render/path_tracer.h"
 #include "scene/scene.h"
 #include "sensor/sensor_model.h"
@@ -15,9 +16,16 @@ struct SceneFileOptions {
 };
 
 // `render` (optional) receives the file's `render:` settings for the path tracer, `sensor` its
-// `sensor:` model (the ideal one when the file has none).
+// `sensor:` model (the ideal one when the file has none), `rig` the sensors of `camera.rig`
+// (docs/rigs.md; empty without a rig). With a rig, camera.pose is the rig's and scene.camera is
+// its first sensor's camera.
+struct SceneRig {
+  Rigid3d worldFromRig = Rigid3d::Identity();  // camera.pose
+  std::vector<SensorSpec> sensors;
+  PinholeCamera camera(size_t s) const { return {sensors.at(s).intrinsics, worldFromRig * sensors.at(s).rigFromSensor}; }
+};
 Scene loadSceneFile(const std::filesystem::path& file, const SceneFileOptions& options, PathTracerSettings* render = nullptr,
-                    SensorModel* sensor = nullptr);
+                    SensorModel* sensor = nullptr, SceneRig* rig = nullptr);
 
 // Loads the objects of an `objects:` list into `scene` (shared by the scene, drop and
 // codebook configs). Meshes are cached by (path, units, repair) so copies are instanced.

@@ -22,8 +22,15 @@ void writeRenderOutput(const fs::path& dir, const Scene& scene, const GroundTrut
   std::error_code ec;
   fs::remove(dir / "gt.json", ec);
   for (const char* f : {"depth_gt.exr", "depth_gt.png"}) fs::remove(dir / f, ec);
-  writePng(dir / "rgb.png", toSrgb8(rgbLinear));
-  writeExr(dir / "rgb.exr", rgbLinear);
+  if (sensor.writeRgb) {
+    writePng(dir / "rgb.png", toSrgb8(rgbLinear));
+    writeExr(dir / "rgb.exr", rgbLinear);
+  }
+  if (sensor.grayLinear) {
+    if (sensor.grayBits == 16) writePng16(dir / "gray.png", toSrgb16(*sensor.grayLinear));
+    else writePng(dir / "gray.png", toSrgb8(*sensor.grayLinear));
+    writeExr(dir / "gray.exr", *sensor.grayLinear);
+  }
   if (sensor.depthMm) {
     writeExr(dir / "depth.exr", *sensor.depthMm);
     writePng16(dir / "depth.png", encodeDepth16(*sensor.depthMm, depthScale));
@@ -38,6 +45,7 @@ void writeRenderOutput(const fs::path& dir, const Scene& scene, const GroundTrut
   const PinholeIntrinsics& k = scene.camera.intrinsics;
   const Rigid3d camFromWorld = scene.camera.camFromWorld();
   json j;
+  if (!sensor.sensorName.empty()) j["sensor_name"] = sensor.sensorName;
   j["width"] = k.width;
   j["height"] = k.height;
   j["cam_K"] = rowMajorJson(k.K());

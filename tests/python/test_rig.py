@@ -288,3 +288,63 @@ def test_bad_rig_is_refused(tmp_path, name, rig_text, message):
     line = r.stderr.strip().splitlines()[-1]
     assert f"{name}.yaml:" in line and message in line, line
     assert not (tmp_path / "out").exists()
+
+
+SCENE_OBJECTS = """\
+objects:
+  - {{name: bin, primitive: {{type: bin, inner_size: [200, 150, 60], wall: 5}}, material: blue_bin}}
+  - {{name: wedge, mesh: {src}/tests/scenes/wedge.obj, units: cm, material: grey_abs, obj_id: 1, pose: {{t: [10, -5, 0], axis_angle_deg: [0, 0, 1, 35]}}}}
+  - {{name: lid, primitive: {{type: box, size: [30, 30, 5]}}, material: cardboard, obj_id: 2, pose: {{t: [0, -5, 32.5], euler_xyz_deg: [8, 0, 0]}}}}
+lights:
+  - {{type: point, position: [100, -150, 400], intensity: 1.5}}
+render: {{spp: 4, max_bounces: 2}}
+"""
+
+
+def euler_xyz(deg):
+    rx, ry, rz = np.radians(deg)
+    X = np.array([[1, 0, 0], [0, np.cos(rx), -np.sin(rx)], [0, np.sin(rx), np.cos(rx)]])
+    Y = np.array([[np.cos(ry), 0, np.sin(ry)], [0, 1, 0], [-np.sin(ry), 0, np.cos(ry)]])
+    Z = np.array([[np.cos(rz), -np.sin(rz), 0], [np.sin(rz), np.cos(rz), 0], [0, 0, 1]])
+    return Z @ Y @ X  # x first, then y, then z, about fixed axes
+
+
+def test_render_command_rig(tmp_path):
+    from conftest import SRC
+    objects = SCENE_OBJECTS.format(src=SRC)
+    pose = "pose: {cam_R_w2c: [1, 0, 0, 0, -1, 0, 0, 0, -1], cam_t_w2c: [0, 0, 250]}"
+    (tmp_path / "rig.yaml").write_text(
+        "camera:\n  " + pose + "\n  rig:\n"
+        "    - {name: a, resolution: [128, 96], fov_deg: 60}\n"
+        "    - {name: b, resolution: [96, 80], fov_deg: 50, modalities: [gray, depth], rig_from_sensor: {t: [40, 0, 0], euler_xyz_deg: [0, -9, 0]},"
+        " formats: {gray_bits: 16}}\n" + objects)
+    (tmp_path / "single.yaml").write_text("camera:\n  resolution: [128, 96]\n  fov_deg: 60\n  " + pose + "\n" + objects)
+    # Sensor b on its own: the camera at worldFromRig * rigFromSensor, computed here.
+    w2c_rig = rigid([1, 0, 0, 0, -1, 0, 0, 0, -1], [0, 0, 250])
+    rig_from_b = np.eye(4)
+    rig_from_b[:3, :3], rig_from_b[:3, 3] = euler_xyz([0, -9, 0]), [40, 0, 0]
+    w2c_b = np.linalg.inv(np.linalg.inv(w2c_rig) @ rig_from_b)
+    (tmp_path / "b_alone.yaml").write_text(
+        "camera:\n  resolution: [96, 80]\n  fov_deg: 50\n  pose: {cam_R_w2c: %s, cam_t_w2c: %s}\n" % (list(w2c_b[:3, :3].ravel()), list(w2c_b[:3, 3])) + objects)
+    for name in ("rig", "single", "b_alone"):
+        run_cli("render", tmp_path / f"{name}.yaml", "--out", tmp_path / f"out_{name}")
+    rig, single, alone = tmp_path / "out_rig", tmp_path / "out_single", tmp_path / "out_b_alone"
+    # The first sensor draws a single camera's streams: the same bytes as the scene without a rig.
+    a_files = tree_bytes(rig / "a")
+    assert a_files.keys() == tree_bytes(single).keys()
+    for f, data in tree_bytes(single).items():
+        if f != "gt.json":
+            assert a_files[f] == data, f
+    # Sensor b: a grey image (16-bit), no RGB; its exact ground truth is the lone camera's.
+    assert not (rig / "b" / "rgb.png").exists()
+    assert read_png(rig / "b" / "gray.png").dtype.itemsize == 2 and read_png(rig / "b" / "gray.png").shape == (80, 96)
+    gb, ga = load_json(rig / "b" / "gt.json"), load_json(alone / "gt.json")
+    assert gb["sensor_name"] == "b"
+    assert np.allclose(gb["cam_R_w2c"], ga["cam_R_w2c"], atol=1e-9) and np.allclose(gb["cam_t_w2c"], ga["cam_t_w2c"], atol=1e-6)
+    for i, (x, y) in enumerate(zip(gb["instances"], ga["instances"])):
+        assert np.allclose(x["cam_t_m2c"], y["cam_t_m2c"], atol=1e-6)
+        if x["annotated"]:
+            name = f"{i:06d}.png"
+            assert np.array_equal(read_png(rig / "b" / "mask_visib" / name), read_png(alone / "mask_visib" / name))
+            assert x["px_count_visib"] == y["px_count_visib"] > 0
+    assert np.array_equal(read_png(rig / "b" / "depth.png"), read_png(alone / "depth.png"))

@@ -58,10 +58,11 @@ Command addGenerateCommand(CLI::App& app, const GlobalOptions& global) {
                  opts.onlyScene ? fmt::format(", only scene {}", *opts.onlyScene) : "", imaging, renderSummary(cfg.render), cfg.sensor.name,
                  threadsText(), loadSeconds);
     const StageSeconds st = runGenerate(cfg, args->out, opts);
-    const double total = st.physics + st.bvh + st.groundTruth + st.render + st.sensor + st.encodeWrite;
+    const double total = st.physics + st.bvh + st.groundTruth + st.render + st.sensor + st.encodeWrite + st.pick;
     spdlog::info("generated {} scenes / {} images ({} complete scenes skipped) in {:.1f} s: physics {:.2f} s, bvh {:.2f} s, ground truth {:.2f} s, "
-                 "render {:.2f} s, sensor {:.2f} s, encode+write {:.2f} s",
-                 st.scenes, st.images, st.skipped, total, st.physics, st.bvh, st.groundTruth, st.render, st.sensor, st.encodeWrite);
+                 "render {:.2f} s, sensor {:.2f} s, encode+write {:.2f} s{}",
+                 st.scenes, st.images, st.skipped, total, st.physics, st.bvh, st.groundTruth, st.render, st.sensor, st.encodeWrite,
+                 cfg.pick.enabled ? fmt::format(", pick labels {:.2f} s", st.pick) : "");
     if (cfg.multiSensor() && !st.sensorSeconds.empty()) {
       std::string split;
       for (size_t i = 0; i < cfg.rig.size(); ++i) split += fmt::format("{}{} {:.2f} s", i ? ", " : "", cfg.rig[i].name, st.sensorSeconds[i]);

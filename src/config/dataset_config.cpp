@@ -423,7 +423,7 @@ DatasetConfig parseDatasetConfig(const std::string& file, const std::vector<fs::
 
 DatasetConfig parseDatasetConfig(const YamlNode& root, const std::vector<fs::path>& materialDirs) {
   root.allowOnly({"seed", "scenes", "views", "name", "first_scene", "part", "parts", "parts_from", "count", "bin", "bin_appearance", "floor_material", "floor", "distractors", "drop", "simulation",
-                  "decomposition", "camera", "lights", "materials", "render", "output", "sensor"});
+                  "decomposition", "camera", "lights", "materials", "render", "output", "sensor", "pick"});
   DatasetConfig c;
   c.seed = static_cast<uint64_t>(root.getIntIn("seed", 1, 0, INT64_MAX));
   if (auto v = root.optional("scenes")) {
@@ -478,6 +478,7 @@ DatasetConfig parseDatasetConfig(const YamlNode& root, const std::vector<fs::pat
   }
   if (auto s = root.optional("sensor")) c.sensor = parseSensor(*s);
   parseRigOrCamera(root, c);
+  if (auto p = root.optional("pick")) c.pick = parsePickConfig(*p);
   checkMaterialNames(root, materialDirs);
   return c;
 }

@@ -11,6 +11,7 @@
 #include "assets/texture_sets.h"
 #include "config/yaml_node.h"
 #include "config/physics_config.h"
+#include "config/pick_config.h"
 #include "config/rig_config.h"
 #include "dataset/visibility.h"
 #include "render/path_tracer.h"
@@ -140,6 +141,7 @@ struct DatasetConfig {
   // output (the classic single-sensor layout). Two or more: BOP's multi-sensor layout (docs/rigs.md).
   std::vector<SensorSpec> rig;
   bool multiSensor() const { return rig.size() > 1; }
+  PickConfig pick;  // pick labels, scene_pick.json (docs/pick.md); off by default
 };
 
 // Material preset names are looked up in `materialDirs` now, so that an unknown one is reported

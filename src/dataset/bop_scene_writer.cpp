@@ -46,6 +46,10 @@ void BopSceneWriter::addFrame(const SensorFrame& f) {
   }
   if (opts_.writeDepth) im.depthMm = &f.depth;
   addView(f.view, f.camera, f.gt, f.labels, im);
+  if (!f.pick.is_null()) {
+    if (pick_.is_null()) pick_ = json::object();
+    pick_[std::to_string(f.view)] = f.pick;
+  }
 }
 
 void BopSceneWriter::addView(int imId, const Scene& scene, const GroundTruth& gt, const ImageF& linearRgb) {
@@ -164,6 +168,7 @@ void BopSceneWriter::writeAnnotations() {
   writeTextFileAtomically(dir_ / L.sceneFile("scene_camera"), camera_.dump(2) + "\n");
   writeTextFileAtomically(dir_ / L.sceneFile("scene_gt"), gt_.dump(2) + "\n");
   writeTextFileAtomically(dir_ / L.sceneFile("scene_gt_info"), gtInfo_.dump(2) + "\n");
+  if (!pick_.is_null()) writeTextFileAtomically(dir_ / L.sceneFile("scene_pick"), pick_.dump() + "\n");
 }
 
 void BopSceneWriter::writeCompletionMarker() {

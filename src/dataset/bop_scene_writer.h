@@ -81,7 +81,7 @@ class BopSceneWriter {
   std::filesystem::path dir_;
   int sceneIndex_;
   BopWriteOptions opts_;
-  nlohmann::json camera_, gt_, gtInfo_, coco_;
+  nlohmann::json camera_, gt_, gtInfo_, coco_, pick_;
   int nextAnnotationId_ = 1;
   std::vector<std::pair<std::string, nlohmann::json>> extraFiles_;
 };

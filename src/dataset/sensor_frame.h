@@ -2,6 +2,8 @@
 // One rendered view of a scene, in memory and owning its data: the camera it was traced from,
 // the exact ground truth, the images as a dataset writes them and the derived labels. What the
 // scene producer yields and what writers (and the Python API) consume.
+#include <nlohmann/json.hpp>
+
 #include "dataset/view_labels.h"
 #include "image/image.h"
 #include "render/ground_truth.h"
@@ -19,7 +21,8 @@ struct SensorFrame {
   ImageU16 gray16;       // the same at gray_bits 16
   ImageF depth;          // mm, 0 = no depth: what depth/ gets (the sensor's, or the exact depth; empty: no depth modality)
   ViewLabels labels;     // under the dataset's visibility rule and depth scale
-  double groundTruthSeconds = 0, renderSeconds = 0, sensorSeconds = 0, labelSeconds = 0;
+  nlohmann::json pick;   // this image's scene_pick entry (null: pick labels off)
+  double groundTruthSeconds = 0, renderSeconds = 0, sensorSeconds = 0, labelSeconds = 0, pickSeconds = 0;
 };
 
 }  // namespace binsynth

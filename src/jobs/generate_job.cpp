@@ -193,6 +193,7 @@ void writeScene(const SceneProducer& producer, ProducedScene& s, const FrameSour
       st.groundTruth += f->groundTruthSeconds;
       st.render += f->renderSeconds;
       st.sensor += f->sensorSeconds;
+      st.pick += f->pickSeconds;
       const auto t0 = Clock::now();
       writers[i]->addFrame(*f);
       const double write = since(t0) + f->labelSeconds;
@@ -245,6 +246,7 @@ void makeScene(int k, const SceneProducer& producer, const fs::path& dir, StageS
   const std::unique_ptr<ProducedScene> s = producer.scene(k);
   st.physics += s->physicsSeconds;
   st.bvh += s->bvhSeconds;
+  st.pick += s->pickSeconds;
   countPile(s->pile.drop, st);
   writeScene(producer, *s, [&](int v, int sensor) { return std::make_shared<const SensorFrame>(producer.frame(*s, v, sensor)); }, dir, st, progress);
 }

@@ -31,6 +31,7 @@ struct StageSeconds {
   double collision = 0;  // building (or loading and checking) the collision pieces, once per job
   double datasetRoot = 0;  // camera.json, models/ (PLY and models_info with the diameter), once per job
   double physics = 0, bvh = 0, groundTruth = 0, render = 0, sensor = 0, encodeWrite = 0;
+  double pick = 0;  // pick labels (support graph and grasps per scene, suction per view)
   std::vector<double> sensorSeconds;  // per sensor of the rig: its ground truth, render, sensor model and writing
   int scenes = 0, images = 0, skipped = 0;
   int claimedElsewhere = 0;       // scenes another live process was making (its lock held)

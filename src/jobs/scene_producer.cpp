@@ -175,6 +175,24 @@ Scene dressScene(int k, const DatasetConfig& cfg, const JobAssets& a, const Pile
   return scene;
 }
 
+// The render surface of every instance, in buildPileScene's and dressScene's order: the bin (a
+// user mesh's, else its boxes), the floor, the parts, then the distractors.
+PickScene pickSceneOf(const ProducedScene& s, const DatasetConfig& cfg, const JobAssets& a) {
+  PickScene p;
+  p.scene = &s.scene;
+  p.bin = cfg.bin;
+  p.bvh = s.watertight.get();
+  p.surfaces.push_back(cfg.bin.mesh ? makePartSurface(*cfg.bin.mesh) : nullptr);
+  p.surfaces.push_back(nullptr);
+  for (const PlacedPart& part : s.pile.parts) p.surfaces.push_back(a.typePhys[part.type].surface);
+  for (size_t i = 0; i < s.pile.drop.worldFromModel.size(); ++i) {
+    const BodyKind& b = s.pile.kinds[s.pile.drop.kind[i]];
+    if (b.role == BodyKind::Role::Distractor) p.surfaces.push_back(s.pile.distractors[b.index].physics.surface);
+  }
+  p.surfaces.resize(s.scene.instances.size());
+  return p;
+}
+
 }  // namespace
 
 SceneProducer::SceneProducer(DatasetConfig cfg, const ProducerOptions& options) : cfg_(std::move(cfg)), assets_(prepareAssets(cfg_, options)) {}
@@ -197,6 +215,12 @@ std::unique_ptr<ProducedScene> SceneProducer::scene(int k) const {
   s->lights = std::make_unique<const LightSet>(s->scene.lights);  // the pile scene is centred on the bin floor (the origin)
   s->textures = std::make_unique<const TextureCache>(s->scene);
   s->bvhSeconds = since(t0);
+  if (cfg_.pick.enabled) {
+    t0 = Clock::now();
+    s->pickScene = pickSceneOf(*s, cfg_, assets_);
+    s->pick = pickScene(s->pickScene, cfg_.pick);
+    s->pickSeconds = since(t0);
+  }
   return s;
 }
 
@@ -254,6 +278,11 @@ SensorFrame SceneProducer::frame(ProducedScene& s, int v, int sensor) const {
   t0 = Clock::now();
   f.labels = deriveLabels(s.scene, f.camera, f.gt, spec.depthScale, cfg_.output.visibility);
   f.labelSeconds = since(t0);
+  if (cfg_.pick.enabled) {
+    t0 = Clock::now();
+    f.pick = pickImageJson(s.pick, pickSuction(s.pickScene, f.camera, f.gt, f.labels, cfg_.pick), f.labels, s.scene, f.camera);
+    f.pickSeconds = since(t0);
+  }
   return f;
 }
 

@@ -17,6 +17,7 @@
 #include "dataset/sensor_frame.h"
 #include "jobs/distractors.h"
 #include "jobs/part_physics.h"
+#include "jobs/pick_labels.h"
 #include "jobs/pile_scene.h"
 #include "physics/bin_drop.h"
 #include "render/embree_scene.h"
@@ -65,7 +66,9 @@ struct ProducedScene {
   Scene scene;                        // scene.camera is the last rendered frame's
   std::vector<Rigid3d> worldFromRig;  // every view's camera (with a rig: the rig frame), drawn in order from one stream
   nlohmann::json physicsRecord;       // scene_physics.json
-  double physicsSeconds = 0, bvhSeconds = 0;
+  double physicsSeconds = 0, bvhSeconds = 0, pickSeconds = 0;
+  PickScene pickScene;                // the render surfaces per instance (pick labels on)
+  std::vector<PartPick> pick;         // the support graph and grasps per instance (pick labels on)
   EmbreeDevice device;
   std::unique_ptr<const EmbreeScene> watertight, fast;  // ground truth; shading
   std::unique_ptr<const LightSet> lights;

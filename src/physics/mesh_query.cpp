@@ -53,6 +53,7 @@ struct ClosestQuery {
   const TriangleMesh* mesh;
   Vec3d p;
   double best2;
+  int prim = -1;
 };
 
 bool closestCallback(RTCPointQueryFunctionArguments* args) {
@@ -63,6 +64,7 @@ bool closestCallback(RTCPointQueryFunctionArguments* args) {
   const double d2 = (c - q->p).squaredNorm();
   if (d2 < q->best2) {
     q->best2 = d2;
+    q->prim = static_cast<int>(args->primID);
     args->query->radius = static_cast<float>(std::sqrt(d2)) * 1.0001f + 1e-6f;  // float: never below the true distance
     return true;
   }
@@ -149,6 +151,38 @@ double MeshQuery::distance(const Vec3d& p, double limit) const {
   rtcInitPointQueryContext(&ctx);
   rtcPointQuery(embree_->scene, &pq, &ctx, closestCallback, &q);
   return std::min(limit, std::sqrt(q.best2));
+}
+
+int MeshQuery::closestTriangle(const Vec3d& p, double limit, double& dist) const {
+  ClosestQuery q{&mesh_, p, limit * limit};
+  RTCPointQuery pq;
+  pq.x = float(p.x());
+  pq.y = float(p.y());
+  pq.z = float(p.z());
+  pq.time = 0;
+  pq.radius = std::isfinite(limit) ? float(limit) * 1.0001f + 1e-6f : std::numeric_limits<float>::infinity();
+  RTCPointQueryContext ctx;
+  rtcInitPointQueryContext(&ctx);
+  rtcPointQuery(embree_->scene, &pq, &ctx, closestCallback, &q);
+  dist = std::min(limit, std::sqrt(q.best2));
+  return q.prim;
+}
+
+Vec3d MeshQuery::triangleNormal(int tri) const {
+  const auto& t = mesh_.triangles.at(tri);
+  const Vec3d a = mesh_.positions[t[0]].cast<double>(), b = mesh_.positions[t[1]].cast<double>(), c = mesh_.positions[t[2]].cast<double>();
+  const Vec3d n = (b - a).cross(c - a);
+  return n.norm() > 0 ? Vec3d(n.normalized()) : Vec3d::Zero();
+}
+
+double MeshQuery::firstHit(const Vec3d& o, const Vec3d& d, double tMin, double tMax, int* tri) const {
+  RTCRayHit rh = makeRay(o, d, tMin, tMax);
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  rtcIntersect1(embree_->scene, &ctx, &rh);
+  const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+  if (tri) *tri = hit ? static_cast<int>(rh.hit.primID) : -1;
+  return hit ? double(rh.ray.tfar) : tMax;
 }
 
 double MeshQuery::firstHit(const Vec3d& o, const Vec3d& d, double tMin, double tMax) const {

@@ -27,6 +27,12 @@ class MeshQuery {
   void segmentCrossings(const Vec3d& a, const Vec3d& b, std::vector<Vec3d>& out) const;
   // First surface hit along the ray o + t d (|d| = 1) for t in (tMin, tMax); tMax when none.
   double firstHit(const Vec3d& o, const Vec3d& d, double tMin, double tMax) const;
+  // The same, with the triangle hit (-1: none).
+  double firstHit(const Vec3d& o, const Vec3d& d, double tMin, double tMax, int* tri) const;
+  // The triangle nearest to p within `limit` (-1: none) and its distance.
+  int closestTriangle(const Vec3d& p, double limit, double& dist) const;
+  // A triangle's unit normal by its winding (outward on a closed, consistently wound surface).
+  Vec3d triangleNormal(int tri) const;
 
   const Aabb3d& bounds() const { return bounds_; }
   const TriangleMesh& mesh() const { return mesh_; }

@@ -365,6 +365,112 @@ static void checkImageFile(const fs::path& f, const char* what, int channels, bo
   }
 }
 
+using SurfaceOf = std::function<std::shared_ptr<const PartSurface>(int)>;
+
+Rigid3d poseOfEntry(const json& e) {
+  Rigid3d x = Rigid3d::Identity();
+  for (int i = 0; i < 9; ++i) x.linear()(i / 3, i % 3) = e["cam_R_m2c"][i].get<double>();
+  for (int i = 0; i < 3; ++i) x.translation()[i] = e["cam_t_m2c"][i].get<double>();
+  return x;
+}
+
+// The nearest approach of two posed render meshes, up to `limit` (camera frame poses).
+double meshGap(const PartSurface& a, const Rigid3d& camFromA, const PartSurface& b, const Rigid3d& camFromB, double limit) {
+  const Rigid3d bFromA = camFromB.inverse(Eigen::Isometry) * camFromA;
+  double best = limit;
+  for (const Vec3d& v : a.vertices) best = std::min(best, b.query.distance(bFromA * v, best));
+  const size_t stride = std::max<size_t>(1, a.samples.size() / 4000);
+  for (size_t i = 0; i < a.samples.size() && best > 0; i += stride) best = std::min(best, b.query.distance(bFromA * a.samples[i], best));
+  return best;
+}
+
+// One image's scene_pick entries against its scene_gt, masks and depth: every rests_on pair
+// within 1 mm on the posed render meshes, free and layer consistent with the graph, every
+// suction point on the instance's visible surface (its pixel in mask_visib, the depth there
+// within max(1, 2 depth_scale) mm of its z), grasps with rotations.
+void checkPickImage(const fs::path& sd, const BopLayout& L, const std::string& imName, const json& entries, const json& gtList, const PinholeIntrinsics& K,
+                    const ImageU16& depth, double depthScale, const SurfaceOf& surfaceOf, const std::string& where, Checker& c) {
+  if (!entries.is_array() || entries.size() != gtList.size()) {
+    c.add(where + ": " + L.sceneFile("scene_pick") + fmt::format(" has {} entries, scene_gt {}", entries.is_array() ? entries.size() : 0, gtList.size()));
+    return;
+  }
+  const size_t n = entries.size();
+  std::vector<std::vector<int>> above(n);
+  for (size_t g = 0; g < n; ++g) {
+    const json& e = entries[g];
+    const std::string w = where + fmt::format(" pick {}", g);
+    if (!e.is_object() || !e.value("rests_on", json()).is_array() || !e.value("free", json()).is_boolean() || !e.value("layer", json()).is_number_integer()) {
+      c.add(w + ": needs rests_on (a list), free (true/false) and layer (an integer)");
+      return;
+    }
+    for (const json& r : e["rests_on"]) {
+      if (r.is_string()) {
+        if (r != "bin" && r != "floor" && r != "distractor") c.add(w + ": rests_on names '" + r.get<std::string>() + "' (bin, floor, distractor or a gt index)");
+        continue;
+      }
+      if (!r.is_number_integer() || r.get<int>() < 0 || r.get<size_t>() >= n || r.get<size_t>() == g) {
+        c.add(w + ": rests_on holds " + r.dump() + ", not another gt index of the image");
+        continue;
+      }
+      const int j = r.get<int>();
+      above[j].push_back(static_cast<int>(g));
+      const auto sa = surfaceOf(gtList[g].value("obj_id", 0)), sb = surfaceOf(gtList[j].value("obj_id", 0));
+      if (!sa || !sb) continue;
+      const double gap = meshGap(*sa, poseOfEntry(gtList[g]), *sb, poseOfEntry(gtList[j]), 1.0);
+      if (gap >= 1.0) c.add(w + fmt::format(": rests on gt {} but the posed render meshes are at least 1 mm apart", j));
+    }
+  }
+  std::vector<ImageU8> visib(n);
+  for (size_t g = 0; g < n; ++g) {
+    const json& e = entries[g];
+    const std::string w = where + fmt::format(" pick {}", g);
+    int want = 0;
+    for (const int a : above[g]) want = std::max(want, entries[a]["layer"].get<int>() + 1);
+    if (e["free"].get<bool>() != above[g].empty()) c.add(w + fmt::format(": free is {}, but {} parts rest on it", e["free"].get<bool>(), above[g].size()));
+    if (e["layer"].get<int>() != want) c.add(w + fmt::format(": layer {}, the parts on it make it {}", e["layer"].get<int>(), want));
+    for (const json& s : e.value("suction", json::array())) {
+      if (!numbers(s.value("point", json()), 3) || !numbers(s.value("normal", json()), 3) || !s.value("seal", json()).is_number()) {
+        c.add(w + ": a suction entry needs point, normal (3 numbers each) and seal");
+        break;
+      }
+      const Vec3d p(s["point"][0], s["point"][1], s["point"][2]), nrm(s["normal"][0], s["normal"][1], s["normal"][2]);
+      const double seal = s["seal"];
+      if (std::abs(nrm.norm() - 1) > 1e-4 || !(seal > 0 && seal <= 1)) c.add(w + ": a suction normal is not a unit vector, or its seal is not in (0, 1]");
+      Vec2d uv;
+      if (!(p.z() > 0) || !K.projectInDomain(p, uv)) {
+        c.add(w + ": a suction point lies outside the image");
+        continue;
+      }
+      const int x = static_cast<int>(std::lround(uv.x())), y = static_cast<int>(std::lround(uv.y()));
+      if (visib[g].width == 0) try {
+          visib[g] = readImageU8(sd / L.folder("mask_visib") / fmt::format("{}_{:06d}.png", imName, g));
+        } catch (const std::exception& ex) {
+          c.add(w + ": " + ex.what());
+          break;
+        }
+      if (x < 0 || y < 0 || x >= visib[g].width || y >= visib[g].height || !visib[g].at(x, y)) {
+        c.add(w + fmt::format(": suction point ({:.2f}, {:.2f}, {:.2f}) mm projects to pixel ({}, {}), outside its mask_visib", p.x(), p.y(), p.z(), x, y));
+        continue;
+      }
+      if (depth.width == visib[g].width && depth.at(x, y) > 0) {
+        const double d = depth.at(x, y) * depthScale;
+        if (std::abs(d - p.z()) > std::max(1.0, 2 * depthScale))
+          c.add(w + fmt::format(": suction point at z {:.2f} mm, the depth at its pixel {:.2f} mm: not on the visible surface", p.z(), d));
+      }
+    }
+    for (const json& gr : e.value("grasps", json::array())) {
+      if (!numbers(gr.value("center", json()), 3) || !numbers(gr.value("R", json()), 9) || !gr.value("width", json()).is_number()) {
+        c.add(w + ": a grasp needs center (3), R (9, row-major) and width");
+        break;
+      }
+      Mat3d R;
+      for (int i = 0; i < 9; ++i) R(i / 3, i % 3) = gr["R"][i].get<double>();
+      if ((R * R.transpose() - Mat3d::Identity()).cwiseAbs().maxCoeff() > 1e-4 || std::abs(R.determinant() - 1) > 1e-4 || !(gr["width"].get<double>() > 0))
+        c.add(w + ": a grasp's R is not a rotation, or its width is not > 0");
+    }
+  }
+}
+
 // A scene's files of one sensor (layout L): cam and gt return its scene_camera and scene_gt.
 struct SensorFiles {
   json cam, gt;
@@ -372,13 +478,14 @@ struct SensorFiles {
 };
 
 static SensorFiles checkSensorFiles(const fs::path& sd, const BopLayout& L, bool pbr, const SensorExpect& expect, const json& modelsInfo,
-                                    const std::function<std::shared_ptr<const Model>(int)>& model, const EmbreeDevice& device, int imageStride,
-                                    ValidationReport& rep, Checker& c) {
+                                    const std::function<std::shared_ptr<const Model>(int)>& model, const SurfaceOf& surfaceOf,
+                                    const EmbreeDevice& device, int imageStride, ValidationReport& rep, Checker& c) {
   SensorFiles out;
   const std::string S = sd.string() + L.label();
   json& cam = out.cam;
   json& gt = out.gt;
-  json info;
+  json info, pick;
+  const bool havePick = fs::exists(sd / L.sceneFile("scene_pick")) && loadJson(sd / L.sceneFile("scene_pick"), pick, c);
   if (!loadJson(sd / L.sceneFile("scene_camera"), cam, c) || !loadJson(sd / L.sceneFile("scene_gt"), gt, c)) return out;
   out.ok = true;
   const bool haveInfo = loadJson(sd / L.sceneFile("scene_gt_info"), info, c);
@@ -489,6 +596,10 @@ static SensorFiles checkSensorFiles(const fs::path& sd, const BopLayout& L, bool
       checkInstanceGeometry(device, m, R, t, K, mask, visib, depth.width > 0 ? depth : noDepth, depthScale, bb, w, c);
     }
     if (!full) continue;
+    if (havePick) {
+      if (!pick.contains(key)) c.add(where + ": not in " + L.sceneFile("scene_pick"));
+      else checkPickImage(sd, L, imName, pick[key], list, K, depth, depthScale, surfaceOf, where, c);
+    }
     // The images themselves: decoded in full (a truncated file fails here), of the masks' size.
     if (expect.rgb) {
       if (!fs::is_regular_file(rgb)) c.add(rgb.string() + ": missing (PBR splits use .jpg, others .png)");
@@ -577,7 +688,7 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems, in
   json record;
   readJsonFile(root / "binsynth_dataset.json", record);
   std::map<int, std::shared_ptr<const PartSurface>> surfaces;
-  auto surfaceOf = [&](int id) -> std::shared_ptr<const PartSurface> {
+  SurfaceOf surfaceOf = [&](int id) -> std::shared_ptr<const PartSurface> {
     auto it = surfaces.find(id);
     if (it != surfaces.end()) return it->second;
     const auto m = model(id);
@@ -605,7 +716,7 @@ ValidationReport validateBopDataset(const fs::path& root, size_t maxProblems, in
       if (layouts.empty()) layouts.push_back({});
       std::vector<SensorFiles> files;
       for (const BopLayout& L : layouts)
-        files.push_back(checkSensorFiles(sd, L, pbr, expectedImages(record, sd, L), modelsInfo, model, device, imageStride, rep, c));
+        files.push_back(checkSensorFiles(sd, L, pbr, expectedImages(record, sd, L), modelsInfo, model, surfaceOf, device, imageStride, rep, c));
       checkOneWorld(sd, layouts, files, c);
       // binsynth's scenes: the render meshes' overlaps, re-measured from scene_gt and the models.
       if ((rep.scenes - 1) % sceneStride == 0 && files[0].ok) {

@@ -57,6 +57,7 @@ struct ViewResult {
   std::vector<Label> labels;
   std::vector<double> depthMm;  // a subsample of the valid depth values
   std::string note;             // what was missing
+  bool pick = false;            // a pick-label image was drawn
 };
 
 // Every view of every scene of every split (folders holding scene folders with scene_gt.json).
@@ -161,6 +162,48 @@ void drawAxes(ImageU8& img, const ViewRef& v, const std::map<int, double>& diame
   }
 }
 
+// The view's pick labels (scene_pick), when the dataset has them: free parts' visible masks
+// outlined in green (others in grey), suction points as crosses coloured by seal, grasps as the
+// line between the jaws. False without a scene_pick entry for the view.
+bool drawPick(ImageU8& img, const ViewRef& v) {
+  json pick;
+  if (!readJsonFile(v.sceneDir / v.layout.sceneFile("scene_pick"), pick)) return false;
+  const std::string key = std::to_string(v.image);
+  if (!pick.contains(key) || !pick[key].is_array()) return false;
+  const json& list = pick[key];
+  const std::string im = fmt::format("{:06d}", v.image);
+  for (size_t g = 0; g < list.size(); ++g) {
+    const fs::path visib = v.sceneDir / v.layout.folder("mask_visib") / fmt::format("{}_{:06d}.png", im, g);
+    if (fs::is_regular_file(visib)) drawOutline(img, readImageU8(visib), list[g].value("free", false) ? Rgb8{40, 230, 60} : Rgb8{120, 120, 120});
+  }
+  auto project = [&](const json& p, Vec2d& uv) {
+    const Vec3d q(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+    if (!(q.z() > 1e-6)) return false;
+    uv = v.camera.project(q);
+    return true;
+  };
+  for (const json& e : list) {
+    for (const json& gr : e.value("grasps", json::array())) {
+      const Vec3d c(gr["center"][0].get<double>(), gr["center"][1].get<double>(), gr["center"][2].get<double>());
+      const Vec3d x(gr["R"][0].get<double>(), gr["R"][3].get<double>(), gr["R"][6].get<double>());
+      const double w = gr.value("width", 0.0);
+      const Vec3d a = c - 0.5 * w * x, b = c + 0.5 * w * x;
+      if (a.z() > 1e-6 && b.z() > 1e-6) {
+        const Vec2d pa = v.camera.project(a), pb = v.camera.project(b);
+        drawLine(img, pa.x(), pa.y(), pb.x(), pb.y(), {250, 210, 30}, 1);
+      }
+    }
+    for (const json& s : e.value("suction", json::array())) {
+      Vec2d uv;
+      if (!project(s["point"], uv)) continue;
+      const Rgb8 col = colormap(s.value("seal", 0.0));
+      drawLine(img, uv.x() - 2, uv.y(), uv.x() + 2, uv.y(), col, 1);
+      drawLine(img, uv.x(), uv.y() - 2, uv.x(), uv.y() + 2, col, 1);
+    }
+  }
+  return true;
+}
+
 ViewResult renderView(const ViewRef& v, const fs::path& out, const std::string& name, const std::map<int, double>& diameters) {
   ViewResult r;
   ImageU8 rgb = readRgb(v, r.note);
@@ -193,6 +236,9 @@ ViewResult renderView(const ViewRef& v, const fs::path& out, const std::string& 
     if (b[2] > 0 && b[3] > 0) drawRect(overlay, b[0], b[1], b[2], b[3], c);
   }
   drawAxes(axes, v, diameters);
+  ImageU8 pickImage = rgb;
+  r.pick = drawPick(pickImage, v);
+  if (r.pick) writePng(out / (name + "_pick.png"), pickImage, 1);
   writePng(out / (name + "_overlay.png"), overlay, 1);
   writeJpeg(out / (name + "_axes.jpg"), axes, 90);
   fs::path depthFile = v.sceneDir / v.layout.folder("depth") / (im + ".png");
@@ -272,10 +318,14 @@ std::string viewsHtml(const std::vector<ViewRef>& views, const std::vector<size_
         "<section id=\"{0}\"><h3>{1} ({2} instances)</h3><div class=\"row\"><figure><img src=\"views/{0}_rgb.jpg\"><figcaption>RGB</figcaption></figure>"
         "<figure><div class=\"lab\"><img src=\"views/{0}_overlay.png\">{3}</div><figcaption>visible masks (gt index), amodal outlines, bbox_visib</figcaption></figure>"
         "<figure><img src=\"views/{0}_axes.jpg\"><figcaption>pose axes from scene_gt and cam_K (x red, y green, z blue)</figcaption></figure>"
-        "{4}</div>{5}</section>\n",
+        "{4}{6}</div>{5}</section>\n",
         name, escapeXml(caption), v.instances.size(), labels,
         res[i].depthMm.empty() ? "" : fmt::format("<figure><img src=\"views/{}_depth.png\"><figcaption>depth (1st-99th percentile)</figcaption></figure>", name),
-        res[i].note.empty() ? "" : "<p class=\"note\">" + escapeXml(res[i].note) + "</p>");
+        res[i].note.empty() ? "" : "<p class=\"note\">" + escapeXml(res[i].note) + "</p>",
+        !res[i].pick ? ""
+                     : fmt::format("<figure><img src=\"views/{}_pick.png\"><figcaption>pick labels: free parts outlined green, suction points "
+                                   "(colour: seal), grasps (yellow: between the jaws)</figcaption></figure>",
+                                   name));
   }
   return grid + "</div>\n" + detail;
 }

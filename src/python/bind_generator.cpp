@@ -197,6 +197,8 @@ void bindGenerator(pyb::module_& m) {
       .def_property_readonly("cam_t_w2c", [](const PyView& v) { return vec3(v.f->camera.camFromWorld().translation()); })
       .def_property_readonly("depth_scale", [](const PyView& v) { return specOf(v).depthScale; })
       .def_property_readonly("gt", &gtList, "scene_gt and scene_gt_info of each annotated instance: a list of dicts")
+      .def_property_readonly("pick", [](const PyView& v) -> pyb::object { return v.f->pick.is_null() ? pyb::none() : toPython(v.f->pick); },
+                             "this image's scene_pick entry (docs/pick.md), aligned with gt; None without pick: in the config")
       .def("__repr__", [](const PyView& v) {
         const std::string& name = specOf(v).name;
         return fmt::format("<binsynth.View scene {} view {}{}>", v.f->scene, v.f->view, name.empty() ? "" : " sensor " + name);

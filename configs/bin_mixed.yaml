@@ -24,3 +24,5 @@ camera: {preset: realsense_d435_640x480, cap_angle_deg: 20, height_mm: [270, 330
 lights: {count: [1, 4], intensity: [3, 12], temperature_k: [3500, 6500], environment: [0.1, 0.4]}
 materials: {albedo_jitter: 0.05, roughness_jitter: 0.1}
 render: {spp: 3, denoise: true, max_bounces: 3, glossy_bounces: 0}
+# Pick labels (docs/pick.md): scene_pick.json per scene, the study's 8 mm cup; about 1 % of the render time.
+pick: {suction: {cup_diameter_mm: 8}}

@@ -25,3 +25,5 @@ materials: {albedo_jitter: 0.05, roughness_jitter: 0.1}
 # 1-6) and 0.7-1.5 dB above on the cup pile (seeds 1-5)
 # (docs/rendering.md). denoise: false and spp: 50 give the raw path tracer at about that quality.
 render: {spp: 3, denoise: true, max_bounces: 3, glossy_bounces: 0}
+# Pick labels (docs/pick.md): scene_pick.json per scene, the study's 8 mm cup; about 1 % of the render time.
+pick: {suction: {cup_diameter_mm: 8}}

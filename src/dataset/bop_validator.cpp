@@ -15,6 +15,7 @@
 
 #include "assets/model_loader.h"
 #include "core/error.h"
+#include "core/graph_layers.h"
 #include "dataset/bop_dataset_writer.h"
 #include "dataset/bop_layout.h"
 #include "dataset/bop_symmetry.h"
@@ -421,11 +422,11 @@ void checkPickImage(const fs::path& sd, const BopLayout& L, const std::string& i
     }
   }
   std::vector<ImageU8> visib(n);
+  const std::vector<int> layers = pileLayers(above);
   for (size_t g = 0; g < n; ++g) {
     const json& e = entries[g];
     const std::string w = where + fmt::format(" pick {}", g);
-    int want = 0;
-    for (const int a : above[g]) want = std::max(want, entries[a]["layer"].get<int>() + 1);
+    const int want = layers[g];
     if (e["free"].get<bool>() != above[g].empty()) c.add(w + fmt::format(": free is {}, but {} parts rest on it", e["free"].get<bool>(), above[g].size()));
     if (e["layer"].get<int>() != want) c.add(w + fmt::format(": layer {}, the parts on it make it {}", e["layer"].get<int>(), want));
     for (const json& s : e.value("suction", json::array())) {

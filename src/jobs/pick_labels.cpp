@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 
+#include "core/graph_layers.h"
 #include "dataset/camera_json.h"
 #include "physics/bin_boxes.h"
 
@@ -208,22 +208,12 @@ std::vector<PartPick> pickScene(const PickScene& s, const PickConfig& c) {
       }
     }
   });
-  // free: nothing rests on it; layer: 0 when free, else one more than the highest layer on it.
+  // free: nothing rests on it; layer: core/graph_layers.h (interlocked parts share one).
   std::vector<std::vector<int>> above(n);
   for (const int a : bodies)
     for (const int b : out[a].restsOn) above[b].push_back(a);
-  std::vector<int> state(n, 0);  // 0 new, 1 on the stack (a cycle: counted as free there), 2 done
-  std::function<int(int)> layerOf = [&](int i) -> int {
-    if (state[i] == 2) return out[i].layer;
-    if (state[i] == 1) return -1;
-    state[i] = 1;
-    int layer = 0;
-    for (const int a : above[i]) layer = std::max(layer, layerOf(a) + 1);
-    state[i] = 2;
-    out[i].free = above[i].empty();
-    return out[i].layer = layer;
-  };
-  for (const int i : bodies) layerOf(i);
+  const std::vector<int> layer = pileLayers(above);
+  for (const int i : bodies) out[i].free = above[i].empty(), out[i].layer = layer[i];
   // Grasps of the annotated parts.
   std::vector<int> parts;
   for (const int i : bodies)

@@ -2,7 +2,8 @@
 // Pick labels of a settled pile (docs/pick.md), from the posed render meshes:
 //  - the support graph: part A rests on B when a point of A lies within contact_mm of B's surface
 //    where B's outward normal is within the friction cone (atan(friction)) of straight up; free =
-//    nothing rests on it; layer = 0 for free parts, else 1 + the largest layer of the parts on it;
+//    nothing rests on it; layer = 0 for free parts, else 1 + the largest layer of the parts on it
+//    (parts resting on each other in a cycle share a layer: core/graph_layers.h);
 //  - parallel-jaw grasps per part (world frame, scene-wide): antipodal surface pairs within the
 //    friction cone, the opening within the gripper's range, approached from above within a cone,
 //    both fingers and the palm free of every surface of the scene (pile, bin, floor);

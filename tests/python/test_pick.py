@@ -71,6 +71,30 @@ def mesh_distance(points, tri):
     return d.min(1)
 
 
+def pile_layers(above):
+    """Layers as docs/pick.md defines them: parts that reach each other through rests_on share a
+    group; a group nothing outside rests on is layer 0, else 1 + the largest layer above it."""
+    n = len(above)
+    reach = [set() for _ in range(n)]
+    for i in range(n):
+        todo = list(above[i])
+        while todo:
+            j = todo.pop()
+            if j not in reach[i]:
+                reach[i].add(j)
+                todo.extend(above[j])
+    same = lambda i, j: i == j or (j in reach[i] and i in reach[j])
+    memo = {}
+
+    def layer(i):
+        if i not in memo:
+            memo[i] = 0
+            outside = [a for a in reach[i] if not same(i, a)]
+            memo[i] = max((layer(a) + 1 for a in outside), default=0) if outside else 0
+        return memo[i]
+    return [layer(i) for i in range(n)]
+
+
 def pose(e):
     T = np.eye(4)
     T[:3, :3] = np.array(e["cam_R_m2c"]).reshape(3, 3)
@@ -140,9 +164,10 @@ def test_pick_labels_hold_on_the_files(picked):
                     assert np.allclose(R @ R.T, np.eye(3), atol=1e-9) and abs(np.linalg.det(R) - 1) < 1e-9
                     assert 2 <= gr["width"] <= 30 and 0 < gr["score"] <= 1
                     grasps += 1
+            layers = pile_layers(above)
             for g, e in enumerate(entries):
                 assert e["free"] == (len(above[g]) == 0)
-                assert e["layer"] == (0 if not above[g] else 1 + max(entries[a]["layer"] for a in above[g]))
+                assert e["layer"] == layers[g]
                 free += e["free"]
             suctions = sorted((s["seal"] for e in entries for s in e["suction"]), reverse=True)
             assert suctions, "no suction point in a whole view"

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "assets/primitives.h"
+#include "core/graph_layers.h"
 #include "jobs/pick_labels.h"
 
 namespace binsynth {
@@ -158,6 +159,14 @@ TEST(Pick, GraspsOpenToTheBoxWidthAndANeighbourRejectsThem) {
   // Too wide for the gripper: nothing.
   c.gripper.maxWidthMm = 15;
   EXPECT_TRUE(pickScene(alone.ready(), c)[b].grasps.empty());
+}
+
+// Interlocked parts (each resting on the other) share a layer below what rests on either.
+TEST(Pick, LayersOfACycle) {
+  // 0 and 1 rest on each other, 2 rests on 0, 3 on 2; 4 stands alone.
+  const std::vector<int> layer = pileLayers({{1, 2}, {0}, {3}, {}, {}});
+  EXPECT_EQ(layer, (std::vector<int>{2, 2, 1, 0, 0}));
+  EXPECT_EQ(pileLayers({{1}, {0}}), (std::vector<int>{0, 0}));  // nothing outside the pair rests on it
 }
 
 TEST(Pick, SameLabelsOnOneAndTwoThreads) {

@@ -97,19 +97,42 @@ bool boxHitsScene(const EmbreeScene& es, const Vec3d& c, const Mat3d& axes, cons
   return false;
 }
 
+// About `count` contact candidates spread evenly by area: each triangle cut into k x k
+// sub-triangles (k from its share of the area), their centres with the triangle they lie in.
+// Centres stay off the edges, where the normal is ambiguous.
+std::vector<std::pair<Vec3d, int>> graspCandidates(const TriangleMesh& mesh, int count) {
+  auto corner = [&](size_t t, int k) { return mesh.positions[mesh.triangles[t][k]].cast<double>(); };
+  double total = 0;
+  std::vector<double> area(mesh.triangles.size());
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) total += area[t] = 0.5 * (corner(t, 1) - corner(t, 0)).cross(corner(t, 2) - corner(t, 0)).norm();
+  std::vector<std::pair<Vec3d, int>> out;
+  if (!(total > 0)) return out;
+  double carry = 0;  // the fractional share carried over to the next triangle
+  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+    carry += count * area[t] / total;
+    const int k = static_cast<int>(std::floor(std::sqrt(std::max(0.0, carry))));
+    if (k < 1) continue;
+    carry -= double(k) * k;
+    const Vec3d a = corner(t, 0), ab = corner(t, 1) - a, ac = corner(t, 2) - a;
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; i + j < k; ++j) {
+        out.push_back({a + ((i + 1.0 / 3) * ab + (j + 1.0 / 3) * ac) / k, static_cast<int>(t)});  // an upright sub-triangle's centre
+        if (i + j + 1 < k) out.push_back({a + ((i + 2.0 / 3) * ab + (j + 2.0 / 3) * ac) / k, static_cast<int>(t)});  // an inverted one's
+      }
+  }
+  return out;
+}
+
 std::vector<Grasp> graspsOf(const PickScene& s, int inst, const PickConfig& c) {
   const PartSurface& surf = *s.surfaces[inst];
   const Rigid3d& worldFromModel = s.scene->instances[inst].worldFromModel;
   const ParallelGripper& g = c.gripper;
   const double cosFriction = std::cos(std::atan(c.friction)), cone = g.approachConeDeg * kPi / 180;
-  const TriangleMesh& mesh = surf.query.mesh();
-  const size_t stride = std::max<size_t>(1, mesh.triangles.size() / 256);
+  const std::vector<std::pair<Vec3d, int>> contacts = graspCandidates(surf.query.mesh(), 256);
   std::vector<Grasp> all;
-  for (size_t tri = 0; tri < mesh.triangles.size(); tri += stride) {
-    const Vec3d n = surf.query.triangleNormal(static_cast<int>(tri));
+  for (const auto& [p, tri] : contacts) {
+    const Vec3d n = surf.query.triangleNormal(tri);
     if (n.norm() == 0) continue;
-    const auto& t = mesh.triangles[tri];
-    const Vec3d p = (mesh.positions[t[0]].cast<double>() + mesh.positions[t[1]].cast<double>() + mesh.positions[t[2]].cast<double>()) / 3;
     int other = -1;
     const double eps = 1e-3;
     const double d = surf.query.firstHit(p - eps * n, -n, 1e-4, g.maxWidthMm + 1, &other);

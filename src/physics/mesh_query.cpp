@@ -139,20 +139,6 @@ bool MeshQuery::inside(const Vec3d& p) const {
   return odd >= 2;
 }
 
-double MeshQuery::distance(const Vec3d& p, double limit) const {
-  ClosestQuery q{&mesh_, p, limit * limit};
-  RTCPointQuery pq;
-  pq.x = float(p.x());
-  pq.y = float(p.y());
-  pq.z = float(p.z());
-  pq.time = 0;
-  pq.radius = std::isfinite(limit) ? float(limit) * 1.0001f + 1e-6f : std::numeric_limits<float>::infinity();
-  RTCPointQueryContext ctx;
-  rtcInitPointQueryContext(&ctx);
-  rtcPointQuery(embree_->scene, &pq, &ctx, closestCallback, &q);
-  return std::min(limit, std::sqrt(q.best2));
-}
-
 int MeshQuery::closestTriangle(const Vec3d& p, double limit, double& dist) const {
   ClosestQuery q{&mesh_, p, limit * limit};
   RTCPointQuery pq;
@@ -173,6 +159,12 @@ Vec3d MeshQuery::triangleNormal(int tri) const {
   const Vec3d a = mesh_.positions[t[0]].cast<double>(), b = mesh_.positions[t[1]].cast<double>(), c = mesh_.positions[t[2]].cast<double>();
   const Vec3d n = (b - a).cross(c - a);
   return n.norm() > 0 ? Vec3d(n.normalized()) : Vec3d::Zero();
+}
+
+double MeshQuery::distance(const Vec3d& p, double limit) const {
+  double d = limit;
+  closestTriangle(p, limit, d);
+  return d;
 }
 
 double MeshQuery::firstHit(const Vec3d& o, const Vec3d& d, double tMin, double tMax, int* tri) const {

@@ -67,6 +67,26 @@ def tiny(tmp_path_factory):
     return {"config": cfg, "cli": d / "cli", "dir": d}
 
 
+def read_ply(path):
+    """Vertices and triangles of an ASCII PLY (binsynth writes models/ in ASCII)."""
+    lines = pathlib.Path(path).read_text().splitlines()
+    end = lines.index("end_header")
+    nv = int(next(l for l in lines if l.startswith("element vertex")).split()[-1])
+    nf = int(next(l for l in lines if l.startswith("element face")).split()[-1])
+    v = np.array([[float(x) for x in l.split()[:3]] for l in lines[end + 1:end + 1 + nv]])
+    f = np.array([[int(x) for x in l.split()[1:4]] for l in lines[end + 1 + nv:end + 1 + nv + nf]])
+    return v, f
+
+
+def dataset_of(tmp_path_factory, name, text, *generate_args):
+    """A config written from `text` (MODELS filled in) and the dataset generate makes of it."""
+    d = tmp_path_factory.mktemp(name)
+    cfg = d / (name + ".yaml")
+    cfg.write_text(text.format(models=MODELS))
+    run_cli(*generate_args, "generate", cfg, "--out", d / "out")
+    return d, cfg
+
+
 def load_json(path):
     with open(path) as f:
         return json.load(f)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import binsynth
-from conftest import MODELS, load_json, read_png, run_cli
+from conftest import MODELS, dataset_of, load_json, read_ply, read_png, run_cli
 
 PICK = """\
 seed: 9
@@ -23,16 +23,6 @@ render: {{spp: 1, max_bounces: 1}}
 output: {{depth_scale: 0.05}}
 pick: {{suction: {{cup_diameter_mm: 6, top_k: 4}}, gripper: {{width_mm: [2, 30], top_k: 3}}}}
 """
-
-
-def ply(path):
-    lines = open(path).read().splitlines()
-    end = lines.index("end_header")
-    nv = int(next(l for l in lines if l.startswith("element vertex")).split()[-1])
-    nf = int(next(l for l in lines if l.startswith("element face")).split()[-1])
-    v = np.array([[float(x) for x in l.split()[:3]] for l in lines[end + 1:end + 1 + nv]])
-    f = np.array([[int(x) for x in l.split()[1:4]] for l in lines[end + 1 + nv:end + 1 + nv + nf]])
-    return v, f
 
 
 def dense_samples(v, f, spacing=0.4):
@@ -104,17 +94,14 @@ def pose(e):
 
 @pytest.fixture(scope="module")
 def picked(tmp_path_factory):
-    d = tmp_path_factory.mktemp("pick")
-    cfg = d / "pick.yaml"
-    cfg.write_text(PICK.format(models=MODELS))
-    run_cli("--threads", 2, "generate", cfg, "--out", d / "out")
+    d, cfg = dataset_of(tmp_path_factory, "pick", PICK, "--threads", 2)
     run_cli("--threads", 1, "generate", cfg, "--out", d / "one")
     return {"config": cfg, "out": d / "out", "one": d / "one"}
 
 
 def test_pick_labels_hold_on_the_files(picked):
     out = picked["out"]
-    models = {k: ply(out / "models" / f"obj_{k:06d}.ply") for k in (1, 2)}
+    models = {k: read_ply(out / "models" / f"obj_{k:06d}.ply") for k in (1, 2)}
     samples = {k: dense_samples(*models[k]) for k in models}
     touching = suction_points = grasps = free = 0
     for k in range(2):

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import binsynth
-from conftest import MODELS, load_json, read_png, run_cli, tree_bytes
+from conftest import MODELS, dataset_of, load_json, read_ply, read_png, run_cli, tree_bytes
 
 cv2 = pytest.importorskip("cv2")  # python3-opencv (scripts/setup --tests): reads the TIFFs
 
@@ -48,21 +48,6 @@ render: {{spp: 2, max_bounces: 2}}
 SENSORS = {"main": ("rgb", ".png"), "mono": ("gray", ".tif"), "side3": ("gray", ".png")}
 
 
-def read_ply(path):
-    """Vertices and triangles of an ASCII PLY (binsynth writes models/ in ASCII)."""
-    lines = pathlib.Path(path).read_text().splitlines()
-    nv = nf = 0
-    end = lines.index("end_header")
-    for l in lines[:end]:
-        if l.startswith("element vertex"):
-            nv = int(l.split()[-1])
-        if l.startswith("element face"):
-            nf = int(l.split()[-1])
-    v = np.array([[float(x) for x in l.split()[:3]] for l in lines[end + 1:end + 1 + nv]])
-    f = np.array([[int(x) for x in l.split()[1:4]] for l in lines[end + 1 + nv:end + 1 + nv + nf]])
-    return v, f
-
-
 def read_image(path):
     return read_png(path) if str(path).endswith(".png") else cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
 
@@ -96,10 +81,7 @@ def silhouette(verts, tris, cam_from_model, cam, w, h):
 
 @pytest.fixture(scope="module")
 def rig(tmp_path_factory):
-    d = tmp_path_factory.mktemp("rig")
-    cfg = d / "rig.yaml"
-    cfg.write_text(RIG.format(models=MODELS))
-    run_cli("generate", cfg, "--out", d / "out")
+    d, cfg = dataset_of(tmp_path_factory, "rig", RIG)
     return {"dir": d, "config": cfg, "out": d / "out"}
 
 

@@ -33,7 +33,7 @@ std::vector<NaiveObject> parseObjects(const YamlNode& list, const MaterialLibrar
   std::set<int> ids;
   for (size_t i = 0; i < list.size(); ++i) {
     const YamlNode n = list.at(i);
-    n.allowOnly({"name", "mesh", "units", "repair", "obj_id", "color", "material"}, " for an object");
+    n.allowOnly({"name", "mesh", "units", "repair", "obj_id", "color", "material", "file_colors"}, " for an object");
     NaiveObject o;
     o.model = loadMeshNode(n);
     o.name = n.getString("name", meshPath(n).stem().string());
@@ -41,6 +41,11 @@ std::vector<NaiveObject> parseObjects(const YamlNode& list, const MaterialLibrar
     if (!ids.insert(o.objId).second) n["obj_id"].fail(fmt::format("obj_id {} is used twice", o.objId));
     if (auto c = n.optional("color")) o.color = parseVec3(*c) / 255.0;
     o.material = lib.preset(n.getString("material", "grey_abs"), n.has("material") ? n["material"] : n);
+    if (auto f = n.optional("file_colors")) {
+      const std::string v = f->asString();
+      if (v != "use" && v != "ignore") f->fail("file_colors must be use (the model's own colours and textures) or ignore (color and material only)");
+      o.appearance = v == "use" ? FileAppearance::Use : FileAppearance::Ignore;
+    }
     out.push_back(o);
   }
   return out;

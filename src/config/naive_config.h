@@ -1,5 +1,6 @@
 #pragma once
 // YAML -> the "naive" detector-set job (docs/naive.md lists every key).
+#include "assets/appearance.h"
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -22,6 +23,10 @@ struct NaiveObject {
   std::shared_ptr<const Model> model;
   Vec3d color{223 / 255.0, 214 / 255.0, 205 / 255.0};  // Phong colour (0-1)
   Material material;                                   // path tracer
+  // file_colors: use (the model's vertex colours and textures: the Phong colour per pixel, the
+  // path tracer's materials per part; `color` then only carries the jitter) | ignore
+  FileAppearance appearance = FileAppearance::Use;
+  bool ownLook() const { return appearance == FileAppearance::Use && hasFileAppearance(*model); }
 };
 
 struct NaiveConfig {

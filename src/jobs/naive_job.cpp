@@ -24,6 +24,7 @@
 #include "render/embree_scene.h"
 #include "render/ground_truth.h"
 #include "render/light_set.h"
+#include "render/object_trace.h"
 #include "render/render_rgb.h"
 #include "render/texture.h"
 
@@ -100,16 +101,80 @@ Scene drawNaiveScene(const NaiveConfig& c, uint64_t index) {
     Rigid3d pose = Rigid3d::Identity();
     pose.linear() = haarRandomRotation(rng);
     pose.translation() = translations[i];
-    Material m = c.objects[obj].material;
-    Vec3d colour = c.objects[obj].color;
-    for (int ch = 0; ch < 3; ++ch) colour[ch] *= rng.uniform(1 - c.colorJitter, 1 + c.colorJitter);
+    const NaiveObject& o = c.objects[obj];
+    Material m = o.material;
+    Vec3d colour = o.color, jitter = Vec3d::Ones();
+    for (int ch = 0; ch < 3; ++ch) colour[ch] *= (jitter[ch] = rng.uniform(1 - c.colorJitter, 1 + c.colorJitter));
     m.baseColor = colour.cast<float>();
-    s.addInstance(fmt::format("{}_{}", c.objects[obj].name, i), obj, pose, s.addMaterial(m), c.objects[obj].objId);
+    Instance& inst = s.addInstance(fmt::format("{}_{}", o.name, i), obj, pose, s.addMaterial(m), o.objId);
+    if (o.ownLook()) {
+      // The file's look per part, its base colour scaled by the jitter (vertex colours: a factor).
+      inst.partMaterials.clear();
+      for (Material pm : partMaterials(*o.model, o.material, o.appearance)) {
+        pm.baseColor = pm.baseColor.cwiseProduct(jitter.cast<float>());
+        inst.partMaterials.push_back(s.addMaterial(pm));
+      }
+    }
   }
   return s;
 }
 
 namespace {
+
+// Phong colours from the models' own look (file_colors: use): per pixel, the hit triangle's
+// interpolated vertex colour (as the file stores it, as the AAE reference shades) or its
+// base-colour texture (sRGB-encoded again), times the part material's base colour factor (the
+// jitter). Empty when no instance has a look of its own: then each instance's one colour.
+class PhongFileLook {
+ public:
+  PhongFileLook() = default;
+  PhongFileLook(const NaiveConfig& c, const Scene& scene) : scene_(&scene) {
+    bool any = false;
+    for (const Instance& in : scene.instances) any = any || c.objects[in.modelIndex].ownLook();
+    if (!any) return;
+    own_.resize(scene.instances.size());
+    std::vector<PlacedObject> objects;
+    for (size_t i = 0; i < scene.instances.size(); ++i) {
+      own_[i] = c.objects[scene.instances[i].modelIndex].ownLook();
+      objects.push_back({scene.instances[i].modelIndex, scene.instances[i].worldFromModel});  // the world is the camera frame
+    }
+    es_ = std::make_unique<EmbreeScene>(device_, scene, BvhPrecision::Fast);
+    textures_ = std::make_unique<TextureCache>(scene);
+    hits_ = traceObjects(*es_, objects, scene.camera.intrinsics);
+  }
+  bool empty() const { return own_.empty(); }
+  Vec3d colour(int x, int y, int inst) const {
+    const Instance& in = scene_->instances[inst];
+    const int m = in.partMaterials[0];
+    size_t i = 0;
+    if (!own_[inst] || !hits_.at(x, y, i) || hits_.object[i] != inst)
+      return scene_->materials[m].baseColor.cast<double>();
+    const int part = static_cast<int>(hits_.part[i]);
+    const Material& mat = scene_->materials[in.partMaterials[part]];
+    const TriangleMesh& mesh = scene_->models[in.modelIndex]->parts[part].mesh;
+    const auto& tri = mesh.triangles[hits_.prim[i]];
+    const double b[3] = {1.0 - hits_.bary[i].x() - hits_.bary[i].y(), hits_.bary[i].x(), hits_.bary[i].y()};
+    Vec3d base = Vec3d::Ones();
+    if (!mesh.colors.empty()) {
+      base = Vec3d::Zero();
+      for (int k = 0; k < 3; ++k) base += b[k] * mesh.colors[tri[k]].cast<double>();
+    } else if (const Texture* t = textures_->baseColor(in.partMaterials[part]); t && !mesh.uvs.empty()) {
+      Vec2d uv = Vec2d::Zero();
+      for (int k = 0; k < 3; ++k) uv += b[k] * mesh.uvs[tri[k]].cast<double>();
+      const Vec3d lin = t->lookup(uv);
+      for (int k = 0; k < 3; ++k) base[k] = linearToSrgb8(static_cast<float>(lin[k])) / 255.0;
+    }
+    return base.cwiseProduct(mat.baseColor.cast<double>());
+  }
+
+ private:
+  const Scene* scene_ = nullptr;
+  std::vector<char> own_;
+  EmbreeDevice device_;
+  std::unique_ptr<EmbreeScene> es_;
+  std::unique_ptr<TextureCache> textures_;
+  PixelHits hits_;
+};
 
 // The image: the instances shaded (Phong with a random light, or path-traced), the background
 // where no instance is, then the photometric augmentations.
@@ -122,6 +187,7 @@ ImageU8 naiveImage(const NaiveConfig& c, uint64_t index, const Scene& scene, con
   light.diffuse += c.lightJitter * rng.uniform(-1, 1);
   light.specular += c.lightJitter * rng.uniform(-1, 1);
   ImageU8 img = backgrounds.draw(rng, k.width, k.height);
+  const PhongFileLook fileLook = c.pathTraced ? PhongFileLook() : PhongFileLook(c, scene);
   ImageF path;
   if (c.pathTraced) {
     Scene lit = scene;
@@ -153,7 +219,7 @@ ImageU8 naiveImage(const NaiveConfig& c, uint64_t index, const Scene& scene, con
         for (int ch = 0; ch < 3; ++ch) img.at(x, y, ch) = linearToSrgb8(path.at(x, y, ch));
         continue;
       }
-      const Vec3d colour = scene.materials[scene.instances[inst].partMaterials[0]].baseColor.cast<double>();
+      const Vec3d colour = fileLook.empty() ? scene.materials[scene.instances[inst].partMaterials[0]].baseColor.cast<double>() : fileLook.colour(x, y, inst);
       const Vec3d v = phongShade(light, colour, k.camRayThrough(x, y) * double(gt.depth[i]), gt.normal[i].cast<double>());
       for (int ch = 0; ch < 3; ++ch) img.at(x, y, ch) = static_cast<uint8_t>(std::lround(255.0 * std::clamp(v[ch], 0.0, 1.0)));
     }
@@ -167,7 +233,9 @@ DatasetJobContent naiveContent(const NaiveConfig& c, int chunks) {
   const std::string cameraJson = json{{"cx", K.cx}, {"cy", K.cy}, {"depth_scale", c.depthScale}, {"fx", K.fx}, {"fy", K.fy}, {"height", K.height}, {"width", K.width}}.dump(2) + "\n";
   json meshes = json::object();
   for (const NaiveObject& o : c.objects) {
-    d.models.push_back({o.objId, bopPlyText(*o.model), modelInfo(*o.model), "", ""});
+    // The model as written keeps its own colours and texture when the set renders them.
+    const BopPly ply = bopPly(*o.model, o.appearance, o.objId);
+    d.models.push_back({o.objId, ply.text, modelInfo(*o.model), ply.textureName, ply.textureSource.empty() ? "" : readFileBytes(ply.textureSource)});
     meshes[o.model->source] = fmt::format("{:016x}", modelContentHash(*o.model));
   }
   d.datasetFields = {{"name", c.name}, {"split", "train_naive"}, {"visible_mask_mode", visibleMaskModeName(c.visibility.mode)},

@@ -486,3 +486,43 @@ def test_the_denoiser_keeps_a_checker_texture(tmp_path):
     light, dark = grey > np.percentile(grey, 60), grey < np.percentile(grey, 40)
     contrast = lambda a: a.mean(axis=2)[light].mean() - a.mean(axis=2)[dark].mean()
     assert contrast(den) > 0.95 * contrast(ref), (contrast(den), contrast(ref))
+
+
+@pytest.mark.parametrize("shading", ["phong", "path"])
+def test_naive_set_of_a_vertex_coloured_model_carries_its_colours(tmp_path, shading):
+    banded_sphere_ply(tmp_path / "sphere.ply")
+    extra = ", path_tracer: {spp: 4, max_bounces: 1}" if shading == "path" else ""
+    (tmp_path / "naive.yaml").write_text(f"""\
+name: naive_sphere
+objects: [{{name: sphere, mesh: sphere.ply, units: mm, obj_id: 1}}]
+images: 4
+images_per_chunk: 4
+camera: {{resolution: [256, 192], intrinsics: {{fx: 300, fy: 300, cx: 128, cy: 96}}}}
+position_fraction: 0.6
+instances: [3, 4]
+distance_mm: [150, 200, 250]
+shading: {{type: {shading}, ambient: 0.5, diffuse: 0.8, specular: 0.1{extra}}}
+augment: []
+output: {{rgb_format: png}}
+seed: 4
+""")
+    run_cli("naive", tmp_path / "naive.yaml", "--out", tmp_path / "out")
+    chunk = tmp_path / "out" / "train_naive" / "000000"
+    gts = json.load(open(chunk / "scene_gt.json"))
+    both = 0
+    for im, entries in gts.items():
+        rgb = cv2.imread(str(chunk / "rgb" / f"{int(im):06d}.png"))[..., ::-1].astype(float)
+        for g in range(len(entries)):
+            m = cv2.imread(str(chunk / "mask_visib" / f"{int(im):06d}_{g:06d}.png"), cv2.IMREAD_GRAYSCALE) > 0
+            if m.sum() < 200:
+                continue
+            r, gg = rgb[..., 0][m], rgb[..., 1][m]
+            both += (r > 1.4 * gg).mean() > 0.1 and (gg > 1.4 * r).mean() > 0.1
+    assert both >= 4
+    # The models/ folder keeps the colours, and file_colors: ignore renders the one colour.
+    assert "property uchar red" in (tmp_path / "out" / "models" / "obj_000001.ply").read_text()
+    (tmp_path / "ignore.yaml").write_text((tmp_path / "naive.yaml").read_text().replace("obj_id: 1}", "obj_id: 1, file_colors: ignore}"))
+    run_cli("naive", tmp_path / "ignore.yaml", "--out", tmp_path / "ign")
+    rgb = cv2.imread(str(tmp_path / "ign" / "train_naive" / "000000" / "rgb" / "000000.png"))[..., ::-1].astype(float)
+    m = cv2.imread(str(tmp_path / "ign" / "train_naive" / "000000" / "mask_visib" / "000000_000000.png"), cv2.IMREAD_GRAYSCALE) > 0
+    assert (rgb[..., 0][m] > 1.4 * rgb[..., 1][m]).mean() < 0.01

@@ -17,6 +17,8 @@
 #include "core/rng.h"
 #include "physics/bin_boxes.h"
 #include "physics/mesh_penetration.h"
+#include "physics/mesh_query.h"
+#include "physics/part_surface.h"
 
 namespace binsynth {
 
@@ -264,6 +266,7 @@ class PileSimulation {
     maxSpeed_ = sim_.maxSpeed * kUnitPerMm;
     stillLin_ = sim_.settleSpeed * kUnitPerMm;
     addBin();
+    if (bin.mesh) binQuery_ = std::make_unique<MeshQuery>(weldedSurface(*bin.mesh));
     for (size_t k = 0; k < kinds.size(); ++k) addKindShape(k);
   }
 
@@ -278,11 +281,20 @@ class PileSimulation {
     const double z0 = pileTop() + spec_.dropGap + maxRadius_;
     const Vec2d area = spawnArea(bin_, maxRadius_);
     const double slackX = (area.x() - nx_ * cell_) / nx_, slackY = (area.y() - ny_ * cell_) / ny_;
+    // A user bin mesh may reach into the grid (a funnel's walls, a ledge): a slot whose bounding
+    // sphere would touch it is passed over (the body takes the next slot; a bin of boxes never
+    // does, and no draw is spent then).
+    int slot = 0;
     for (int k = 0; k < n; ++k) {
-      const int layer = k / (nx_ * ny_), c = cells[k % (nx_ * ny_)];
-      const int ix = c % nx_, iy = c / nx_;
-      const Vec3d pos(-area.x() / 2 + (ix + 0.5) * (cell_ + slackX) + rng.uniform(-0.5, 0.5) * slackX,
-                      -area.y() / 2 + (iy + 0.5) * (cell_ + slackY) + rng.uniform(-0.5, 0.5) * slackY, z0 + layer * cell_);
+      Vec3d pos;
+      for (int tries = 0;; ++tries) {
+        const int layer = slot / (nx_ * ny_), c = cells[slot % (nx_ * ny_)];
+        ++slot;
+        const int ix = c % nx_, iy = c / nx_;
+        pos = Vec3d(-area.x() / 2 + (ix + 0.5) * (cell_ + slackX) + rng.uniform(-0.5, 0.5) * slackX,
+                    -area.y() / 2 + (iy + 0.5) * (cell_ + slackY) + rng.uniform(-0.5, 0.5) * slackY, z0 + layer * cell_);
+        if (!binQuery_ || binQuery_->distance(pos, maxRadius_ + 1) > maxRadius_ || tries > 64 * nx_ * ny_) break;
+      }
       const Eigen::Quaterniond q = randomRotation(rng);
       addBody(kinds[k], pos, q);
     }
@@ -495,6 +507,7 @@ class PileSimulation {
   std::vector<PartBody> bodiesOf_;
   double maxRadius_ = 0, cell_ = 0, margin_ = 0, maxSpeed_ = 0, stillLin_ = 0, windowT_ = 0;
   int nx_ = 0, ny_ = 0;
+  std::unique_ptr<MeshQuery> binQuery_;  // a user bin mesh, for spawn slots clear of it
   World w_;
   std::vector<btCompoundShape*> shapeOf_;
   std::vector<btVector3> inertiaOf_;

@@ -239,6 +239,34 @@ TEST(Physics, FunnelWallsLeanOutwardsAndHoldThePile) {
   }
 }
 
+// A user bin mesh whose funnel walls reach into the spawn grid: slots touching the mesh are
+// passed over, so no part starts inside a wall.
+TEST(Physics, UserFunnelMeshSpawnsClearOfItsWalls) {
+  BinSpec boxes;
+  boxes.innerSize = {200, 150, 80};
+  boxes.wall = 6;
+  boxes.wallSlopeDeg = 15;
+  TriangleMesh m;
+  for (const BoxPiece& b : binBoxes(boxes)) {
+    TriangleMesh box = makeBox(2 * b.halfExtents);
+    for (auto& p : box.positions) p = (b.rotation * p.cast<double>() + b.center).cast<float>();
+    appendMesh(m, box);
+  }
+  Model mesh;
+  mesh.source = "user funnel";
+  mesh.parts.push_back({m, -1});
+  BinSpec bin;
+  bin.innerSize = boxes.innerSize;
+  bin.mesh = std::make_shared<const Model>(mesh);
+  const PartPhysics p = channelPhysics();
+  DropSpec spec;
+  spec.count = 40;
+  spec.seed = 5;
+  const DropResult r = dropParts(p, bin, spec);
+  EXPECT_GE(r.worldFromModel.size(), 37u) << removalSummary(r.removed);
+  EXPECT_EQ(r.worldFromModel.size() + r.removed.size(), 40u);
+}
+
 TEST(Physics, MixedKindsShareOnePileWithoutPenetration) {
   // Parts plus distractor-like bodies of other shapes and sizes in one drop.
   const PartPhysics part = channelPhysics();

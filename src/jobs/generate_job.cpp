@@ -71,14 +71,18 @@ std::string cameraFileText(const PinholeIntrinsics& K, double depthScale) {
 // Where a sensor's depth images differ from the geometry (the validator reads it).
 bool sensorDepthDiffers(const SensorSpec& s, const DatasetConfig& cfg) { return s.depth && s.model.depth.enabled && cfg.output.depth != "clean"; }
 
+json modalitiesJson(const SensorSpec& s) {
+  json m = json::array();
+  for (const auto& [on, name] : {std::pair{s.rgb, "rgb"}, {s.gray, "gray"}, {s.depth, "depth"}})
+    if (on) m.push_back(name);
+  return m;
+}
+
 // A rig's sensors, for binsynth_dataset.json: what each writes and in which files.
 json rigFields(const DatasetConfig& cfg) {
   json sensors = json::array();
   for (const SensorSpec& s : cfg.rig) {
-    json m = json::array();
-    for (const auto& [on, name] : {std::pair{s.rgb, "rgb"}, {s.gray, "gray"}, {s.depth, "depth"}})
-      if (on) m.push_back(name);
-    json e = {{"name", s.name}, {"modalities", m}, {"width", s.intrinsics.width}, {"height", s.intrinsics.height}, {"depth_scale", s.depthScale}};
+    json e = {{"name", s.name}, {"modalities", modalitiesJson(s)}, {"width", s.intrinsics.width}, {"height", s.intrinsics.height}, {"depth_scale", s.depthScale}};
     if (s.rgb) e["rgb_format"] = s.rgbFormat;
     if (s.gray) e["gray_format"] = s.grayFormat, e["gray_bits"] = s.grayBits;
     if (s.depth) e["depth_format"] = s.depthFormat;
@@ -116,7 +120,7 @@ DatasetJobContent datasetContent(const DatasetConfig& cfg) {
   } else {
     if (sensorDepthDiffers(cfg.rig[0], cfg)) c.datasetFields["depth_images"] = cfg.output.depth;
     // A one-sensor rig may write other images than rgb + depth: say which.
-    if (const SensorSpec& s = cfg.rig[0]; !s.rgb || s.gray || !s.depth) c.datasetFields["modalities"] = rigFields(cfg)[0]["modalities"];
+    if (const SensorSpec& s = cfg.rig[0]; !s.rgb || s.gray || !s.depth) c.datasetFields["modalities"] = modalitiesJson(s);
   }
   json meshes = json::object();
   auto addMesh = [&](const std::shared_ptr<const Model>& m) {

@@ -128,7 +128,8 @@ namespace {
 class PhongFileLook {
  public:
   PhongFileLook() = default;
-  PhongFileLook(const NaiveConfig& c, const Scene& scene) : scene_(&scene) {
+  PhongFileLook(const NaiveConfig& c, const EmbreeScene& es) : scene_(&es.scene()) {
+    const Scene& scene = es.scene();
     bool any = false;
     for (const Instance& in : scene.instances) any = any || c.objects[in.modelIndex].ownLook();
     if (!any) return;
@@ -138,9 +139,8 @@ class PhongFileLook {
       own_[i] = c.objects[scene.instances[i].modelIndex].ownLook();
       objects.push_back({scene.instances[i].modelIndex, scene.instances[i].worldFromModel});  // the world is the camera frame
     }
-    es_ = std::make_unique<EmbreeScene>(device_, scene, BvhPrecision::Fast);
     textures_ = std::make_unique<TextureCache>(scene);
-    hits_ = traceObjects(*es_, objects, scene.camera.intrinsics);
+    hits_ = traceObjects(es, objects, scene.camera.intrinsics);  // the ground truth's BVH: each model's own
   }
   bool empty() const { return own_.empty(); }
   Vec3d colour(int x, int y, int inst) const {
@@ -170,15 +170,14 @@ class PhongFileLook {
  private:
   const Scene* scene_ = nullptr;
   std::vector<char> own_;
-  EmbreeDevice device_;
-  std::unique_ptr<EmbreeScene> es_;
   std::unique_ptr<TextureCache> textures_;
   PixelHits hits_;
 };
 
 // The image: the instances shaded (Phong with a random light, or path-traced), the background
 // where no instance is, then the photometric augmentations.
-ImageU8 naiveImage(const NaiveConfig& c, uint64_t index, const Scene& scene, const GroundTruth& gt, const BackgroundSource& backgrounds) {
+ImageU8 naiveImage(const NaiveConfig& c, uint64_t index, const EmbreeScene& sceneBvh, const GroundTruth& gt, const BackgroundSource& backgrounds) {
+  const Scene& scene = sceneBvh.scene();
   Rng rng(deriveSeed(c.seed, index, "naive-image"));
   const PinholeIntrinsics& k = scene.camera.intrinsics;
   PhongLight light = c.light;
@@ -187,7 +186,7 @@ ImageU8 naiveImage(const NaiveConfig& c, uint64_t index, const Scene& scene, con
   light.diffuse += c.lightJitter * rng.uniform(-1, 1);
   light.specular += c.lightJitter * rng.uniform(-1, 1);
   ImageU8 img = backgrounds.draw(rng, k.width, k.height);
-  const PhongFileLook fileLook = c.pathTraced ? PhongFileLook() : PhongFileLook(c, scene);
+  const PhongFileLook fileLook = c.pathTraced ? PhongFileLook() : PhongFileLook(c, sceneBvh);
   ImageF path;
   if (c.pathTraced) {
     Scene lit = scene;
@@ -285,7 +284,7 @@ void makeChunk(const NaiveConfig& c, int chunk, const fs::path& dir, const Backg
       v.scene = drawNaiveScene(c, index);
       const EmbreeScene es(device, v.scene);
       v.gt = renderGroundTruth(es, gto);
-      v.image = naiveImage(c, index, v.scene, v.gt, bg);
+      v.image = naiveImage(c, index, es, v.gt, bg);
     });
     for (size_t i = 0; i < views.size(); ++i) {
       writer.addView(b0 + static_cast<int>(i), views[i].scene, views[i].gt, views[i].image);

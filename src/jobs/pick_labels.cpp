@@ -267,16 +267,26 @@ std::vector<std::vector<SuctionPoint>> pickSuction(const PickScene& s, const Pin
   const auto& ann = labels.annotated;
   std::vector<std::vector<SuctionPoint>> out(ann.size());
   const Rigid3d& worldFromCam = camera.worldFromCam;
+  // Each instance's first-hit pixels: how many, and their rows and columns (one pass over the image).
+  const size_t n = s.scene->instances.size();
+  std::vector<int64_t> count(n, 0);
+  std::vector<int> x0(n, gt.width), x1(n, -1), y0(n, gt.height), y1(n, -1);
+  for (int y = 0; y < gt.height; ++y)
+    for (int x = 0; x < gt.width; ++x) {
+      const int i = gt.instance[gt.index(x, y)];
+      if (i < 0) continue;
+      ++count[i];
+      x0[i] = std::min(x0[i], x), x1[i] = std::max(x1[i], x), y0[i] = std::min(y0[i], y), y1[i] = std::max(y1[i], y);
+    }
   tbb::parallel_for(size_t(0), ann.size(), [&](size_t g) {
     const int inst = ann[g].instance;
-    // This part's first-hit pixels, on a grid of about 48 candidates.
-    int64_t count = 0;
-    for (size_t p = 0; p < gt.instance.size(); ++p) count += gt.instance[p] == inst;
-    if (count == 0) return;
-    const int step = std::max(1, static_cast<int>(std::lround(std::sqrt(double(count) / 48.0))));
+    if (count[inst] == 0) return;
+    // A grid of about 48 candidates over the image, visited inside the part's pixel box.
+    const int step = std::max(1, static_cast<int>(std::lround(std::sqrt(double(count[inst]) / 48.0))));
+    auto first = [&](int lo) { return step / 2 + std::max(0, (lo - step / 2 + step - 1) / step) * step; };
     std::vector<SuctionPoint> cands;
-    for (int y = step / 2; y < gt.height; y += step)
-      for (int x = step / 2; x < gt.width; x += step) {
+    for (int y = first(y0[inst]); y <= y1[inst]; y += step)
+      for (int x = first(x0[inst]); x <= x1[inst]; x += step) {
         const size_t p = gt.index(x, y);
         if (gt.instance[p] != inst || !(gt.depth[p] > 0)) continue;
         const Vec3d pc = camera.intrinsics.camRayThrough(x, y) * double(gt.depth[p]);

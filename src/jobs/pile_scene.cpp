@@ -5,22 +5,6 @@
 
 namespace binsynth {
 
-namespace {
-
-// The bin's render mesh: exactly the boxes the physics collides with.
-TriangleMesh binMesh(const BinSpec& bin) {
-  if (bin.wallSlopeDeg <= 0) return makeBin(bin.innerSize, bin.wall);
-  TriangleMesh m;
-  for (const BoxPiece& b : binBoxes(bin)) {
-    TriangleMesh box = makeBox(2 * b.halfExtents, Vec3d::Zero());
-    for (auto& p : box.positions) p = (b.rotation * p.cast<double>() + b.center).cast<float>();
-    for (auto& n : box.normals) n = (b.rotation * n.cast<double>()).cast<float>();
-    appendMesh(m, box);
-  }
-  return m;
-}
-
-}  // namespace
 
 Scene buildPileScene(const std::vector<PileModel>& types, const std::vector<PlacedPart>& parts, const BinSpec& bin,
                      const Material& binMaterial, const Material& floorMaterial, const PinholeCamera& camera) {
@@ -41,7 +25,7 @@ Scene buildPileScene(const std::vector<PileModel>& types, const std::vector<Plac
     m.parts.push_back({std::move(mesh), -1});
     return std::make_shared<const Model>(std::move(m));
   };
-  s.models.push_back(bin.mesh ? bin.mesh : primitive(binMesh(bin), "bin"));
+  s.models.push_back(bin.mesh ? bin.mesh : primitive(bin.wallSlopeDeg > 0 ? binBoxesMesh(bin) : makeBin(bin.innerSize, bin.wall), "bin"));
   const Vec2d floor = floorPlaneSize(bin);
   s.models.push_back(primitive(makePlane(floor.x(), floor.y()), "plane"));
   for (const PileModel& t : types) s.models.push_back(t.model);

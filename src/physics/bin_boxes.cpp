@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "assets/primitives.h"
+
 namespace binsynth {
 
 std::vector<BoxPiece> binBoxes(const BinSpec& bin) {
@@ -35,6 +37,17 @@ std::vector<BoxPiece> binBoxes(const BinSpec& bin) {
       {{0, -(in.y() + w) / 2, in.z() / 2}, {in.x() / 2, w / 2, in.z() / 2}},
       {{0, (in.y() + w) / 2, in.z() / 2}, {in.x() / 2, w / 2, in.z() / 2}},
   };
+}
+
+TriangleMesh binBoxesMesh(const BinSpec& bin) {
+  TriangleMesh m;
+  for (const BoxPiece& b : binBoxes(bin)) {
+    TriangleMesh box = makeBox(2 * b.halfExtents, Vec3d::Zero());
+    for (auto& p : box.positions) p = (b.rotation * p.cast<double>() + b.center).cast<float>();
+    for (auto& n : box.normals) n = (b.rotation * n.cast<double>()).cast<float>();
+    appendMesh(m, box);
+  }
+  return m;
 }
 
 }  // namespace binsynth

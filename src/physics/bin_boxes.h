@@ -15,5 +15,7 @@ struct BoxPiece {
 };
 
 std::vector<BoxPiece> binBoxes(const BinSpec& bin);
+// Those boxes as one triangle mesh (mm, world frame): the render mesh of a funnel bin.
+TriangleMesh binBoxesMesh(const BinSpec& bin);
 
 }  // namespace binsynth

@@ -246,15 +246,9 @@ TEST(Physics, UserFunnelMeshSpawnsClearOfItsWalls) {
   boxes.innerSize = {200, 150, 80};
   boxes.wall = 6;
   boxes.wallSlopeDeg = 15;
-  TriangleMesh m;
-  for (const BoxPiece& b : binBoxes(boxes)) {
-    TriangleMesh box = makeBox(2 * b.halfExtents);
-    for (auto& p : box.positions) p = (b.rotation * p.cast<double>() + b.center).cast<float>();
-    appendMesh(m, box);
-  }
   Model mesh;
   mesh.source = "user funnel";
-  mesh.parts.push_back({m, -1});
+  mesh.parts.push_back({binBoxesMesh(boxes), -1});
   BinSpec bin;
   bin.innerSize = boxes.innerSize;
   bin.mesh = std::make_shared<const Model>(mesh);

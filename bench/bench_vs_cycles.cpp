@@ -88,6 +88,29 @@ json matrixJson(const Eigen::Matrix4d& m) {
 
 json vecJson(const Vec3d& v) { return {v.x(), v.y(), v.z()}; }
 
+// Texture coordinates per triangle corner, as the path tracer computes them at a hit (a box
+// projection is linear over a triangle: its corners' values interpolate to the hit's).
+json cornerUvs(const TriangleMesh& mesh, const Material& m) {
+  json uvs = json::array();
+  for (const auto& t : mesh.triangles) {
+    const Vec3f p0 = mesh.positions[t[0]], p1 = mesh.positions[t[1]], p2 = mesh.positions[t[2]];
+    const Vec3f ng = (p1 - p0).cross(p2 - p0).cwiseAbs();
+    const int axis = ng.x() >= ng.y() && ng.x() >= ng.z() ? 0 : (ng.y() >= ng.z() ? 1 : 2);
+    for (int k = 0; k < 3; ++k) {
+      Vec2d uv;
+      if (m.projectionTileMm > 0) {
+        const Vec3f& p = mesh.positions[t[k]];
+        const double x = p[(axis + 1) % 3] / m.projectionTileMm, y = p[(axis + 2) % 3] / m.projectionTileMm;
+        uv = Vec2d(m.uvRotationCos * x - m.uvRotationSin * y, m.uvRotationSin * x + m.uvRotationCos * y);
+      } else {
+        uv = mesh.uvs.at(t[k]).cast<double>().cwiseProduct(m.uvScale.cast<double>());
+      }
+      uvs.insert(uvs.end(), {uv.x(), uv.y()});
+    }
+  }
+  return uvs;
+}
+
 // The scene as cycles_render.py reads it (mm, OpenCV camera; the script converts).
 json exportScene(const BenchScene& b) {
   const Scene& s = b.scene;
@@ -100,16 +123,28 @@ json exportScene(const BenchScene& b) {
                  {"glossy_bounces", b.settings.maxGlossyBounces}, {"filter_width", b.settings.filterWidth}, {"threads", 2}};
   for (const Material& m : s.materials) {
     const double f0 = std::pow((m.ior - 1) / (m.ior + 1), 2);  // Blender's principled: F0 = 0.08 specular
+    if (!m.normalTexture.empty() || !m.roughnessTexture.empty() || !m.metallicTexture.empty() || m.baseColorImage)
+      throw std::runtime_error("cycles_render.py takes base-colour textures and vertex colours only: material " + m.name);
     j["materials"].push_back({{"name", m.name}, {"base_color", vecJson(m.baseColor.cast<double>())}, {"metallic", m.metallic},
-                              {"roughness", m.roughness}, {"blender_specular", std::min(1.0, m.specular * f0 / 0.08)}});
+                              {"roughness", m.roughness}, {"blender_specular", std::min(1.0, m.specular * f0 / 0.08)},
+                              {"texture", m.baseColorTexture}, {"vertex_colors", m.vertexColors}});
   }
-  for (const auto& model : s.models) {
+  for (size_t mi = 0; mi < s.models.size(); ++mi) {
+    const Model& model = *s.models[mi];
+    // The material each part wears on the model's first instance (UVs of a box projection
+    // depend on it; the textured scene gives all instances of a model the same materials).
+    const auto first = std::find_if(s.instances.begin(), s.instances.end(), [&](const Instance& i) { return i.modelIndex == static_cast<int>(mi); });
     json parts = json::array();
-    for (const Model::Part& p : model->parts) {
+    for (size_t pi = 0; pi < model.parts.size(); ++pi) {
+      const TriangleMesh& mesh = model.parts[pi].mesh;
       json jp = {{"positions", json::array()}, {"normals", json::array()}, {"triangles", json::array()}};
-      for (const Vec3f& v : p.mesh.positions) jp["positions"].insert(jp["positions"].end(), {v.x(), v.y(), v.z()});
-      for (const Vec3f& n : p.mesh.normals) jp["normals"].insert(jp["normals"].end(), {n.x(), n.y(), n.z()});
-      for (const auto& t : p.mesh.triangles) jp["triangles"].insert(jp["triangles"].end(), {t[0], t[1], t[2]});
+      for (const Vec3f& v : mesh.positions) jp["positions"].insert(jp["positions"].end(), {v.x(), v.y(), v.z()});
+      for (const Vec3f& n : mesh.normals) jp["normals"].insert(jp["normals"].end(), {n.x(), n.y(), n.z()});
+      for (const auto& t : mesh.triangles) jp["triangles"].insert(jp["triangles"].end(), {t[0], t[1], t[2]});
+      const Material* mat = first == s.instances.end() ? nullptr : &s.materials[static_cast<size_t>(first->partMaterials[pi])];
+      if (mat && !mat->baseColorTexture.empty()) jp["uvs"] = cornerUvs(mesh, *mat);
+      if (mat && mat->vertexColors)
+        for (const Vec3f& c : mesh.linearColors) jp["colors"].insert(jp["colors"].end(), {c.x(), c.y(), c.z()});
       parts.push_back(jp);
     }
     j["models"].push_back(parts);
@@ -159,6 +194,55 @@ std::vector<Rigid3d> dropPile(const PartConfig& part, const BinSpec& bin) {
   return dropParts(phys, bin, spec).worldFromModel;
 }
 
+// An 8-bit sRGB texture file of squares or stripes (two colours), for the textured scene.
+std::string writePattern(const fs::path& file, int size, int square, bool stripes, const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+  ImageU8 img(size, size, 3);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const bool first = stripes ? (x / square) % 2 == 0 : (x / square + y / square) % 2 == 0;
+      for (int c = 0; c < 3; ++c) img.at(x, y, c) = static_cast<uint8_t>(first ? a[c] : b[c]);
+    }
+  writePng(file, img);
+  return fs::absolute(file).string();
+}
+
+// The textured scene's two part types, both of the benchmark's part geometry: one with vertex
+// colours (bands across x, sRGB values as a PLY stores them), one with planar UVs over its
+// top view and a checker base-colour texture.
+std::vector<PileModel> texturedTypes(const PartConfig& part, const Material& preset, const fs::path& out) {
+  Model coloured = *part.model, textured = *part.model;
+  for (Model::Part& p : coloured.parts) {
+    TriangleMesh& m = p.mesh;
+    m.colors.clear(), m.linearColors.clear();
+    for (const Vec3f& v : m.positions) {
+      const float t = 0.5f + 0.5f * std::sin(v.x() / 4.0f);
+      const Vec3f c = (1 - t) * Vec3f(0.85f, 0.15f, 0.10f) + t * Vec3f(0.95f, 0.85f, 0.20f);
+      m.colors.push_back(c);
+      m.linearColors.emplace_back(srgbToLinear(c.x()), srgbToLinear(c.y()), srgbToLinear(c.z()));
+    }
+  }
+  coloured.vertexColors = true;
+  Eigen::AlignedBox3f box;
+  for (const Model::Part& p : textured.parts)
+    for (const Vec3f& v : p.mesh.positions) box.extend(v);
+  for (Model::Part& p : textured.parts) {
+    p.mesh.uvs.clear();
+    for (const Vec3f& v : p.mesh.positions)
+      p.mesh.uvs.emplace_back((v.x() - box.min().x()) / box.sizes().x(), (v.y() - box.min().y()) / box.sizes().y());
+    p.materialSlot = 0;
+  }
+  Material file;
+  file.name = "checker";
+  file.baseColor = Vec3f::Ones();
+  file.baseColorTexture = writePattern(out / "part_checker.png", 64, 8, false, {40, 110, 220}, {235, 230, 220});
+  textured.materials = {file};
+  auto type = [&](Model m, int id) {
+    auto model = std::make_shared<const Model>(std::move(m));
+    return PileModel{model, id, preset, partMaterials(*model, preset, FileAppearance::Use)};
+  };
+  return {type(std::move(coloured), 1), type(std::move(textured), 2)};
+}
+
 BenchScene makeBenchScene(const std::string& name, const PartConfig& part, const BinSpec& bin, const std::vector<Rigid3d>& poses,
                           const fs::path& out) {
   BenchScene b;
@@ -195,10 +279,23 @@ BenchScene makeBenchScene(const std::string& name, const PartConfig& part, const
     partM.baseColor = Vec3f(0.62f, 0.62f, 0.64f), partM.metallic = 1.0f, partM.roughness = 0.3f;
     binM.roughness = 0.25f;
     b.settings.maxGlossyBounces = 3;
+  } else if (name == "textured") {
+    b.description = "vertex-coloured and UV-textured parts (alternating) in a box-projected striped bin on a checker floor, rect light + constant environment, 3 bounces, 0 glossy";
+    binM.baseColor = Vec3f::Ones(), floorM.baseColor = Vec3f::Ones();
+    binM.baseColorTexture = writePattern(out / "bin_stripes.png", 128, 16, true, {30, 70, 160}, {170, 180, 190});
+    binM.projectionTileMm = 40, binM.uvRotationCos = std::cos(0.3), binM.uvRotationSin = std::sin(0.3);
+    floorM.baseColorTexture = writePattern(out / "floor_checker.png", 128, 32, false, {90, 90, 90}, {200, 200, 200});
+    floorM.projectionTileMm = 120;
   } else {
     throw std::runtime_error("unknown scene " + name);
   }
-  b.scene = buildPileScene({part.model, part.objId, partM, partMaterials(*part.model, partM, FileAppearance::Use)}, poses, bin, binM, floorM, overheadCamera(bin, 640, 480, 300));
+  if (name == "textured") {
+    std::vector<PlacedPart> placed;
+    for (size_t i = 0; i < poses.size(); ++i) placed.push_back({static_cast<int>(i % 2), poses[i]});
+    b.scene = buildPileScene(texturedTypes(part, partM, out), placed, bin, binM, floorM, overheadCamera(bin, 640, 480, 300));
+  } else {
+    b.scene = buildPileScene({part.model, part.objId, partM, partMaterials(*part.model, partM, FileAppearance::Use)}, poses, bin, binM, floorM, overheadCamera(bin, 640, 480, 300));
+  }
   b.scene.lights = lights;
   b.window[0] = 240, b.window[1] = 180, b.window[2] = 160, b.window[3] = 120;
   return b;
@@ -411,8 +508,16 @@ void radiometryCheck(const Options& o, const PartConfig& part, const BinSpec& bi
   constexpr int kSpp = 256;
   std::printf("\n== radiometry: the pile with diffuse materials, one light at a time, %d spp on the window; mean binsynth/Cycles (1 +- 0.03 expected)\n",
               kSpp);
-  for (const auto& [name, light] : cases) {
-    BenchScene b = constEnv;
+  std::vector<std::pair<std::string, const BenchScene*>> bases(cases.size(), {"", &constEnv});
+  BenchScene textured;
+  if (std::find(o.scenes.begin(), o.scenes.end(), "textured") != o.scenes.end()) {
+    textured = makeBenchScene("textured", part, bin, poses, o.out);
+    bases.push_back({"textured_", &textured}), bases.push_back({"textured_", &textured});
+  }
+  for (size_t i = 0; i < bases.size(); ++i) {
+    const std::string name = bases[i].first + cases[i < cases.size() ? i : i - cases.size()].first;
+    const Light& light = cases[i < cases.size() ? i : i - cases.size()].second;
+    BenchScene b = *bases[i].second;
     b.name = "radiometry_" + name;
     for (Material& m : b.scene.materials) m.specular = 0, m.metallic = 0, m.roughness = 0.5f;
     b.scene.lights = {light};

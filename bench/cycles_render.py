@@ -85,13 +85,43 @@ cam.matrix_world = m @ Matrix.Diagonal((1, -1, -1, 1))  # OpenCV (z forward, y d
 sc.collection.objects.link(cam)
 sc.camera = cam
 
-# Materials: the principled BSDF with the exported parameters.
+# Materials: the principled BSDF with the exported parameters; a base-colour texture (sRGB,
+# bilinear, repeating, on the mesh's UV map "uv") and vertex colours (linear, attribute "col")
+# multiply the base colour, as in binsynth.
 mats = []
 for md in d["materials"]:
     mat = bpy.data.materials.new(md["name"])
     mat.use_nodes = True
-    p = mat.node_tree.nodes["Principled BSDF"]
+    nodes, links = mat.node_tree.nodes, mat.node_tree.links
+    p = nodes["Principled BSDF"]
     p.inputs["Base Color"].default_value = (*md["base_color"], 1.0)
+    factors = []
+    if md.get("texture"):
+        tex = nodes.new("ShaderNodeTexImage")
+        tex.image = bpy.data.images.load(md["texture"], check_existing=True)
+        tex.image.colorspace_settings.name = "sRGB"
+        tex.interpolation, tex.extension = "Linear", "REPEAT"
+        uv = nodes.new("ShaderNodeUVMap")
+        uv.uv_map = "uv"
+        links.new(uv.outputs["UV"], tex.inputs["Vector"])
+        factors.append(tex.outputs["Color"])
+    if md.get("vertex_colors"):
+        vc = nodes.new("ShaderNodeVertexColor")
+        vc.layer_name = "col"
+        factors.append(vc.outputs["Color"])
+    colour = None
+    for f in factors:
+        mix = nodes.new("ShaderNodeMixRGB")
+        mix.blend_type = "MULTIPLY"
+        mix.inputs["Fac"].default_value = 1.0
+        if colour is None:
+            mix.inputs["Color1"].default_value = (*md["base_color"], 1.0)
+        else:
+            links.new(colour, mix.inputs["Color1"])
+        links.new(f, mix.inputs["Color2"])
+        colour = mix.outputs["Color"]
+    if colour is not None:
+        links.new(colour, p.inputs["Base Color"])
     p.inputs["Metallic"].default_value = md["metallic"]
     p.inputs["Roughness"].default_value = md["roughness"]
     p.inputs["Specular"].default_value = md["blender_specular"]
@@ -111,6 +141,12 @@ for model in d["models"]:
             n = part["normals"]
             me.use_auto_smooth = True
             me.normals_split_custom_set_from_vertices([(n[i], n[i + 1], n[i + 2]) for i in range(0, len(n), 3)])
+        if part.get("uvs"):  # per triangle corner: the loops in from_pydata's order
+            me.uv_layers.new(name="uv").data.foreach_set("uv", part["uvs"])
+        if part.get("colors"):  # per vertex, linear
+            c = part["colors"]
+            attr = me.color_attributes.new("col", "FLOAT_COLOR", "POINT")
+            attr.data.foreach_set("color", [x for i in range(0, len(c), 3) for x in (c[i], c[i + 1], c[i + 2], 1.0)])
         me.materials.append(None)  # one slot, filled per object
         parts.append(me)
     meshes.append(parts)

@@ -158,10 +158,10 @@ class PhongFileLook {
     if (!mesh.colors.empty()) {
       base = Vec3d::Zero();
       for (int k = 0; k < 3; ++k) base += b[k] * mesh.colors[tri[k]].cast<double>();
-    } else if (const Texture* t = textures_->baseColor(in.partMaterials[part]); t && !mesh.uvs.empty()) {
+    } else if (const MaterialMaps& maps = textures_->maps(in.partMaterials[part]); maps.hasColor && !mesh.uvs.empty()) {
       Vec2d uv = Vec2d::Zero();
       for (int k = 0; k < 3; ++k) uv += b[k] * mesh.uvs[tri[k]].cast<double>();
-      const Vec3d lin = t->lookup(uv);
+      const Vec3d lin = maps.sample(uv).color;
       for (int k = 0; k < 3; ++k) base[k] = linearToSrgb8(static_cast<float>(lin[k])) / 255.0;
     }
     return base.cwiseProduct(mat.baseColor.cast<double>());

@@ -28,6 +28,7 @@ struct SurfaceHit {
   Vec2d uv{0, 0};
   int material = 0;
   Vec3d vertexColor{1, 1, 1};  // the mesh's interpolated linear vertex colour, where its material uses them
+  MapValues maps;              // the material's textures at uv
 };
 
 // Origin offset off a surface along its geometric normal, scaled with the coordinates' size:
@@ -67,7 +68,8 @@ RTCRayHit packetLane(const RTCRayHit16& p, int j) {
   return r;
 }
 
-SurfaceHit surfaceOf(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, const RTCRayHit& rh, const TextureCache& tex) {
+// `coneWidth`: the width of the ray's footprint at the hit (world units), for the textures' level.
+SurfaceHit surfaceOf(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, const RTCRayHit& rh, const TextureCache& tex, double coneWidth) {
   const Scene& scene = es.scene();
   const Instance& inst = scene.instances[rh.hit.instID[0]];
   const TriangleMesh& mesh = scene.models[inst.modelIndex]->parts[rh.hit.geomID].mesh;
@@ -85,15 +87,19 @@ SurfaceHit surfaceOf(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, cons
   // Texture coordinates and the direction of increasing u (model frame), for normal maps.
   const Material& mat = scene.materials[s.material];
   Vec3d tangentModel = Vec3d::Zero();
+  const MaterialMaps& maps = tex.maps(s.material);
+  double uvPerWorldSq = 0;  // (uv units per world unit along the surface)^2
   if (mat.projectionTileMm > 0) {
-    const Vec3d pm = inst.worldFromModel.inverse(Eigen::Isometry) * s.p;
-    const Vec3d nm(std::abs(rh.hit.Ng_x), std::abs(rh.hit.Ng_y), std::abs(rh.hit.Ng_z));
-    const int axis = nm.x() >= nm.y() && nm.x() >= nm.z() ? 0 : (nm.y() >= nm.z() ? 1 : 2);
+    const Vec3d pm = rot.transpose() * (s.p - inst.worldFromModel.translation());  // model frame
+    const double nm[3] = {std::abs(rh.hit.Ng_x), std::abs(rh.hit.Ng_y), std::abs(rh.hit.Ng_z)};
+    const int axis = nm[0] >= nm[1] && nm[0] >= nm[2] ? 0 : (nm[1] >= nm[2] ? 1 : 2);
     const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
     const double c = mat.uvRotationCos, sn = mat.uvRotationSin;
-    const double x = pm[a1] / mat.projectionTileMm, y = pm[a2] / mat.projectionTileMm;
+    const double perTile = 1.0 / mat.projectionTileMm;
+    const double x = pm[a1] * perTile, y = pm[a2] * perTile;
     s.uv = Vec2d(c * x - sn * y, sn * x + c * y);
     tangentModel[a1] = c, tangentModel[a2] = -sn;
+    uvPerWorldSq = perTile * perTile;
   } else if (!mesh.uvs.empty()) {
     s.uv = (w * mesh.uvs[tri[0]].cast<double>() + u * mesh.uvs[tri[1]].cast<double>() + v * mesh.uvs[tri[2]].cast<double>())
                .cwiseProduct(mat.uvScale.cast<double>());
@@ -103,16 +109,22 @@ SurfaceHit surfaceOf(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, cons
     const Vec3d e1 = p1 - p0, e2 = p2 - p0;
     const Vec2d d1 = t1 - t0, d2 = t2 - t0;
     const double det = d1.x() * d2.y() - d1.y() * d2.x();
-    if (std::abs(det) > 1e-20) tangentModel = (e1 * d2.y() - e2 * d1.y()) / det;
+    if (maps.hasNormal && std::abs(det) > 1e-20) tangentModel = (e1 * d2.y() - e2 * d1.y()) / det;
+    if (maps.any()) uvPerWorldSq = std::abs(det * mat.uvScale.x() * mat.uvScale.y()) / std::max(e1.cross(e2).norm(), 1e-30);  // uv area / area
   }
-  if (const Texture* nmap = tex.normalMap(s.material); nmap && tangentModel.squaredNorm() > 0) {
+  if (maps.any()) {
+    // The footprint across the surface: the cone's width stretched by the incidence (the
+    // geometric mean of the ellipse's axes, width and width / cos).
+    const double cosIn = std::max(std::abs(d.dot(s.ng)), 1.0 / 64);
+    s.maps = maps.sample(s.uv, coneWidth * coneWidth * uvPerWorldSq / cosIn);
+  }
+  if (maps.hasNormal && tangentModel.squaredNorm() > 0) {
     Vec3d tangent = rot * tangentModel;
-    tangent = (tangent - s.ns * s.ns.dot(tangent)).normalized();
+    tangent = unit(tangent - s.ns * s.ns.dot(tangent));
     const Vec3d bitangent = s.ns.cross(tangent);
-    Vec3d m = 2 * nmap->lookup(s.uv) - Vec3d::Ones();
-    if (mat.normalGreenDown) m.y() = -m.y();
+    const Vec3d m = 2 * s.maps.normal - Vec3d::Ones();  // green = +v (a DirectX map's flipped by the lookup)
     const double scale = mat.normalScale;
-    const Vec3d n = (scale * m.x() * tangent + scale * m.y() * bitangent + m.z() * s.ns).normalized();
+    const Vec3d n = unit(scale * m.x() * tangent + scale * m.y() * bitangent + m.z() * s.ns);
     if (n.allFinite()) s.ns = n;
   }
   // Both normals on the side the ray came from.
@@ -123,12 +135,13 @@ SurfaceHit surfaceOf(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, cons
 
 PrincipledBsdf bsdfAt(const Scene& scene, const TextureCache& tex, const SurfaceHit& s) {
   const Material& m = scene.materials[s.material];
+  const MaterialMaps& maps = tex.maps(s.material);
   Vec3d base = m.baseColor.cast<double>().cwiseProduct(s.vertexColor);
-  if (const Texture* t = tex.baseColor(s.material)) base = base.cwiseProduct(t->lookup(s.uv));
+  if (maps.hasColor) base = base.cwiseProduct(s.maps.color);
   if (m.vertexColors) base = base.cwiseMin(1.0);  // a jittered factor over vertex colours may pass 1
   double roughness = m.roughness, metallic = m.metallic;
-  if (const Texture* t = tex.roughness(s.material)) roughness = std::clamp(roughness * t->lookupChannel(s.uv, m.roughnessChannel), 0.0, 1.0);
-  if (const Texture* t = tex.metallic(s.material)) metallic = std::clamp(metallic * t->lookupChannel(s.uv, m.metallicChannel), 0.0, 1.0);
+  if (maps.hasRoughness) roughness = std::clamp(roughness * s.maps.roughness, 0.0, 1.0);
+  if (maps.hasMetallic) metallic = std::clamp(metallic * s.maps.metallic, 0.0, 1.0);
   return PrincipledBsdf(base, roughness, metallic, m.ior, m.specular);
 }
 
@@ -212,6 +225,9 @@ struct PathState {
   Vec3d albedo = Vec3d::Ones(), normal = Vec3d::Zero();
   double hitDistance = 0;
   int firstInstance = -1;  // instance of the first hit, -1 = none
+  // The ray's cone (Akenine-Moller et al. 2019, "Texture level of detail strategies for real-time
+  // ray tracing"): its width at the origin and its spread angle (radians), for texture levels.
+  double coneWidth = 0, coneSpread = 0;
   PathState() = default;
   PathState(const Vec3d& org, const Vec3d& dir) : o(org), d(dir), prevP(org) {}
 };
@@ -256,6 +272,10 @@ constexpr double kStuckShare = 0.25;
 // denoised (3 spp: 43.68 against 43.32; 12 spp: 49.35 against 49.06).
 constexpr int kMixtureSpp = 16;
 
+// A diffuse bounce's cone spread (radians): its hit integrates the texture over a wide area, so
+// it reads a coarse level (the level's mean is the area's mean).
+constexpr double kDiffuseSpread = 0.5;
+
 LobePlan planLobes(const PrincipledBsdf& bsdf, const PathState& path, const PathTracerSettings& st, bool constantSky) {
   LobePlan p;
   p.present = bsdf.nonZeroLobes();
@@ -297,7 +317,8 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
     return shadow;
   }
   const int depth = path.depth;
-  const SurfaceHit s = surfaceOf(c.es, path.o, path.d, rh, c.tex);
+  const double coneWidth = path.coneWidth + path.coneSpread * tSurf;
+  const SurfaceHit s = surfaceOf(c.es, path.o, path.d, rh, c.tex, coneWidth);
   const PrincipledBsdf bsdf = bsdfAt(c.es.scene(), c.tex, s);
   if (depth == 0) {
     path.albedo = bsdf.baseColor();
@@ -381,6 +402,10 @@ ShadowRay shadeVertex(const TraceContext& c, PathState& path, const RTCRayHit& r
   const Lobe through = lp.skyForStuck ? (lp.cont.diffuse ? Lobe::Diffuse : Lobe::Glossy) : bs.lobe;
   if (through == Lobe::Diffuse) ++path.diffuseBounces;
   if (through == Lobe::Glossy) ++path.glossyBounces;
+  // The cone widens by the lobe it went through: a diffuse bounce by kDiffuseSpread, a glossy one
+  // by twice its GGX alpha (up to that).
+  path.coneWidth = coneWidth;
+  path.coneSpread += through == Lobe::Diffuse ? kDiffuseSpread : std::min(kDiffuseSpread, 2 * bsdf.alpha());
   path.specularChain = false;
   path.prevPdf = bs.pdf;
   path.prevP = s.p;
@@ -584,6 +609,7 @@ void traceTile(const TraceContext& c, const FilterSampler& filter, ImageSums& su
   const PinholeIntrinsics& k = scene.camera.intrinsics;
   const Mat3d rot = scene.camera.worldFromCam.linear();
   const Vec3d org = scene.camera.worldFromCam.translation();
+  const double pixelSpread = 2.0 / (k.fx + k.fy);  // one pixel's angle at the image centre
   const int tilesX = (sums.ww + kTile - 1) / kTile;
   const int tx0 = (tile % tilesX) * kTile, ty0 = (tile / tilesX) * kTile;
   const int txEnd = std::min(tx0 + kTile, sums.ww), tyEnd = std::min(ty0 + kTile, sums.wh);
@@ -632,7 +658,7 @@ void traceTile(const TraceContext& c, const FilterSampler& filter, ImageSums& su
         }
         rtcIntersect16(valid.v, c.es.top(), &ctx, &packet);
         for (int j = 0; j < 16; ++j)
-          if (valid.v[j]) paths[j] = PathState(origins[j], dirs[j]);
+          if (valid.v[j]) paths[j] = PathState(origins[j], dirs[j]), paths[j].coneSpread = pixelSpread;
         traceLanes(c, packet, valid, paths, samplers, shadowCtx, rays);
         for (int j = 0; j < 16; ++j) {
           if (!valid.v[j]) continue;

@@ -11,20 +11,71 @@
 
 namespace binsynth {
 
+// Each texture keeps a mip chain (2x2 box averages, in linear values; 8-bit levels re-encoded
+// as the file is): a lookup with a footprint (the square of its width in uv units, squared to
+// spare a square root per hit; 0 = the finest level) reads the level whose texels are at most
+// that wide, so that far and indirect hits read small,
+// cache-resident levels and see the texture prefiltered.
 class Texture {
  public:
   Texture(const std::string& file, bool colour);
-  explicit Texture(ImageF linear) : img_(std::move(linear)) {}
-  Vec3d lookup(const Vec2d& uv) const;
-  double lookupChannel(const Vec2d& uv, int channel) const;  // one channel (the last one if the image has fewer)
-  size_t bytes() const { return img_.pixels.size() * sizeof(float) + bytes_.pixels.size(); }
+  explicit Texture(ImageF linear);
+  Vec3d lookup(const Vec2d& uv, double footprintSq = 0) const;
+  double lookupChannel(const Vec2d& uv, int channel, double footprintSq = 0) const;  // one channel (the last one if the image has fewer)
+  size_t bytes() const;
 
  private:
   // 8-bit files stay 8-bit (a quarter of the memory, and of the cache misses of incoherent
   // lookups), decoded through a table of the values a float image would hold; others are float.
-  ImageF img_;
-  ImageU8 bytes_;
+  std::vector<ImageF> img_;
+  std::vector<ImageU8> bytes_;
   float table_[256] = {};
+};
+
+// A material's maps at one uv: the factors its textures give (1 where it has none) and the
+// tangent-space normal (from [0, 1] texel values) where it has a normal map.
+struct MapValues {
+  Vec3d color{1, 1, 1};
+  Vec3d normal{0, 0, 0};  // OpenGL convention (green = +v), a DirectX map's green flipped
+  double roughness = 1, metallic = 1;
+};
+
+// A material's 8-bit maps of one size interleaved texel by texel (colour RGB, normal XYZ,
+// roughness, metallic: 8 bytes), so that one bilinear lookup reads two cache lines instead of two
+// per map. Values are the separate Textures' lookups up to float rounding.
+struct MapFiles {
+  std::string color, normal, roughness, metallic;  // empty where the material has no such map
+  int roughnessChannel = 0, metallicChannel = 0;
+  bool normalGreenDown = false;  // a DirectX normal map: stored flipped, as an OpenGL one
+  int count() const { return !color.empty() + !normal.empty() + !roughness.empty() + !metallic.empty(); }
+  std::string key() const;
+};
+
+class PackedMaps {
+ public:
+  // Empty (bytes() == 0) where the files are not all 8-bit of one size.
+  explicit PackedMaps(const MapFiles& files);
+  bool empty() const { return texels_.empty(); }
+  void sample(const Vec2d& uv, double footprintSq, MapValues& out) const;
+  size_t bytes() const;
+
+ private:
+  std::vector<ImageU8> texels_;  // 8 channels, a mip chain
+  bool color_ = false, normal_ = false, roughness_ = false, metallic_ = false;
+  float srgb_[256] = {}, linear_[256] = {};
+};
+
+// The maps one material wears, looked up together: packed, or one Texture each.
+class MaterialMaps {
+ public:
+  bool any() const { return hasColor || hasNormal || hasRoughness || hasMetallic; }
+  MapValues sample(const Vec2d& uv, double footprintSq = 0) const;
+
+  bool hasColor = false, hasNormal = false, hasRoughness = false, hasMetallic = false;
+  std::shared_ptr<const PackedMaps> packed;  // or:
+  const Texture *color = nullptr, *normal = nullptr, *roughness = nullptr, *metallic = nullptr;
+  int roughnessChannel = 0, metallicChannel = 0;
+  bool normalGreenDown = false;  // the unpacked normal map is a DirectX one
 };
 
 // Texture files are decoded once per process and shared by every scene that uses them (a cache
@@ -34,15 +85,12 @@ constexpr size_t kTextureCacheBytes = size_t(2) << 30;
 class TextureCache {
  public:
   explicit TextureCache(const Scene& scene);  // every texture the materials name (from the process-wide cache)
-  const Texture* baseColor(int material) const { return baseColor_[static_cast<size_t>(material)]; }
-  const Texture* normalMap(int material) const { return normal_[static_cast<size_t>(material)]; }
-  const Texture* roughness(int material) const { return roughness_[static_cast<size_t>(material)]; }
-  const Texture* metallic(int material) const { return metallic_[static_cast<size_t>(material)]; }
+  const MaterialMaps& maps(int material) const { return maps_[static_cast<size_t>(material)]; }
 
  private:
   std::map<std::string, std::shared_ptr<const Texture>> byFile_;
   std::map<const ImageF*, std::shared_ptr<Texture>> inMemory_;
-  std::vector<const Texture*> baseColor_, normal_, roughness_, metallic_;
+  std::vector<MaterialMaps> maps_;
 };
 
 }  // namespace binsynth

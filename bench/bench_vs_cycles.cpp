@@ -143,8 +143,10 @@ json exportScene(const BenchScene& b) {
       for (const auto& t : mesh.triangles) jp["triangles"].insert(jp["triangles"].end(), {t[0], t[1], t[2]});
       const Material* mat = first == s.instances.end() ? nullptr : &s.materials[static_cast<size_t>(first->partMaterials[pi])];
       if (mat && !mat->baseColorTexture.empty()) jp["uvs"] = cornerUvs(mesh, *mat);
-      if (mat && mat->vertexColors)
+      if (mat && mat->vertexColors) {
+        jp["colors"] = json::array();
         for (const Vec3f& c : mesh.linearColors) jp["colors"].insert(jp["colors"].end(), {c.x(), c.y(), c.z()});
+      }
       parts.push_back(jp);
     }
     j["models"].push_back(parts);

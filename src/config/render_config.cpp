@@ -7,7 +7,7 @@ namespace binsynth {
 static int boundedInt(const YamlNode& n, int lo, int hi) { return static_cast<int>(n.asIntIn(lo, hi)); }
 
 // denoise: true | false | {passes, color_sigma, color_sigma_samples, color_sigma_samples_per_spp, normal_power, depth_sigma,
-//                          albedo_sigma, edge_samples, pool_share, first_order_passes, first_order_max_inflation}
+//                          albedo_sigma, edge_samples, pool_share, albedo_edge, first_order_passes, first_order_max_inflation}
 static DenoiseSettings parseDenoise(const YamlNode& node) {
   DenoiseSettings d;
   if (!node.isMap()) {
@@ -15,7 +15,7 @@ static DenoiseSettings parseDenoise(const YamlNode& node) {
     return d;
   }
   node.allowOnly({"passes", "color_sigma", "color_sigma_samples", "color_sigma_samples_per_spp", "normal_power", "depth_sigma", "albedo_sigma", "edge_samples", "pool_share",
-                  "first_order_passes", "first_order_max_inflation"},
+                  "albedo_edge", "first_order_passes", "first_order_max_inflation"},
                  " for render.denoise");
   d.enabled = true;
   if (auto v = node.optional("passes")) d.passes = boundedInt(*v, 1, 10);
@@ -32,6 +32,7 @@ static DenoiseSettings parseDenoise(const YamlNode& node) {
   if (auto v = node.optional("depth_sigma")) d.depthSigma = positive(*v, 1000);
   if (auto v = node.optional("albedo_sigma")) d.albedoSigma = positive(*v, 100);
   if (auto v = node.optional("pool_share")) d.poolShare = v->asDoubleIn(0, 1);
+  if (auto v = node.optional("albedo_edge")) d.albedoEdge = v->asDoubleIn(0, 2);
   if (auto v = node.optional("first_order_passes")) d.firstOrderPasses = boundedInt(*v, 0, 10);
   if (auto v = node.optional("first_order_max_inflation")) d.firstOrderMaxInflation = v->asDoubleIn(1, 1e6);
   return d;
@@ -79,7 +80,7 @@ PathTracerSettings parseRenderSettings(const YamlNode& node, PathTracerSettings 
 std::string renderSummary(const PathTracerSettings& s) {
   std::string t = std::to_string(s.spp) + " spp";
   if (s.denoise.enabled && s.denoise.edgeSamples > 1)
-    t += " (instance edges" + std::string(s.denoise.poolShare > 0 ? " and thin rims" : "") + " x" + std::to_string(s.denoise.edgeSamples) + ")";
+    t += " (instance edges" + std::string(s.denoise.albedoEdge > 0 ? ", texture edges" : "") + std::string(s.denoise.poolShare > 0 ? " and thin rims" : "") + " x" + std::to_string(s.denoise.edgeSamples) + ")";
   if (s.noiseThreshold > 0) t += ", adaptive to noise " + fmt::format("{:g}", s.noiseThreshold);
   t += s.denoise.enabled ? ", denoiser on" : ", denoiser off";
   return t + ", " + std::to_string(s.maxBounces) + " bounces";
@@ -92,7 +93,7 @@ nlohmann::json renderRecord(const PathTracerSettings& s) {
               {"passes", s.denoise.passes}, {"color_sigma", s.denoise.colorSigma},
               {"color_sigma_samples", s.denoise.colorSigmaSamples}, {"normal_power", s.denoise.normalPower},
               {"depth_sigma", s.denoise.depthSigma}, {"albedo_sigma", s.denoise.albedoSigma}, {"edge_samples", s.denoise.edgeSamples},
-              {"pool_share", s.denoise.poolShare}, {"first_order_passes", s.denoise.firstOrderPasses},
+              {"pool_share", s.denoise.poolShare}, {"albedo_edge", s.denoise.albedoEdge}, {"first_order_passes", s.denoise.firstOrderPasses},
               {"first_order_max_inflation", s.denoise.firstOrderMaxInflation}});
   // Recorded where it raises the colour sigma's sample count (above 8 spp by default); records of
   // lower spp (the presets' 3) leave it out.

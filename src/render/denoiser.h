@@ -57,9 +57,14 @@ struct DenoiseSettings {
   //    estimated from their own samples alone;
   //  - pixels whose poolingShare, on the features of the first spp samples, is below poolShare
   //    (thin rims and small faces, above all diagonal ones; hole walls; pixels whose samples
-  //    straddle a crease). 0: instance edges only.
+  //    straddle a crease). 0: instance edges only;
+  //  - texture edges: pixels whose own samples' first-hit albedos spread more than albedoEdge
+  //    (their standard deviation, as |a| of the 3 channels; 0: off). The albedo multiplied back
+  //    is the pixel's own mean, so its coverage noise at a texture edge is the filter's output
+  //    error there.
   int edgeSamples = 8;
   double poolShare = 0.3;
+  double albedoEdge = 0.05;
 };
 
 // m of the colour weight (above) for an image of `spp` samples per pixel.

@@ -509,17 +509,18 @@ void traceLanes(const TraceContext& c, const RTCRayHit16& cameraHits, const Vali
 struct FeatureSums {
   const std::vector<int32_t>* layerIds = nullptr;
   std::vector<Vec3d> albedo, normal, other;
-  std::vector<double> distance, lum, lum2;
+  std::vector<double> distance, lum, lum2, albedo2;
   std::vector<int> own;
   FeatureSums(size_t pixels, const std::vector<int32_t>* ids)
       : layerIds(ids && ids->size() == pixels ? ids : nullptr), albedo(pixels, Vec3d::Zero()), normal(pixels, Vec3d::Zero()),
-        other(pixels, Vec3d::Zero()), distance(pixels, 0.0), lum(pixels, 0.0), lum2(pixels, 0.0), own(pixels, 0) {}
+        other(pixels, Vec3d::Zero()), distance(pixels, 0.0), lum(pixels, 0.0), lum2(pixels, 0.0), albedo2(pixels, 0.0), own(pixels, 0) {}
   void add(size_t p, const PathState& path, const Vec3d& L) {
     if (layerIds && (*layerIds)[p] != path.firstInstance) {
       other[p] += L;
       return;
     }
     albedo[p] += path.albedo, normal[p] += path.normal, distance[p] += path.hitDistance;
+    albedo2[p] += path.albedo.squaredNorm();
     const double l = luminance(L);
     lum[p] += l, lum2[p] += l * l;
     ++own[p];
@@ -567,14 +568,21 @@ std::vector<uint8_t> instanceEdges(const std::vector<int32_t>& ids, int w, int h
   return edge;
 }
 
-// The pixels of the last round: the instance edges, and the pixels whose guide weights pool less
-// than DenoiseSettings::poolShare of a flat region's (thin rims, small faces, hole walls, pixels
-// straddling a crease), judged on the own-layer features of the main rounds.
+// The pixels of the last round: the instance edges, the texture edges, and the pixels whose guide
+// weights pool less than DenoiseSettings::poolShare of a flat region's (thin rims, small faces,
+// hole walls, pixels straddling a crease), judged on the own-layer features of the main rounds.
 std::vector<uint8_t> filterHardPixels(const FeatureSums& sums, const std::vector<int>& taken, const DenoiseSettings& d, int w, int h) {
   const std::vector<int32_t> noIds;
   const std::vector<int32_t>& ids = sums.layerIds ? *sums.layerIds : noIds;
   std::vector<uint8_t> hard = instanceEdges(ids, w, h);
   hard.resize(size_t(w) * h, 0);
+  if (d.albedoEdge > 0)
+    for (size_t p = 0; p < hard.size(); ++p) {
+      const int n = sums.own[p];
+      if (n < 2) continue;
+      const double spread = sums.albedo2[p] / n - (sums.albedo[p] / n).squaredNorm();  // E|a|^2 - |E a|^2
+      hard[p] = hard[p] || spread > d.albedoEdge * d.albedoEdge;
+    }
   if (d.poolShare <= 0) return hard;
   PixelFeatures mainRounds;
   sums.write(mainRounds, w, h, taken, 1.0);

@@ -34,7 +34,7 @@ camera: {resolution: [64, 48], intrinsics: {fx: 60, fy: 60, cx: 31.5, cy: 23.5},
 render: {spp: 2, denoise: true}
 YAML
 "$BINSYNTH" --threads 1 generate "$T/gen.yaml" --out "$T/gen1" 2> "$T/gen1.log"
-grep -q "2 spp (instance edges and thin rims x8), denoiser on, .* 1 thread;" "$T/gen1.log" || fail "generate's first line: $(head -1 "$T/gen1.log")"
+grep -q "2 spp (instance edges, texture edges and thin rims x8), denoiser on, .* 1 thread;" "$T/gen1.log" || fail "generate's first line: $(head -1 "$T/gen1.log")"
 "$BINSYNTH" generate "$T/gen.yaml" --out "$T/gen2" --threads 2 2> "$T/gen2.log"
 grep -q " 2 threads;" "$T/gen2.log" || fail "--threads 2 after the subcommand: $(head -1 "$T/gen2.log")"
 echo "options cli: ok"

@@ -477,9 +477,10 @@ def test_the_denoiser_keeps_a_checker_texture(tmp_path):
 
     ref, raw, den, raw16 = render(4096, False), render(128, False), render(16, True), render(16, False)
     psnr = lambda a: 10 * np.log10(1.0 / np.mean((a - ref) ** 2))
-    # Measured here: denoised 16 spp 59.0 dB, raw 128 spp 66.8 dB: on this nearly noise-free quad
-    # the filter's small bias on pixels straddling texel edges outweighs raw 128 spp's noise (the
-    # issue's criterion is on a textured pile, not tested yet). It must beat its own 16 samples.
+    # On this nearly noise-free quad (one small light, a dim sky) raw 128 spp is close to exact and
+    # the filter's small bias on pixels straddling texel edges counts; the textured-pile criterion
+    # (denoised 16 spp against raw 128) is measured by bench_vs_cycles' textured scene
+    # (docs/rendering.md). Here it must beat its own 16 samples.
     assert psnr(den) > psnr(raw16), (psnr(den), psnr(raw16), psnr(raw))
     # Edge contrast: mean of the light squares minus the dark ones, on the reference's own split.
     grey = ref.mean(axis=2)

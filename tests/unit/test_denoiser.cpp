@@ -418,4 +418,51 @@ TEST(Denoiser, APlaneFitOnAOnePixelRimFallsBackToTheMean) {
   EXPECT_NE(out.pixels, outZeroth.pixels) << "elsewhere the planes change the result";
 }
 
+
+TEST(Denoiser, TextureEdgesTakeTheExtraSamplesAndComeOutCloser) {
+  // The lit floor wearing stripes (a box-projected 2-colour texture): one instance, flat, so the
+  // only hard pixels are those whose samples see both stripes. They take the extra samples, and
+  // the denoised image is closer to the reference there than without them.
+  Scene s = litFloor();
+  ImageF stripes(16, 16, 3);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x)
+      for (int c = 0; c < 3; ++c) stripes.at(x, y, c) = x < 8 ? 0.7f : 0.05f;
+  s.materials[0].baseColor = Vec3f::Ones();
+  s.materials[0].baseColorImage = std::make_shared<const ImageF>(stripes);
+  s.materials[0].projectionTileMm = 24;
+  const Traced t(s);
+  auto render = [&](double albedoEdge, double poolShare, int edgeSamples, PathTracerStats& stats, PixelFeatures& f) {
+    PathTracerSettings st;
+    st.spp = 8, st.seed = 1;
+    st.denoise.enabled = true;
+    st.denoise.edgeSamples = edgeSamples, st.denoise.albedoEdge = albedoEdge, st.denoise.poolShare = poolShare;
+    f.layerIds = t.gt.instance;
+    return renderPathTraced(t.es, t.lights, t.tex, st, &stats, &f);
+  };
+  // Texture edges alone (no pooling-share criterion): nothing is hard without them.
+  PathTracerStats plainStats, offStats, onStats;
+  PixelFeatures plainF, offF, onF;
+  render(0.05, 0, 1, plainStats, plainF);
+  render(0, 0, 8, offStats, offF);
+  render(0.05, 0, 8, onStats, onF);
+  const int64_t pixels = int64_t(t.gt.width) * t.gt.height;
+  EXPECT_EQ(offStats.samples, plainStats.samples) << "without texture edges nothing on a flat floor is hard";
+  const int64_t extraPixels = (onStats.samples - plainStats.samples) / (7 * 8);
+  EXPECT_GT(extraPixels, 100) << "the stripes' edges cross the 64 x 48 image several times";
+  EXPECT_LT(extraPixels, pixels / 3);
+  // With the default pooling share too: closer to the reference than the pooling share alone.
+  PathTracerSettings ref;
+  ref.spp = 2048, ref.seed = 2;
+  const ImageF reference = renderPathTraced(t.es, t.lights, t.tex, ref);
+  PathTracerStats a, b;
+  PixelFeatures fa, fb;
+  const ImageF with = render(0.05, 0.3, 8, a, fa), without = render(0, 0.3, 8, b, fb);
+  const double mseWith = mse(denoiseImage(with, fa, t.gt.instance, binsynth::on()), reference);
+  const double mseWithout = mse(denoiseImage(without, fb, t.gt.instance, binsynth::on()), reference);
+  std::printf("texture edges: %lld extra pixels; MSE %.3g with them, %.3g without (%lld vs %lld samples)\n", (long long)extraPixels, mseWith,
+              mseWithout, (long long)a.samples, (long long)b.samples);
+  EXPECT_LT(mseWith, 0.9 * mseWithout);
+}
+
 }  // namespace binsynth

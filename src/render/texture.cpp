@@ -57,36 +57,34 @@ double blend(const Taps<uint8_t>& t, int k, const float* table) {
 }
 
 
-// The next mip level: 2x2 box averages (the last row or column of an odd size folds into its
-// neighbour's), in linear values.
-ImageF halve(const ImageF& a) {
+// The next mip level: per channel k, `average(k, four texels)` of each 2x2 block (the last row or
+// column of an odd size folds into its neighbour's).
+template <class T, class Average>
+Image<T> halve(const Image<T>& a, const Average& average) {
   const int w = std::max(1, a.width / 2), h = std::max(1, a.height / 2), c = a.channels;
-  ImageF b(w, h, c);
+  Image<T> b(w, h, c);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int k = 0; k < c; ++k) {
-        const int x0 = std::min(2 * x, a.width - 1), x1 = std::min(2 * x + 1, a.width - 1);
-        const int y0 = std::min(2 * y, a.height - 1), y1 = std::min(2 * y + 1, a.height - 1);
-        b.at(x, y, k) = 0.25f * (a.at(x0, y0, k) + a.at(x1, y0, k) + a.at(x0, y1, k) + a.at(x1, y1, k));
-      }
+    for (int x = 0; x < w; ++x) {
+      const int x0 = std::min(2 * x, a.width - 1), x1 = std::min(2 * x + 1, a.width - 1);
+      const int y0 = std::min(2 * y, a.height - 1), y1 = std::min(2 * y + 1, a.height - 1);
+      for (int k = 0; k < c; ++k) b.at(x, y, k) = average(k, a.at(x0, y0, k), a.at(x1, y0, k), a.at(x0, y1, k), a.at(x1, y1, k));
+    }
   return b;
+}
+
+// Float levels average linear values.
+ImageF halve(const ImageF& a) {
+  return halve(a, [](int, float p, float q, float r, float t) { return 0.25f * (p + q + r + t); });
 }
 
 // 8-bit levels: decoded through `decode` per channel (sRGB or linear tables), averaged, encoded
 // back (sRGB channels with linearToSrgb8, the others rounded).
 ImageU8 halve(const ImageU8& a, const std::vector<const float*>& decode, const std::vector<bool>& srgb) {
-  const int w = std::max(1, a.width / 2), h = std::max(1, a.height / 2), c = a.channels;
-  ImageU8 b(w, h, c);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (int k = 0; k < c; ++k) {
-        const int x0 = std::min(2 * x, a.width - 1), x1 = std::min(2 * x + 1, a.width - 1);
-        const int y0 = std::min(2 * y, a.height - 1), y1 = std::min(2 * y + 1, a.height - 1);
-        const float* t = decode[static_cast<size_t>(k)];
-        const float v = 0.25f * (t[a.at(x0, y0, k)] + t[a.at(x1, y0, k)] + t[a.at(x0, y1, k)] + t[a.at(x1, y1, k)]);
-        b.at(x, y, k) = srgb[static_cast<size_t>(k)] ? linearToSrgb8(v) : static_cast<uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
-      }
-  return b;
+  return halve(a, [&](int k, uint8_t p, uint8_t q, uint8_t r, uint8_t t) {
+    const float* d = decode[static_cast<size_t>(k)];
+    const float v = 0.25f * (d[p] + d[q] + d[r] + d[t]);
+    return srgb[static_cast<size_t>(k)] ? linearToSrgb8(v) : static_cast<uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+  });
 }
 
 template <class T, class Halve>

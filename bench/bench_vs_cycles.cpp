@@ -93,18 +93,12 @@ json vecJson(const Vec3d& v) { return {v.x(), v.y(), v.z()}; }
 json cornerUvs(const TriangleMesh& mesh, const Material& m) {
   json uvs = json::array();
   for (const auto& t : mesh.triangles) {
-    const Vec3f p0 = mesh.positions[t[0]], p1 = mesh.positions[t[1]], p2 = mesh.positions[t[2]];
-    const Vec3f ng = (p1 - p0).cross(p2 - p0).cwiseAbs();
-    const int axis = ng.x() >= ng.y() && ng.x() >= ng.z() ? 0 : (ng.y() >= ng.z() ? 1 : 2);
+    const Vec3d p0 = mesh.positions[t[0]].cast<double>(), p1 = mesh.positions[t[1]].cast<double>(), p2 = mesh.positions[t[2]].cast<double>();
+    const Vec3d ng = (p1 - p0).cross(p2 - p0);
     for (int k = 0; k < 3; ++k) {
-      Vec2d uv;
-      if (m.projectionTileMm > 0) {
-        const Vec3f& p = mesh.positions[t[k]];
-        const double x = p[(axis + 1) % 3] / m.projectionTileMm, y = p[(axis + 2) % 3] / m.projectionTileMm;
-        uv = Vec2d(m.uvRotationCos * x - m.uvRotationSin * y, m.uvRotationSin * x + m.uvRotationCos * y);
-      } else {
-        uv = mesh.uvs.at(t[k]).cast<double>().cwiseProduct(m.uvScale.cast<double>());
-      }
+      Vec3d tangent;
+      const Vec2d uv = m.projectionTileMm > 0 ? boxProjection(m, mesh.positions[t[k]].cast<double>(), ng, tangent)
+                                              : Vec2d(mesh.uvs.at(t[k]).cast<double>().cwiseProduct(m.uvScale.cast<double>()));
       uvs.insert(uvs.end(), {uv.x(), uv.y()});
     }
   }
@@ -510,16 +504,16 @@ void radiometryCheck(const Options& o, const PartConfig& part, const BinSpec& bi
   constexpr int kSpp = 256;
   std::printf("\n== radiometry: the pile with diffuse materials, one light at a time, %d spp on the window; mean binsynth/Cycles (1 +- 0.03 expected)\n",
               kSpp);
-  std::vector<std::pair<std::string, const BenchScene*>> bases(cases.size(), {"", &constEnv});
+  // Each case: its name, the scene it lights and the light.
+  std::vector<std::tuple<std::string, const BenchScene*, Light>> runs;
+  for (const auto& [name, light] : cases) runs.emplace_back(name, &constEnv, light);
   BenchScene textured;
   if (std::find(o.scenes.begin(), o.scenes.end(), "textured") != o.scenes.end()) {
     textured = makeBenchScene("textured", part, bin, poses, o.out);
-    bases.push_back({"textured_", &textured}), bases.push_back({"textured_", &textured});
+    for (size_t i = 0; i < 2; ++i) runs.emplace_back("textured_" + cases[i].first, &textured, cases[i].second);  // rect, constant sky
   }
-  for (size_t i = 0; i < bases.size(); ++i) {
-    const std::string name = bases[i].first + cases[i < cases.size() ? i : i - cases.size()].first;
-    const Light& light = cases[i < cases.size() ? i : i - cases.size()].second;
-    BenchScene b = *bases[i].second;
+  for (const auto& [name, scene, light] : runs) {
+    BenchScene b = *scene;
     b.name = "radiometry_" + name;
     for (Material& m : b.scene.materials) m.specular = 0, m.metallic = 0, m.roughness = 0.5f;
     b.scene.lights = {light};

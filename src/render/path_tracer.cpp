@@ -91,14 +91,8 @@ SurfaceHit surfaceOf(const EmbreeScene& es, const Vec3d& o, const Vec3d& d, cons
   double uvPerWorldSq = 0;  // (uv units per world unit along the surface)^2
   if (mat.projectionTileMm > 0) {
     const Vec3d pm = rot.transpose() * (s.p - inst.worldFromModel.translation());  // model frame
-    const double nm[3] = {std::abs(rh.hit.Ng_x), std::abs(rh.hit.Ng_y), std::abs(rh.hit.Ng_z)};
-    const int axis = nm[0] >= nm[1] && nm[0] >= nm[2] ? 0 : (nm[1] >= nm[2] ? 1 : 2);
-    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-    const double c = mat.uvRotationCos, sn = mat.uvRotationSin;
+    s.uv = boxProjection(mat, pm, Vec3d(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z), tangentModel);
     const double perTile = 1.0 / mat.projectionTileMm;
-    const double x = pm[a1] * perTile, y = pm[a2] * perTile;
-    s.uv = Vec2d(c * x - sn * y, sn * x + c * y);
-    tangentModel[a1] = c, tangentModel[a2] = -sn;
     uvPerWorldSq = perTile * perTile;
   } else if (!mesh.uvs.empty()) {
     s.uv = (w * mesh.uvs[tri[0]].cast<double>() + u * mesh.uvs[tri[1]].cast<double>() + v * mesh.uvs[tri[2]].cast<double>())

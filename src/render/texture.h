@@ -1,6 +1,7 @@
 #pragma once
 // Material textures, loaded once before rendering (OpenImageIO), sampled bilinearly with
 // wrapping. 8-bit colour textures are sRGB-decoded; float (EXR/HDR) ones are taken as linear.
+#include <cmath>
 #include <map>
 #include <memory>
 #include <string>
@@ -31,6 +32,22 @@ class Texture {
   std::vector<ImageU8> bytes_;
   float table_[256] = {};
 };
+
+// A box projection (Material::projectionTileMm > 0): the uv of model-space point `p` on a face
+// whose model-space geometric normal is `ng` (the two axes across its dominant axis, one repeat
+// per tile, turned by the material's angle), and in `tangent` the model-space direction of
+// increasing u. Linear over a triangle, so its corners' values interpolate to any hit's.
+inline Vec2d boxProjection(const Material& m, const Vec3d& p, const Vec3d& ng, Vec3d& tangent) {
+  const double n[3] = {std::abs(ng.x()), std::abs(ng.y()), std::abs(ng.z())};
+  const int axis = n[0] >= n[1] && n[0] >= n[2] ? 0 : (n[1] >= n[2] ? 1 : 2);
+  const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+  const double c = m.uvRotationCos, sn = m.uvRotationSin;
+  const double perTile = 1.0 / m.projectionTileMm;
+  const double x = p[a1] * perTile, y = p[a2] * perTile;
+  tangent = Vec3d::Zero();
+  tangent[a1] = c, tangent[a2] = -sn;
+  return {c * x - sn * y, sn * x + c * y};
+}
 
 // A material's maps at one uv: the factors its textures give (1 where it has none) and the
 // tangent-space normal (from [0, 1] texel values) where it has a normal map.
